@@ -1,0 +1,1 @@
+"""The adverb phrase toolkit."""

@@ -1,0 +1,5 @@
+import sys
+
+from adverbs.cli import main
+
+sys.exit(main())

@@ -1,0 +1,52 @@
+"""The ``adverbs`` command line.
+
+The language commands (``parse``, ``grammars``, ``repl``) live in this package. Commands that
+need bodies and searchers (``experiment``, ``build-skill``, ``teach``, ...) are contributed by
+other packages through the ``adverbs.commands`` entry-point group, so the language layer never
+imports them. An entry point names a function ``register(subparsers)`` that adds one sub-command
+and sets ``func`` on it; ``func(args)`` returns the exit status.
+
+Exit status: 0 on success, 1 when a phrase or a run was rejected, 2 on a usage or grammar-file
+error.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from importlib.metadata import entry_points
+
+from adverbs import commands as language_commands
+
+EXIT_OK, EXIT_REJECTED, EXIT_USAGE = 0, 1, 2
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="adverbs",
+        description="Parse adverb phrases and correct skills with them.",
+    )
+    subparsers = parser.add_subparsers(dest="command", metavar="COMMAND")
+    subparsers.required = True
+    language_commands.register(subparsers)
+    for entry in sorted(entry_points(group="adverbs.commands"), key=lambda e: e.name):
+        entry.load()(subparsers)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return int(args.func(args) or 0)
+    except KeyboardInterrupt:
+        print("interrupted", file=sys.stderr)
+        return 130
+    except BrokenPipeError:
+        # A reader that closed early (``adverbs parse ... | head``) is not an error of ours.
+        sys.stderr.close()
+        return EXIT_OK
+
+
+if __name__ == "__main__":
+    sys.exit(main())

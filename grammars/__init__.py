@@ -1,0 +1,1 @@
+"""Grammar files shipped with adverbs: the shared core and one file per skill."""
