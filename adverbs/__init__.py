@@ -1,1 +1,91 @@
-"""The adverb phrase toolkit."""
+r"""The adverb phrase toolkit: a CCG-style grammar of adverb phrases that correct a skill.
+
+    >>> from adverbs import load_grammar
+    >>> g = load_grammar("fetch-slide")
+    >>> r = g.parse("A little higher and much more to the left")
+    >>> r.raw, r.normalized
+    ((Fraction(1, 1), Fraction(-3, 1)), (Fraction(1, 3), Fraction(-1, 1)))
+
+The names below are stable.
+
+``load_grammar(name_or_path, extra=())`` -> :class:`Grammar`
+    A shipped grammar by name (``list_grammars()``) or a grammar file by path; ``extra`` are
+    paths of further axis files read on top (their axes come after the grammar's own, so every
+    old phrase keeps its vector on the old axes).
+``list_grammars()`` -> list of the shipped grammars' names.
+:class:`Grammar`
+    ``name``, ``axes``, ``poles``, ``verbs``, ``lexicon`` (entries with ``words``, ``category``,
+    ``meaning``, ``source`` = (path, line), ``kind`` in adverb/degree/verb/conj),
+    ``start_categories``, ``coordinable``, ``sources``; ``parse(text)`` -> :class:`Reading`,
+    ``parse_all(text)`` -> list of readings, ``embed(text)`` -> numpy vector,
+    ``realise(raw)`` -> phrase, ``tokenize(text)`` -> tokens (``text``, ``column``,
+    ``category``, ``entry``, ``kind``), ``derive(text)`` -> :class:`Derivation`.
+:class:`Reading`
+    ``raw``, ``normalized`` (tuples of Fraction), ``vector`` (numpy), ``meaning`` (str),
+    ``shift`` (the exact :class:`~adverbs.semantics.Shift`), ``derivation`` (``to_text()``,
+    ``to_json()``), ``to_json()``.
+Errors: :class:`AdverbError` > :class:`PhraseError` (``phrase``, ``column``, ``message``) >
+    EmptyPhraseError, UnknownWordError (``suggestions``), UnexpectedWordError (``expected``),
+    IncompletePhraseError (``expected``), ForeignWordError, WrongSkillError,
+    CancelledPhraseError, AmbiguousPhraseError (``readings``), PhraseTooLongError;
+    :class:`GrammarFileError` (``path``, ``line``, ``column``, ``expected``).
+Categories and combinators: :mod:`adverbs.categories` (``Category.parse``, ``forward``,
+    ``backward``, ``coordinate``) and :mod:`adverbs.semantics` (the same on (category, meaning)
+    signs, and ``forward_application``, ``backward_application``, ``coordination``).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from adverbs.categories import Atom, Category, Functor
+from adverbs.derivation import Derivation
+from adverbs.errors import (
+    AdverbError, AmbiguousPhraseError, CancelledPhraseError, EmptyPhraseError, ForeignWordError,
+    GrammarFileError, IncompletePhraseError, PhraseError, PhraseTooLongError, UnexpectedWordError,
+    UnknownWordError, WrongSkillError,
+)
+from adverbs.lexicon import Entry, assemble, resolve, shipped_names
+from adverbs.parser import Grammar, Reading, RealiseError, Token
+
+__all__ = [
+    "load_grammar", "list_grammars", "Grammar", "Reading", "Derivation", "Entry", "Token",
+    "Category", "Atom", "Functor",
+    "AdverbError", "PhraseError", "EmptyPhraseError", "UnknownWordError", "UnexpectedWordError",
+    "IncompletePhraseError", "ForeignWordError", "WrongSkillError", "CancelledPhraseError",
+    "AmbiguousPhraseError", "PhraseTooLongError", "GrammarFileError", "RealiseError",
+]
+
+
+def list_grammars() -> list[str]:
+    """The names of the shipped skill grammars."""
+    return shipped_names()
+
+
+def load_grammar(name_or_path, extra=()) -> Grammar:
+    """Load a shipped grammar by name or a grammar file by path, with optional extra axis files.
+
+    Raises
+    ------
+    GrammarFileError
+        For a missing or malformed file, or a lexicon that is conflicting or ambiguous.
+    """
+    try:
+        main = resolve(name_or_path)
+    except FileNotFoundError:
+        shipped = ", ".join(list_grammars())
+        raise GrammarFileError(f"no shipped grammar or file named {str(name_or_path)!r} "
+                               f"(shipped: {shipped})", str(name_or_path)) from None
+    paths = [main]
+    for path in extra:
+        try:
+            paths.append(resolve(path))
+        except FileNotFoundError:
+            raise GrammarFileError(f"no grammar file {str(path)!r}", str(path)) from None
+    loaded = {str(p.resolve()) for p in paths}
+    foreign = []
+    for name in list_grammars():
+        candidate = resolve(name)
+        if str(candidate.resolve()) not in loaded:
+            foreign.append(candidate)
+    return Grammar(assemble(paths, foreign))

@@ -17,8 +17,23 @@ import sys
 from importlib.metadata import entry_points
 
 from adverbs import commands as language_commands
+from adverbs import GrammarFileError
 
 EXIT_OK, EXIT_REJECTED, EXIT_USAGE = 0, 1, 2
+
+
+def _register_unloadable(subparsers, name: str, value: str, error: Exception) -> None:
+    # A broken plug-in must not take the language commands down with it; the failure is
+    # reported when somebody asks for that command.
+    command = subparsers.add_parser(name, help=f"(unavailable: cannot import {value})")
+    command.add_argument("rest", nargs=argparse.REMAINDER)
+
+    def explain(args: argparse.Namespace) -> int:
+        print(f"adverbs: command {name!r} is unavailable: cannot load {value}: {error}",
+              file=sys.stderr)
+        return EXIT_USAGE
+
+    command.set_defaults(func=explain)
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -30,7 +45,14 @@ def build_parser() -> argparse.ArgumentParser:
     subparsers.required = True
     language_commands.register(subparsers)
     for entry in sorted(entry_points(group="adverbs.commands"), key=lambda e: e.name):
-        entry.load()(subparsers)
+        if entry.name in subparsers.choices:
+            continue
+        try:
+            register = entry.load()
+        except (ImportError, AttributeError) as error:
+            _register_unloadable(subparsers, entry.name, entry.value, error)
+            continue
+        register(subparsers)
     return parser
 
 
@@ -39,6 +61,9 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     try:
         return int(args.func(args) or 0)
+    except GrammarFileError as error:
+        print(f"adverbs: {error}", file=sys.stderr)
+        return EXIT_USAGE
     except KeyboardInterrupt:
         print("interrupted", file=sys.stderr)
         return 130

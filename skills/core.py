@@ -195,6 +195,15 @@ class Task:
         PI²-CMA's K (10 for Ball-Throw, 5 for Fetch Slide).
     paper : dict
         The paper's figures, ``{"pi2cma": 34.1, "asg": 2.1}``, printed beside ours.
+    trials : int
+        How many trials the experiment runs when the user names no number.
+    max_corrections : int
+        An adverb search gives up after this many phrases.
+    max_episodes : int
+        A reward-based search gives up after this many executions.
+    exploration : tuple of float
+        Reward-based searchers' initial, smallest and largest standard deviation, each as a
+        fraction of every coordinate's range.
     """
 
     name: str
@@ -210,3 +219,7 @@ class Task:
     rollouts_per_update: int
     paper: dict[str, float] = field(default_factory=dict)
     extra: dict[str, Any] = field(default_factory=dict)
+    trials: int = 20
+    max_corrections: int = 20
+    max_episodes: int = 500
+    exploration: tuple[float, float, float] = (0.25, 0.01, 0.5)

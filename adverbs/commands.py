@@ -1,0 +1,167 @@
+"""The language sub-commands of ``adverbs``: ``parse``, ``grammars`` and ``repl``.
+
+``adverbs parse --grammar NAME|PATH [--json] [PHRASE]``
+    Parses one phrase, or every line of standard input when no phrase is given, and prints the
+    tokens with their categories, the derivation, the meaning and the raw and normalised
+    vectors. ``--json`` prints one JSON object per phrase instead (see
+    :func:`adverbs.printing.reading_to_json` for the format). Exit status 0 when every phrase
+    parsed to one meaning, 1 when any was rejected or had several meanings, 2 on a usage or
+    grammar-file error.
+``adverbs grammars``
+    Lists the shipped grammars with their axes and verbs.
+``adverbs repl --grammar NAME|PATH``
+    An interactive prompt (see :mod:`adverbs.repl`).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from typing import Iterable, TextIO
+
+from adverbs import AdverbError, AmbiguousPhraseError, load_grammar
+from adverbs import printing
+
+EXIT_OK, EXIT_REJECTED, EXIT_USAGE = 0, 1, 2
+
+
+def register(subparsers) -> None:
+    """Add the ``parse``, ``grammars`` and ``repl`` sub-commands to ``subparsers``."""
+    parse = subparsers.add_parser(
+        "parse",
+        help="parse adverb phrases and show derivation, meaning and vectors",
+        description="Parse an adverb phrase (or one phrase per line of standard input) and "
+        "show its tokens, derivation, meaning and vectors. Exit status: 0 all parsed, "
+        "1 some rejected, 2 usage or grammar-file error.",
+    )
+    _add_grammar_argument(parse)
+    parse.add_argument("--json", action="store_true",
+                       help="print one JSON object per phrase")
+    parse.add_argument("--no-derivation", dest="derivation", action="store_false",
+                       help="leave the derivation out of the text output")
+    parse.add_argument("phrase", nargs="*", metavar="PHRASE",
+                       help="the phrase (several words are joined with spaces); "
+                       "without it, phrases are read one per line from standard input")
+    parse.set_defaults(func=run_parse)
+
+    grammars = subparsers.add_parser(
+        "grammars", help="list the shipped grammars with their axes and verbs",
+        description="List the shipped grammars with their axes and verbs.",
+    )
+    grammars.add_argument("--json", action="store_true", help="print JSON")
+    grammars.set_defaults(func=run_grammars)
+
+    repl = subparsers.add_parser(
+        "repl", help="interactive prompt for adverb phrases",
+        description="Type phrases and see their derivations; ':help' lists the commands.",
+    )
+    _add_grammar_argument(repl)
+    repl.set_defaults(func=run_repl)
+
+
+def _add_grammar_argument(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--grammar", "-g", required=True, metavar="NAME|PATH",
+                        help="a shipped grammar's name (see 'adverbs grammars') "
+                        "or the path of a grammar file")
+    parser.add_argument("--extra", action="append", default=[], metavar="PATH",
+                        help="an extra axis file loaded over the grammar (repeatable)")
+
+
+def load_for_command(args: argparse.Namespace):
+    """Load the grammar named by ``--grammar`` (and ``--extra``), or report why not.
+
+    Returns the grammar, or ``None`` after printing the error on standard error.
+    """
+    try:
+        return printing.load_with_extras(load_grammar, args.grammar, args.extra)
+    except AdverbError as error:
+        print(f"adverbs: {error}", file=sys.stderr)
+    except OSError as error:
+        print(f"adverbs: cannot read grammar {args.grammar!r}: {error.strerror or error}",
+              file=sys.stderr)
+    return None
+
+
+def answer_phrase(grammar, phrase: str, *, as_json: bool, show_derivation: bool = True
+                  ) -> tuple[str, bool]:
+    """Parse one phrase; return the text to print and whether it was accepted.
+
+    A phrase with several readings of different meaning is shown with all its readings and
+    counts as rejected, since no single vector can be handed on.
+    """
+    try:
+        readings = grammar.parse_all(phrase)
+        if len(readings) > 1:
+            raise AmbiguousPhraseError(
+                f"{len(readings)} readings with different meanings", phrase, 1, readings)
+        reading = readings[0] if readings else grammar.parse(phrase)
+    except AmbiguousPhraseError as error:
+        if as_json:
+            return json.dumps(printing.ambiguity_to_json(grammar, phrase, error),
+                              ensure_ascii=False), False
+        return printing.format_ambiguity(grammar, phrase, error,
+                                         show_derivation=show_derivation), False
+    except AdverbError as error:
+        if as_json:
+            return json.dumps(printing.error_to_json(phrase, error), ensure_ascii=False), False
+        return printing.format_error(phrase, error), False
+    if as_json:
+        return json.dumps(printing.reading_to_json(grammar, phrase, reading),
+                          ensure_ascii=False), True
+    return printing.format_reading(grammar, phrase, reading,
+                                   show_derivation=show_derivation), True
+
+
+def _phrases_from(stream: TextIO) -> Iterable[str]:
+    for line in stream:
+        yield line.rstrip("\r\n")
+
+
+def run_parse(args: argparse.Namespace) -> int:
+    grammar = load_for_command(args)
+    if grammar is None:
+        return EXIT_USAGE
+    if not args.phrase and sys.stdin.isatty():
+        print("adverbs: reading phrases from standard input, one a line (end with Ctrl-D)",
+              file=sys.stderr)
+    phrases = [" ".join(args.phrase)] if args.phrase else _phrases_from(sys.stdin)
+    status = EXIT_OK
+    first = True
+    for phrase in phrases:
+        text, accepted = answer_phrase(grammar, phrase, as_json=args.json,
+                                       show_derivation=args.derivation)
+        if not accepted:
+            status = EXIT_REJECTED
+        if not args.json and not first:
+            print()
+        print(text, flush=True)
+        first = False
+    return status
+
+
+def run_grammars(args: argparse.Namespace) -> int:
+    from adverbs import list_grammars
+
+    grammars = []
+    for name in list_grammars():
+        try:
+            grammars.append(load_grammar(name))
+        except AdverbError as error:
+            print(f"adverbs: shipped grammar {name!r} does not load: {error}", file=sys.stderr)
+            return EXIT_USAGE
+    if args.json:
+        print(json.dumps([printing.grammar_to_json(g) for g in grammars], ensure_ascii=False,
+                         indent=2))
+    else:
+        print(printing.format_grammar_list(grammars))
+    return EXIT_OK
+
+
+def run_repl(args: argparse.Namespace) -> int:
+    from adverbs.repl import PhraseShell
+
+    grammar = load_for_command(args)
+    if grammar is None:
+        return EXIT_USAGE
+    return PhraseShell(grammar, grammar_spec=args.grammar, extras=list(args.extra)).run()

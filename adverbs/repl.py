@@ -1,0 +1,327 @@
+"""``adverbs repl``: an interactive prompt for adverb phrases.
+
+A line is either a phrase, answered as ``adverbs parse`` answers it, or a command starting with
+``:`` (``:help`` lists them; a command name alone on a line, such as ``quit``, works too when it
+is not a word of the lexicon). On a terminal the prompt has line editing, history (kept in
+``~/.adverbs_history``, or the file named by ``ADVERBS_HISTORY``; an empty value keeps none) and
+tab completion of lexicon words, multiword entries included. With piped input there is no
+prompt and no banner, so a session can be scripted: every line of input gives exactly its
+answer on standard output.
+
+New commands plug in through :meth:`PhraseShell.register_command`::
+
+    def apply(shell, argument):
+        return f"applied {argument!r}"
+
+    PhraseShell.register_command("apply", apply, usage=":apply PHRASE at TAU",
+                                 summary="apply a phrase to a skill parameter")
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import sys
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Callable, Sequence, TextIO
+
+from adverbs import AdverbError, load_grammar
+from adverbs import printing
+from adverbs.commands import answer_phrase
+
+PROMPT = "adverbs> "
+
+
+@dataclass(frozen=True)
+class Command:
+    """A REPL command: ``function(shell, argument) -> str`` plus its help."""
+
+    name: str
+    function: Callable[["PhraseShell", str], str]
+    usage: str
+    summary: str
+
+
+def lexicon_phrases(grammar) -> list[str]:
+    """Every lexicon entry of ``grammar`` as the words a user types (lower case)."""
+    phrases = {" ".join(entry.words).lower() for entry in grammar.lexicon}
+    return sorted(phrases)
+
+
+def complete(line_before_cursor: str, entries: Sequence[str], commands: Sequence[str]
+             ) -> list[str]:
+    """Completions for the word being typed at the end of ``line_before_cursor``.
+
+    A command name is completed after a leading ``:``. Inside a phrase, a multiword entry is
+    completed as a whole from wherever the user is in it: after "much more to th" the
+    completion of "th" is "the left". Matching ignores case.
+    """
+    stripped = line_before_cursor.lstrip()
+    if stripped.startswith(":") and " " not in stripped:
+        prefix = stripped[1:].lower()
+        return sorted(":" + name for name in commands if name.startswith(prefix))
+    words = line_before_cursor.lower().split(" ")
+    current, typed = words[-1], [w for w in words[:-1] if w]
+    complete_entries = set(entries)
+    found: dict[str, int] = {}
+    inside_an_entry = False
+    for entry in entries:
+        entry_words = entry.split()
+        for done in range(len(entry_words)):
+            if done > len(typed) or (done and typed[-done:] != entry_words[:done]):
+                continue
+            if entry_words[done].startswith(current):
+                rest = " ".join(entry_words[done:])
+                found[rest] = max(found.get(rest, 0), done)
+                if done and " ".join(entry_words[:done]) not in complete_entries:
+                    inside_an_entry = True
+    # Half a multiword entry ("to the") can only go on as that entry.
+    return sorted(text for text, done in found.items() if done or not inside_an_entry)
+
+
+class PhraseShell:
+    """The read-answer loop over one grammar.
+
+    Parameters
+    ----------
+    grammar : Grammar
+        The grammar phrases are parsed with (``:load`` replaces it).
+    grammar_spec : str
+        How the grammar was named on the command line, shown by ``:grammar``.
+    extras : list of str
+        Extra axis files loaded over the grammar.
+    stdin, stdout : text streams, optional
+        Where lines come from and answers go (default: the process's).
+    interactive : bool, optional
+        Whether to show a prompt and use readline; by default, when ``stdin`` is a terminal.
+    """
+
+    commands: dict[str, Command] = {}
+
+    def __init__(self, grammar, *, grammar_spec: str | None = None,
+                 extras: Sequence[str] = (), stdin: TextIO | None = None,
+                 stdout: TextIO | None = None, interactive: bool | None = None):
+        self.grammar = grammar
+        self.grammar_spec = grammar_spec or grammar.name
+        self.extras = list(extras)
+        self.stdin = stdin if stdin is not None else sys.stdin
+        self.stdout = stdout if stdout is not None else sys.stdout
+        self.interactive = self.stdin.isatty() if interactive is None else interactive
+        self.show_derivation = True
+        self.as_json = False
+        self.finished = False
+        self._entries = lexicon_phrases(grammar)
+
+    @classmethod
+    def register_command(cls, name: str, function: Callable[["PhraseShell", str], str], *,
+                         usage: str | None = None, summary: str = "") -> None:
+        """Add (or replace) the command ``:name`` (on a subclass, for that subclass only)."""
+        if "commands" not in cls.__dict__:
+            cls.commands = dict(cls.commands)
+        cls.commands[name] = Command(name, function, usage or f":{name}", summary)
+
+    # The loop -------------------------------------------------------------------------------
+
+    def run(self) -> int:
+        """Answer lines until ``:quit`` or end of input; return the exit status (0)."""
+        readline = self._setup_readline() if self.interactive else None
+        if self.interactive:
+            self._write(f"{printing.format_grammar_line(self.grammar)}\n"
+                        "Type a phrase, or :help for the commands.")
+        try:
+            while not self.finished:
+                line = self._read_line()
+                if line is None:
+                    break
+                answer = self.handle(line)
+                if answer:
+                    self._write(answer)
+        finally:
+            if readline is not None:
+                self._save_history(readline)
+        return 0
+
+    def handle(self, line: str) -> str:
+        """The answer to one input line (a phrase or a ``:command``)."""
+        text = line.strip()
+        if not text:
+            return ""
+        if text.lower() in self.commands and text.lower() not in self._entries:
+            text = ":" + text
+        if text.startswith(":"):
+            name, _, argument = text[1:].partition(" ")
+            command = self.commands.get(name.lower())
+            if command is None:
+                return f"unknown command ':{name}'; :help lists the commands"
+            try:
+                return command.function(self, argument.strip())
+            except AdverbError as error:
+                return f"error: {error}"
+        answer, _accepted = answer_phrase(self.grammar, line, as_json=self.as_json,
+                                          show_derivation=self.show_derivation)
+        return answer
+
+    def _read_line(self) -> str | None:
+        if self.interactive:
+            try:
+                return input(PROMPT)
+            except EOFError:
+                self._write("")
+                return None
+            except KeyboardInterrupt:
+                self._write("")
+                return ""
+        line = self.stdin.readline()
+        return None if line == "" else line.rstrip("\r\n")
+
+    def _write(self, text: str) -> None:
+        print(text, file=self.stdout, flush=True)
+
+    # Readline: history and completion --------------------------------------------------------
+
+    def _history_path(self) -> Path | None:
+        configured = os.environ.get("ADVERBS_HISTORY")
+        if configured is not None:
+            return Path(configured) if configured else None
+        return Path.home() / ".adverbs_history"
+
+    def _setup_readline(self):
+        try:
+            import readline
+        except ImportError:
+            return None
+        path = self._history_path()
+        if path is not None and path.exists():
+            try:
+                readline.read_history_file(str(path))
+            except OSError:
+                pass
+        readline.set_completer_delims(" \t\n")
+        readline.set_completer(self._readline_completer)
+        if "libedit" in (readline.__doc__ or ""):
+            readline.parse_and_bind("bind ^I rl_complete")
+        else:
+            readline.parse_and_bind("tab: complete")
+        return readline
+
+    def _readline_completer(self, text: str, state: int):
+        import readline
+
+        before = readline.get_line_buffer()[: readline.get_endidx()]
+        # readline replaces only the word being typed, so a multiword completion such as
+        # "the left" for "th" finishes the whole entry.
+        matches = complete(before, self._entries, list(self.commands))
+        return matches[state] if state < len(matches) else None
+
+    def _save_history(self, readline) -> None:
+        path = self._history_path()
+        if path is None:
+            return
+        try:
+            readline.set_history_length(1000)
+            handle, temporary = tempfile.mkstemp(prefix=".adverbs_history.", dir=path.parent)
+            os.close(handle)
+            readline.write_history_file(temporary)
+            os.replace(temporary, path)
+        except OSError:
+            pass
+
+    # Grammar switching ------------------------------------------------------------------------
+
+    def use_grammar(self, spec: str, extras: Sequence[str] = ()) -> None:
+        """Replace the grammar; on an error the old grammar stays."""
+        grammar = printing.load_with_extras(load_grammar, spec, list(extras))
+        self.grammar, self.grammar_spec, self.extras = grammar, spec, list(extras)
+        self._entries = lexicon_phrases(grammar)
+
+
+def _on_off(argument: str, current: bool, what: str) -> bool:
+    word = argument.lower()
+    if word in ("", "toggle"):
+        return not current
+    if word in ("on", "yes", "true", "1"):
+        return True
+    if word in ("off", "no", "false", "0"):
+        return False
+    raise ValueError(f"{what}: expected 'on' or 'off', got {argument!r}")
+
+
+def _help(shell: PhraseShell, argument: str) -> str:
+    if argument:
+        command = shell.commands.get(argument.lstrip(":").lower())
+        if command is None:
+            return f"unknown command ':{argument.lstrip(':')}'; :help lists the commands"
+        return f"{command.usage}\n  {command.summary}"
+    width = max(len(c.usage) for c in shell.commands.values())
+    lines = ["Type an adverb phrase to see its derivation, meaning and vectors.",
+             "Commands:"]
+    lines += [f"  {c.usage.ljust(width)}  {c.summary}" for c in shell.commands.values()]
+    return "\n".join(lines)
+
+
+def _quit(shell: PhraseShell, argument: str) -> str:
+    shell.finished = True
+    return ""
+
+
+def _axes(shell: PhraseShell, argument: str) -> str:
+    return printing.format_axes(shell.grammar)
+
+
+def _lexicon(shell: PhraseShell, argument: str) -> str:
+    return printing.format_lexicon(shell.grammar, only=argument or None)
+
+
+def _derivations(shell: PhraseShell, argument: str) -> str:
+    try:
+        shell.show_derivation = _on_off(argument, shell.show_derivation, ":derivations")
+    except ValueError as error:
+        return str(error)
+    return f"derivations {'on' if shell.show_derivation else 'off'}"
+
+
+def _json(shell: PhraseShell, argument: str) -> str:
+    try:
+        shell.as_json = _on_off(argument, shell.as_json, ":json")
+    except ValueError as error:
+        return str(error)
+    return json.dumps({"json": shell.as_json}) if shell.as_json else "json off"
+
+
+def _load(shell: PhraseShell, argument: str) -> str:
+    if not argument:
+        return "usage: :load NAME|PATH"
+    shell.use_grammar(argument)
+    return f"loaded {printing.format_grammar_line(shell.grammar)}"
+
+
+def _extend(shell: PhraseShell, argument: str) -> str:
+    if not argument:
+        return "usage: :extend PATH"
+    shell.use_grammar(shell.grammar_spec, [*shell.extras, argument])
+    return f"loaded {printing.format_grammar_line(shell.grammar)}"
+
+
+def _grammar(shell: PhraseShell, argument: str) -> str:
+    text = printing.format_grammar_line(shell.grammar)
+    extras = "".join(f"\n  extra axis file: {path}" for path in shell.extras)
+    return f"{text}\n  loaded from: {shell.grammar_spec}{extras}"
+
+
+for _name, _function, _usage, _summary in [
+    ("help", _help, ":help [COMMAND]", "list the commands, or explain one"),
+    ("axes", _axes, ":axes", "list the axes with their pole words"),
+    ("lexicon", _lexicon, ":lexicon [WORD]",
+     "list the lexicon entries (or those containing WORD) with category, meaning, file:line"),
+    ("derivations", _derivations, ":derivations [on|off]", "show or hide derivations"),
+    ("json", _json, ":json [on|off]", "answer phrases with JSON objects, as 'parse --json'"),
+    ("grammar", _grammar, ":grammar", "show the current grammar"),
+    ("load", _load, ":load NAME|PATH", "switch to another grammar (by name or file)"),
+    ("extend", _extend, ":extend PATH", "load an extra axis file over the current grammar"),
+    ("quit", _quit, ":quit", "leave (end of input does too)"),
+]:
+    PhraseShell.register_command(_name, _function, usage=_usage, summary=_summary)
+PhraseShell.register_command("exit", _quit, usage=":exit", summary="leave, as :quit does")
+del _name, _function, _usage, _summary

@@ -1,0 +1,222 @@
+"""Phrases per second: the adverbs parser against NLTK's CCG chart parser, on one core.
+
+A fixed set of distinct phrases is drawn from the grammar's lexicon with a seeded generator
+(``adverbs.testing.distinct_phrases``). The adverbs parser reads each phrase from its text and
+returns its reading and vector (``grammar.parse(text).vector``), every phrase once, nothing
+cached between phrases. NLTK's ``CCGChartParser`` parses the same phrases over an equivalent
+lexicon: the same words (multiword entries glued with ``_``, since NLTK has no multiword
+entries; the phrases are handed over already split into those tokens), the same categories,
+coordinators as NLTK's ``var\\.,var/.,var``, and the root category of each phrase (S with a verb,
+S\\S without). It runs twice: with application rules only (the combinators the adverbs grammar
+uses), and with NLTK's default rule set (which adds composition, substitution and type
+raising). NLTK builds every derivation tree and computes no meaning; the adverbs parser also
+computes the meaning and vector, so the comparison favours NLTK. The adverbs parser builds a
+derivation tree only when asked for one (``reading.derivation``); a second row times that too.
+NLTK's coordination category has no ``[conj]`` feature, so it also finds the readings where a
+degree word scopes over a coordination, which the adverbs grammar rules out.
+
+The parsers are timed in interleaved rounds over chunks of the phrase set, so changes in the
+machine's load weigh on all of them alike. The ratio reported is adverbs (parse + embed) over
+NLTK with application rules only.
+
+Run::
+
+    python benchmarks/parse_speed.py                       # 3000 phrases, seed 0, ball-throw
+    python benchmarks/parse_speed.py --grammar fetch-slide --phrases 5000 --json
+"""
+
+from __future__ import annotations
+
+import os
+
+os.environ.setdefault("OMP_NUM_THREADS", "1")
+
+import argparse
+import json
+import platform
+import sys
+import time
+
+import numpy as np
+
+from adverbs import load_grammar
+from adverbs.testing import distinct_phrases, entry_text, lexicon_entries
+
+GOAL_RATIO = 30.0
+
+
+def nltk_lexicon_text(grammar) -> str:
+    """The grammar's lexicon in NLTK's notation (multiword entries glued with ``_``)."""
+    lines = [":- S"]
+    for entry in lexicon_entries(grammar):
+        category = str(entry.category)
+        if category == "conj":
+            category = r"var\.,var/.,var"
+        lines.append(f"{glued(entry_text(entry))} => {category}")
+    return "\n".join(lines)
+
+
+def glued(text: str) -> str:
+    return "_".join(text.replace(",", " , ").split())
+
+
+def nltk_tokens(phrase) -> list[str]:
+    tokens = [glued(phrase.verb)] if phrase.verb else []
+    for index, conjunct in enumerate(phrase.conjuncts):
+        if index:
+            tokens.append(glued(phrase.coordinators[index - 1]))
+        tokens.extend(glued(word) for word in conjunct.degrees)
+        tokens.append(glued(conjunct.adverb))
+    return tokens
+
+
+class _RootedLexicon:
+    """An NLTK lexicon whose parses are read off at a given (possibly functor) root category."""
+
+    def __init__(self, lexicon, root):
+        self._lexicon, self._root = lexicon, root
+
+    def categories(self, word):
+        return self._lexicon.categories(word)
+
+    def start(self):
+        return self._root
+
+
+def nltk_parsers(grammar, rule_set):
+    from nltk.ccg import chart, lexicon
+
+    base = lexicon.fromstring(nltk_lexicon_text(grammar))
+    adverb_root, _ = lexicon.augParseCategory(r"S\S", ["S"], {})
+    return {
+        True: chart.CCGChartParser(_RootedLexicon(base, base.start()), rule_set, max_time=None),
+        False: chart.CCGChartParser(_RootedLexicon(base, adverb_root), rule_set, max_time=None),
+    }
+
+
+def time_adverbs(grammar, texts) -> tuple[float, int]:
+    accepted = 0
+    start = time.perf_counter()
+    for text in texts:
+        vector = grammar.parse(text).vector
+        accepted += vector.shape[0] > 0
+    return time.perf_counter() - start, accepted
+
+
+def time_adverbs_with_derivation(grammar, texts) -> tuple[float, int]:
+    accepted = 0
+    start = time.perf_counter()
+    for text in texts:
+        reading = grammar.parse(text)
+        reading.vector
+        accepted += reading.derivation is not None
+    return time.perf_counter() - start, accepted
+
+
+def time_nltk(parser_pair, token_lists, has_verb) -> tuple[float, int]:
+    parsed = 0
+    start = time.perf_counter()
+    for tokens, verb in zip(token_lists, has_verb):
+        trees = list(parser_pair[verb].parse(tokens))
+        parsed += bool(trees)
+    return time.perf_counter() - start, parsed
+
+
+def measure(contenders, rounds: int, count: int) -> dict[str, tuple[float, int]]:
+    """Total seconds and successes per contender, timed in interleaved chunks of the phrases.
+
+    Each round times every contender on the same chunk in turn, so a change in the machine's
+    load during the run weighs on all of them alike.
+    """
+    totals = {name: [0.0, 0] for name in contenders}
+    bounds = np.linspace(0, count, rounds + 1).astype(int)
+    for number, (low, high) in enumerate(zip(bounds[:-1], bounds[1:]), 1):
+        for name, run in contenders.items():
+            seconds, ok = run(low, high)
+            totals[name][0] += seconds
+            totals[name][1] += ok
+        print(f"  round {number}/{rounds} done", file=sys.stderr)
+    return {name: (seconds, ok) for name, (seconds, ok) in totals.items()}
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--grammar", default="ball-throw")
+    parser.add_argument("--phrases", type=int, default=3000)
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--max-conjuncts", type=int, default=3)
+    parser.add_argument("--max-degrees", type=int, default=2)
+    parser.add_argument("--rounds", type=int, default=10,
+                        help="interleaved timing rounds (each parser gets every chunk once)")
+    parser.add_argument("--skip-default", action="store_true",
+                        help="skip NLTK's (slow) default rule set")
+    parser.add_argument("--json", action="store_true", help="print the figures as JSON")
+    args = parser.parse_args(argv)
+
+    from nltk.ccg import chart
+
+    grammar = load_grammar(args.grammar)
+    rng = np.random.default_rng(args.seed)
+    shape = dict(max_conjuncts=args.max_conjuncts, max_degrees=args.max_degrees, endings=False)
+    drawn = distinct_phrases(grammar, args.phrases + 200, rng, **shape)
+    phrases, warmup = drawn[: args.phrases], drawn[args.phrases:]
+    texts = [phrase.text for phrase in phrases]
+    token_lists = [nltk_tokens(phrase) for phrase in phrases]
+    has_verb = [phrase.verb is not None for phrase in phrases]
+    tokens = sum(len(t) for t in token_lists)
+    print(f"{len(texts)} distinct phrases of {args.grammar!r} (seed {args.seed}), "
+          f"{tokens / len(texts):.1f} tokens each on average; e.g. {texts[0]!r}", file=sys.stderr)
+
+    ours = load_grammar(args.grammar)
+    for phrase in warmup:
+        ours.parse(phrase.text).vector
+    application = nltk_parsers(grammar, chart.ApplicationRuleSet)
+    contenders = {
+        "adverbs: parse + embed (LALR)":
+            lambda low, high: time_adverbs(ours, texts[low:high]),
+        "adverbs: parse + embed + derivation tree":
+            lambda low, high: time_adverbs_with_derivation(ours, texts[low:high]),
+        "NLTK CCGChartParser: application + coordination":
+            lambda low, high: time_nltk(application, token_lists[low:high], has_verb[low:high]),
+    }
+    if not args.skip_default:
+        default = nltk_parsers(grammar, chart.DefaultRuleSet)
+        contenders["NLTK CCGChartParser: default rule set"] = \
+            lambda low, high: time_nltk(default, token_lists[low:high], has_verb[low:high])
+    print(f"timing {len(contenders)} parsers in {args.rounds} interleaved rounds ...",
+          file=sys.stderr)
+    totals = measure(contenders, args.rounds, len(texts))
+    rows = [(name, seconds, ok) for name, (seconds, ok) in totals.items()]
+
+    rates = {name: len(texts) / seconds for name, seconds, _ in rows}
+    ours_rate, application_rate = rates[rows[0][0]], rates[rows[2][0]]
+    ratio = ours_rate / application_rate
+    failures = [(name, len(texts) - ok) for name, _, ok in rows if ok != len(texts)]
+    wrong = sum(ours.parse(p.text).raw != p.raw for p in phrases)
+    if wrong:
+        failures.append(("adverbs (raw vector differs from the lexicon's)", wrong))
+    if args.json:
+        print(json.dumps({
+            "grammar": args.grammar, "phrases": len(texts), "seed": args.seed,
+            "python": platform.python_version(),
+            "rows": [{"parser": name, "seconds": seconds, "phrases_per_second": rates[name],
+                      "parsed": ok} for name, seconds, ok in rows],
+            "ratio_to_nltk_application": ratio, "goal_ratio": GOAL_RATIO,
+        }, indent=2))
+    else:
+        width = max(len(name) for name, _, _ in rows)
+        print(f"{'parser'.ljust(width)}  {'phrases':>7}  {'parsed':>7}  {'seconds':>8}  "
+              f"{'phrases/s':>10}  {'vs NLTK app':>11}")
+        for name, seconds, ok in rows:
+            print(f"{name.ljust(width)}  {len(texts):>7}  {ok:>7}  {seconds:>8.3f}  "
+                  f"{rates[name]:>10.0f}  {rates[name] / application_rate:>10.2f}x")
+        verdict = "meets" if ratio >= GOAL_RATIO else "misses"
+        print(f"\nadverbs / NLTK application-only = {ratio:.1f}x ({verdict} the goal of "
+              f"{GOAL_RATIO:.0f}x)")
+    for name, missing in failures:
+        print(f"warning: {name} did not parse {missing} phrases", file=sys.stderr)
+    return 1 if failures else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

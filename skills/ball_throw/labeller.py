@@ -1,0 +1,225 @@
+"""The simulated person of the Ball-Throw experiment: Algorithm 1 of Spiegel & Konidaris
+(2022), corrected, writing its judgement in words.
+
+Algorithm 1 compares two executions ``τ`` (seen first) and ``τ'`` (seen second), with
+``δτ = τ' - τ``, and gives each axis a level: 0 (nothing to say), 1 ("a little"), 2 (the bare
+adverb) or 3 ("much"). The thresholds grow with the first execution's coordinates: a late or
+high throw is judged less finely. For the time axis (``τ_0`` in [1, 4] s)
+
+    none  |δτ_0| <= 0.05 + 0.15 (4 - τ_0)
+    much  |δτ_0| >  1.2  + 0.17 (4 - τ_0)
+    bare  |δτ_0| >  0.6  + 0.15 (4 - τ_0)
+    else  a little
+
+and for the height axis (``τ_1`` in [-15, 15] m)
+
+    none  |δτ_1| <= 0.5 + 0.15 (τ_1 + 15)
+    much  |δτ_1| >  12  + 0.17 (τ_1 + 15)
+    bare  |δτ_1| >  6   + 0.15 (τ_1 + 15)
+    else  a little
+
+Errata fixed against the printed algorithm:
+
+1. *The height's middle test.* The printed line ``|δτ_0| > 0.6 + 0.15(-τ_0 + 4)`` tests the
+   *time* difference against the *time* thresholds inside the height branch, so the height's
+   level depended on the time. It reads ``|δτ_1| > 6 + 0.15(τ_1 + 15)`` here, which sits
+   between the height's own "none" (base 0.5) and "much" (base 12) thresholds.
+2. *The time's sign.* The printed ``if δτ_0 >= 0 then y_adv <- -y_adv`` flips the *height*
+   when the second throw is later; a later arrival means a slower throw, so it flips the
+   *time* level: ``t_adv <- -t_adv``. Without the fix the time axis always said "faster" and
+   the height's sign depended on the time.
+3. *Positive means the positive pole.* With both fixes the levels are signed on the grammar's
+   poles: ``+speed`` = "faster" (the second throw arrives earlier), ``+height`` = "higher".
+   The printed comments ("slower, not faster"; "higher, not lower") are inconsistent with their
+   own tests for the height (``δτ_1 <= 0`` means the second throw is *lower*); the sign here
+   follows the geometry.
+
+The levels become words (``"a little faster and much higher"``) and every phrase this labeller
+writes parses back through the ``ball-throw`` grammar to the levels it meant.
+
+Noise (all zero by default, each a parameter):
+
+- ``misjudge``: the person perceives ``δτ_i · exp(σ ε) + σ w_i ε'`` (``ε, ε'`` standard normal,
+  ``w_i`` the axis's no-adverb width at the first execution), so differences near a threshold
+  get the neighbouring level and tiny ones sometimes get the wrong sign;
+- ``skip``: the probability of leaving out one of two axes that both deserve a word;
+- ``synonyms``: the probability of saying a degree with another word of the same meaning
+  ("slightly", "a lot") and of naming the axes in the other order.
+"""
+
+from __future__ import annotations
+
+from typing import Sequence
+
+import numpy as np
+
+T_MAX = 4.0
+Y_MIN = -15.0
+
+# (none, bare, much) threshold bases and slopes per axis, from Algorithm 1 (corrected).
+TIME_THRESHOLDS = ((0.05, 0.15), (0.6, 0.15), (1.2, 0.17))
+HEIGHT_THRESHOLDS = ((0.5, 0.15), (6.0, 0.15), (12.0, 0.17))
+
+SMALL_DEGREES = ("a little", "slightly", "a bit", "somewhat", "a tad", "a little bit")
+LARGE_DEGREES = ("much", "a lot", "far", "way", "a great deal", "considerably")
+
+
+def time_thresholds(t_first: float) -> tuple[float, float, float]:
+    """The (none, bare, much) thresholds of ``|δt|`` when the first throw took ``t_first``."""
+    reach = T_MAX - t_first
+    return tuple(base + slope * reach for base, slope in TIME_THRESHOLDS)
+
+
+def height_thresholds(y_first: float) -> tuple[float, float, float]:
+    """The (none, bare, much) thresholds of ``|δy|`` when the first throw met the wall at ``y_first``."""
+    reach = y_first - Y_MIN
+    return tuple(base + slope * reach for base, slope in HEIGHT_THRESHOLDS)
+
+
+def level(magnitude: float, thresholds: tuple[float, float, float]) -> int:
+    """0, 1, 2 or 3 for a difference of ``magnitude`` against (none, bare, much) thresholds."""
+    none, bare, much = thresholds
+    if magnitude <= none:
+        return 0
+    if magnitude > much:
+        return 3
+    if magnitude > bare:
+        return 2
+    return 1
+
+
+def algorithm1(first: Sequence[float], second: Sequence[float]) -> tuple[int, int]:
+    """The corrected Algorithm 1: signed levels ``(speed, height)`` of ``second`` against ``first``.
+
+    ``+speed`` means the second throw is faster (arrives earlier), ``+height`` that it is higher.
+    """
+    t_first, y_first = (float(v) for v in first)
+    dt, dy = (float(b) - float(a) for a, b in zip(first, second))
+    t_adv = level(abs(dt), time_thresholds(t_first))
+    y_adv = level(abs(dy), height_thresholds(y_first))
+    if dt >= 0.0:
+        t_adv = -t_adv
+    if dy <= 0.0:
+        y_adv = -y_adv
+    return t_adv, y_adv
+
+
+def nothing_to_say(first: Sequence[float], second: Sequence[float]) -> bool:
+    """Whether every axis lies within Algorithm 1's no-adverb threshold."""
+    return algorithm1(first, second) == (0, 0)
+
+
+_DEGREE_WORDS: dict[tuple, tuple[str, ...]] = {}
+
+
+def degree_words(grammar, candidates: Sequence[str], degree: int) -> tuple[str, ...]:
+    """The candidate degree words ``grammar`` reads as ``degree`` (the first is canonical).
+
+    Probing parses a phrase per candidate, so the answer is kept per grammar.
+    """
+    from adverbs import AdverbError
+
+    key = (grammar.name, tuple(grammar.axes), tuple(candidates), degree)
+    if key not in _DEGREE_WORDS:
+        pole = grammar.poles["height"][0]
+        height = grammar.axes.index("height")
+        words = []
+        for word in candidates:
+            try:
+                raw = grammar.parse(f"{word} {pole}").raw
+            except AdverbError:
+                continue
+            if raw[height] == degree:
+                words.append(word)
+        if not words:
+            raise ValueError(f"grammar {grammar.name!r} reads none of {list(candidates)} as degree {degree}")
+        _DEGREE_WORDS[key] = tuple(words)
+    return _DEGREE_WORDS[key]
+
+
+class BallThrowLabeller:
+    """Algorithm 1 (corrected) as a person who speaks: ``describe(first, second)`` -> words.
+
+    Parameters
+    ----------
+    grammar : adverbs grammar
+        The ``ball-throw`` grammar (its ``poles`` name the words of each axis).
+    misjudge, skip, synonyms : float
+        Noise levels (see the module docstring); all 0 gives the noiseless Algorithm 1.
+    rng : numpy.random.Generator, optional
+        The source of the noise.
+    """
+
+    def __init__(self, grammar, misjudge: float = 0.0, skip: float = 0.0, synonyms: float = 0.0,
+                 rng: np.random.Generator | None = None) -> None:
+        for name, value in (("misjudge", misjudge), ("skip", skip), ("synonyms", synonyms)):
+            if not np.isfinite(value) or value < 0:
+                raise ValueError(f"{name} must be a non-negative number, got {value!r}")
+        if skip > 1 or synonyms > 1:
+            raise ValueError("skip and synonyms are probabilities in [0, 1]")
+        self.grammar = grammar
+        self.misjudge = float(misjudge)
+        self.skip = float(skip)
+        self.synonyms = float(synonyms)
+        self.rng = rng if rng is not None else np.random.default_rng(0)
+        missing = {"speed", "height"} - set(grammar.axes)
+        if missing:
+            raise ValueError(f"grammar {grammar.name!r} has no axis {sorted(missing)}")
+        self._order = tuple(grammar.axes.index(a) for a in ("speed", "height"))
+        self._small = degree_words(grammar, SMALL_DEGREES, 1)
+        self._large = degree_words(grammar, LARGE_DEGREES, 3)
+
+    def perceive(self, first: Sequence[float], second: Sequence[float]) -> np.ndarray:
+        """The second execution as the person perceives it relative to the first."""
+        first = np.asarray(first, dtype=float)
+        second = np.asarray(second, dtype=float)
+        if self.misjudge == 0.0:
+            return second
+        widths = np.array([time_thresholds(first[0])[0], height_thresholds(first[1])[0]])
+        delta = second - first
+        sigma = self.misjudge
+        noisy = delta * np.exp(sigma * self.rng.standard_normal(2)) + sigma * widths * self.rng.standard_normal(2)
+        return first + noisy
+
+    def levels(self, first: Sequence[float], second: Sequence[float]) -> tuple[int, int]:
+        """The signed (speed, height) levels the person will put into words."""
+        t_adv, y_adv = algorithm1(first, self.perceive(first, second))
+        if self.skip and t_adv and y_adv and self.rng.random() < self.skip:
+            if self.rng.random() < 0.5:
+                t_adv = 0
+            else:
+                y_adv = 0
+        return t_adv, y_adv
+
+    def words(self, levels: tuple[int, int]) -> str | None:
+        """Put signed (speed, height) levels into a phrase, or None when both are 0."""
+        parts = []
+        for axis, value in zip(("speed", "height"), levels):
+            if value == 0:
+                continue
+            positive, negative = self.grammar.poles[axis]
+            pole = positive if value > 0 else negative
+            magnitude = abs(value)
+            vary = self.synonyms and self.rng.random() < self.synonyms
+            if magnitude == 2:
+                parts.append(pole)
+            else:
+                choices = self._small if magnitude == 1 else self._large
+                word = choices[self.rng.integers(len(choices))] if vary else choices[0]
+                parts.append(f"{word} {pole}")
+        if not parts:
+            return None
+        if len(parts) == 2 and self.synonyms and self.rng.random() < self.synonyms / 2:
+            parts.reverse()
+        return " and ".join(parts)
+
+    def describe(self, first: Sequence[float], second: Sequence[float]) -> str | None:
+        """How ``second`` lies relative to ``first``, in words, or None with nothing to say."""
+        return self.words(self.levels(first, second))
+
+    def raw(self, levels: tuple[int, int]) -> tuple[int, ...]:
+        """The levels in the grammar's axis order (what its parse of the words should give)."""
+        out = [0] * len(self.grammar.axes)
+        for index, value in zip(self._order, levels):
+            out[index] = value
+        return tuple(out)

@@ -1,0 +1,86 @@
+"""The Ball-Throw experiment as a :class:`skills.core.Task`.
+
+Error: the distance between outcome and target with both coordinates scaled by their range,
+``‖(r - τ*) / (high - low)‖₂`` (3 s and 30 m), so a second and two metres weigh alike and the
+reward of the reward-based searchers is its negative.
+
+Convergence: the noiseless simulated person has nothing to say about the execution against the
+target, every axis within Algorithm 1's no-adverb threshold (see
+:mod:`skills.ball_throw.labeller`). The same test ends every method's search. The no-adverb
+box is at least 0.05 s by 0.5 m, i.e. 1/60 of each range, so any error below 1/60 is converged;
+that value is the line drawn on the error plots.
+"""
+
+from __future__ import annotations
+
+from functools import lru_cache
+
+import numpy as np
+
+from skills.core import Task
+
+GRAMMAR = "ball-throw"
+CONVERGENCE_ERROR = 1.0 / 60.0
+
+
+def error(result: np.ndarray, target: np.ndarray) -> float:
+    """Range-scaled distance ``‖(result - target) / span‖₂``."""
+    from skills.ball_throw.skill import TASK_SPACE
+
+    diff = (np.asarray(result, dtype=float) - np.asarray(target, dtype=float)) / TASK_SPACE.span
+    return float(np.sqrt(diff @ diff))
+
+
+def converged(result: np.ndarray, target: np.ndarray) -> bool:
+    """The noiseless Algorithm 1 has nothing to say about ``result`` against ``target``."""
+    from skills.ball_throw.labeller import nothing_to_say
+
+    return nothing_to_say(result, target)
+
+
+def make_skill():
+    from skills.ball_throw.skill import BallThrowSkill
+
+    return BallThrowSkill()
+
+
+@lru_cache(maxsize=None)
+def _grammar():
+    from adverbs import load_grammar
+
+    return load_grammar(GRAMMAR)
+
+
+def make_labeller(noise: float, rng: np.random.Generator):
+    """Algorithm 1 with one noise level: ``misjudge = noise``, ``skip = noise / 2``,
+    ``synonyms = min(1, 2 noise)``."""
+    from skills.ball_throw.labeller import BallThrowLabeller
+
+    noise = float(noise)
+    return BallThrowLabeller(
+        _grammar(),
+        misjudge=noise,
+        skip=min(1.0, noise / 2),
+        synonyms=min(1.0, 2 * noise),
+        rng=rng,
+    )
+
+
+def make_task() -> Task:
+    from skills.ball_throw.skill import TASK_SPACE
+
+    return Task(
+        name="ball-throw",
+        grammar=GRAMMAR,
+        make_skill=make_skill,
+        make_labeller=make_labeller,
+        error=error,
+        converged=converged,
+        convergence_error=CONVERGENCE_ERROR,
+        task_space=TASK_SPACE,
+        default_regressor="mlp",
+        training_pairs=30,
+        rollouts_per_update=10,
+        paper={"pi2cma": 34.1, "asg": 2.1, "adverb_worth": 16.4},
+        trials=100,
+    )

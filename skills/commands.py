@@ -1,0 +1,87 @@
+"""The ``adverbs experiment`` sub-command."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+
+EXIT_OK, EXIT_REJECTED, EXIT_USAGE = 0, 1, 2
+
+
+def register_experiment(subparsers) -> None:
+    """Add ``adverbs experiment TASK [...]``."""
+    from skills.tasks import TASKS
+
+    parser = subparsers.add_parser(
+        "experiment",
+        help="episodes to converge: adverb feedback against reward-based policy search",
+        description=(
+            "Run the paper's experiment on a task: every trial draws a start and a hidden "
+            "target, and adverb search (ASG) and reward-based searchers (PI²-CMA, CMA-ES, CEM) "
+            "look for the target from the same start. Prints a table beside the paper's "
+            "figures and writes results.json and PNG plots to --out."
+        ),
+    )
+    parser.add_argument("task", metavar="TASK", help=f"the task: {', '.join(sorted(TASKS))}")
+    parser.add_argument("--trials", type=int, default=None,
+                        help="number of trials (default: the task's, 100 for ball-throw)")
+    parser.add_argument("--seed", type=int, default=0, help="seed of every draw (default 0)")
+    parser.add_argument("--regressor", default=None,
+                        help="the grounding's regressor: mlp, svr, knn, gp, linear "
+                             "(default: the task's, mlp for ball-throw)")
+    parser.add_argument("--noise", type=float, nargs="+", default=None, metavar="LEVEL",
+                        help="label noise levels; the table shows the first "
+                             "(default: 0 0.1 0.2 0.3)")
+    parser.add_argument("--methods", nargs="+", default=None, metavar="METHOD",
+                        help="methods to run (default: asg asg-halving asg-projected pi2cma cmaes cem)")
+    parser.add_argument("--jobs", type=int, default=1, help="trials run in parallel (joblib)")
+    parser.add_argument("--out", default=None, metavar="DIR",
+                        help="directory for results.json and plots (default: results/TASK)")
+    parser.add_argument("--labels", default=None, metavar="FILE",
+                        help="a JSON Lines label file: one grounding fitted on it serves every trial")
+    parser.add_argument("--model", default=None, metavar="FILE",
+                        help="a saved grounding that serves every trial")
+    parser.add_argument("--no-plots", action="store_true", help="write results.json only")
+    parser.set_defaults(func=run_experiment_command)
+
+
+def run_experiment_command(args: argparse.Namespace) -> int:
+    from adverbs.errors import AdverbError
+
+    from skills.experiment import (DEFAULT_NOISE, METHODS, ExperimentConfig, format_table,
+                                   plot_results, run_experiment, write_results)
+    from skills.labels import LabelFileError
+    from skills.tasks import UnknownTaskError
+
+    if args.jobs < 1:
+        print("adverbs experiment: --jobs must be at least 1", file=sys.stderr)
+        return EXIT_USAGE
+    if args.trials is not None and args.trials < 1:
+        print("adverbs experiment: --trials must be at least 1", file=sys.stderr)
+        return EXIT_USAGE
+    config = ExperimentConfig(
+        task=args.task,
+        trials=args.trials,
+        seed=args.seed,
+        regressor=args.regressor,
+        noise=tuple(args.noise) if args.noise else DEFAULT_NOISE,
+        methods=tuple(args.methods) if args.methods else METHODS,
+        jobs=args.jobs,
+        labels=args.labels,
+        model=args.model,
+    )
+    started = time.perf_counter()
+    try:
+        results = run_experiment(config)
+    except (UnknownTaskError, LabelFileError, AdverbError, ValueError) as exc:
+        message = exc.args[0] if isinstance(exc, UnknownTaskError) and exc.args else exc
+        print(f"adverbs experiment: {message}", file=sys.stderr)
+        return EXIT_USAGE
+    out = args.out or f"results/{results['task']}"
+    path = write_results(out, results)
+    plots = [] if args.no_plots else plot_results(results, out)
+    print(format_table(results))
+    print(f"wrote {path}" + "".join(f", {p}" for p in plots))
+    print(f"wall time {time.perf_counter() - started:.1f} s with {args.jobs} job(s)")
+    return EXIT_OK

@@ -1,0 +1,84 @@
+"""The ``adverbs build-skill fetch-slide`` command."""
+
+from __future__ import annotations
+
+import argparse
+import shlex
+import sys
+from pathlib import Path
+
+EXIT_OK, EXIT_REJECTED, EXIT_USAGE = 0, 1, 2
+
+
+def _default_out() -> Path:
+    from skills.fetch_slide.skill import SHIPPED_SKILL, _shipped_path
+
+    return _shipped_path(SHIPPED_SKILL)
+
+
+def _positive(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"expected a positive number, got {value}")
+    return value
+
+
+def register_build_skill(subparsers) -> None:
+    """Add ``build-skill``: build a parameterized skill from policy searches."""
+    parser = subparsers.add_parser(
+        "build-skill",
+        help="build the Fetch Slide parameterized skill (PI²-CMA over a grid of goals)",
+        description=(
+            "Search DMP strike parameters with PI²-CMA for a grid of puck goals and fit the "
+            "K-nearest-neighbours skill on every rollout. Progress goes to stderr; finished "
+            "goals are appended to a checkpoint, so running the same command again resumes."
+        ),
+    )
+    parser.add_argument("skill", choices=["fetch-slide"], help="the skill to build")
+    parser.add_argument("--goals", type=_positive, default=144, help="goals in the grid (144)")
+    parser.add_argument("--jobs", type=int, default=1, help="parallel workers (joblib, 1)")
+    parser.add_argument("--seed", type=int, default=0, help="random seed (0)")
+    parser.add_argument(
+        "--budget", type=_positive, default=120, help="episodes at most per goal (120)"
+    )
+    parser.add_argument(
+        "--out", type=Path, default=None,
+        help="the skill file to write (default: the shipped skill in skills/fetch_slide/data)",
+    )
+    parser.add_argument(
+        "--checkpoint", type=Path, default=None,
+        help="the checkpoint (JSON Lines) to resume from and append to (default: OUT with "
+        "suffix .checkpoint.jsonl)",
+    )
+    parser.set_defaults(func=run_build_skill)
+
+
+def run_build_skill(args: argparse.Namespace) -> int:
+    from skills.fetch_slide.build import DEMONSTRATIONS, BuildConfig, CheckpointError, build
+
+    out = args.out or _default_out()
+    checkpoint = args.checkpoint or out.with_suffix(".checkpoint.jsonl")
+    config = BuildConfig(goals=args.goals, seed=args.seed, budget=args.budget)
+    least = len(DEMONSTRATIONS) + config.rollouts
+    if config.budget < least:
+        print(f"adverbs build-skill: --budget must be at least {least}", file=sys.stderr)
+        return EXIT_USAGE
+    command = "adverbs " + " ".join(shlex.quote(a) for a in sys.argv[1:])
+    try:
+        skill = build(config, out, checkpoint, jobs=args.jobs, command=command)
+    except CheckpointError as error:
+        print(f"adverbs build-skill: {error}", file=sys.stderr)
+        return EXIT_USAGE
+    if skill is None:
+        print("adverbs build-skill: no rollout moved the puck; no skill written", file=sys.stderr)
+        return EXIT_REJECTED
+    summary = skill.provenance["per_goal_summary"]
+    print(
+        f"{out}: {len(skill.outcomes)} training pairs from {skill.provenance['goals_done']} goals; "
+        f"per-goal best distance median {100 * summary['median_best_distance']:.1f} cm, "
+        f"90th percentile {100 * summary['p90_best_distance']:.1f} cm"
+    )
+    return EXIT_OK

@@ -1,0 +1,212 @@
+"""The simulated crowd worker of the Fetch Slide experiment.
+
+As in the paper's labelling task (Spiegel & Konidaris 2022, sec. 4.2), the worker is shown two
+pictures of the table from above (:func:`skills.fetch_slide.render.pair_picture`) and says how
+much the puck in the second lies higher, lower, left or right of the puck in the first. The
+pictures put the robot at the bottom, so the worker's axes are the picture's
+(:func:`skills.fetch_slide.render.picture_axes`): "higher" is away from the robot (world +x) and
+"right" is the robot's right (world -y).
+
+On each axis the worker gives a level by the size of the displacement it sees:
+
+    none      |d| <= 2 cm        (about the width of the puck's rim: too small to mention)
+    a little  |d| <= 7 cm
+    bare      |d| <= 20 cm       ("higher", "to the left")
+    much      |d| >  20 cm
+
+and writes the levels as words ("a little higher and much more to the left"); every phrase is
+parsed back through the ``fetch-slide`` grammar and must mean the levels intended.
+
+Noise, each a parameter (all zero gives the noiseless worker above):
+
+- ``perception``: the standard deviation (metres) of the worker's error in seeing each
+  displacement, with a relative error growing alike (1 cm of ``perception`` adds 10 % of the
+  displacement seen);
+- ``threshold_spread``: workers differ: each worker's three thresholds are the ones above times
+  ``exp(threshold_spread * N(0, 1))``, drawn once per worker;
+- ``omission``: the probability of leaving out one of two axes that both deserve a word;
+- ``synonyms``: the probability of saying a degree or a direction with another word of the same
+  meaning ("slightly", "a lot", "more to the left", "left") and of naming the axes the other way
+  round.
+"""
+
+from __future__ import annotations
+
+from typing import Sequence
+
+import numpy as np
+
+from skills.fetch_slide.render import picture_axes
+
+THRESHOLDS = (0.02, 0.07, 0.20)
+"""(none, bare, much) thresholds of the noiseless worker, in metres of displacement seen."""
+
+SMALL_DEGREES = ("a little", "slightly", "a bit", "a tad", "a little bit")
+LARGE_DEGREES = ("much", "a lot", "far", "way")
+DIRECTION_WORDS = {
+    ("vertical", +1): ("higher",),
+    ("vertical", -1): ("lower",),
+    ("horizontal", +1): ("to the right", "right"),
+    ("horizontal", -1): ("to the left", "left"),
+}
+AXES = ("vertical", "horizontal")
+
+
+def level(magnitude: float, thresholds: Sequence[float] = THRESHOLDS) -> int:
+    """0, 1, 2 or 3 for a displacement of ``magnitude`` against (none, bare, much) thresholds."""
+    none, bare, much = thresholds
+    if magnitude <= none:
+        return 0
+    if magnitude > much:
+        return 3
+    if magnitude > bare:
+        return 2
+    return 1
+
+
+def levels_between(
+    first: Sequence[float], second: Sequence[float], thresholds: Sequence[float] = THRESHOLDS
+) -> tuple[int, int]:
+    """Signed (vertical, horizontal) levels of where ``second`` lies as seen from ``first``."""
+    up, right = picture_axes(np.asarray(second, dtype=float) - np.asarray(first, dtype=float))
+    return (
+        int(np.sign(up)) * level(abs(up), thresholds),
+        int(np.sign(right)) * level(abs(right), thresholds),
+    )
+
+
+class CrowdWorker:
+    """A simulated crowd worker: ``describe(first, second)`` -> a phrase or None.
+
+    Parameters
+    ----------
+    grammar : adverbs grammar
+        The ``fetch-slide`` grammar; every phrase goes through its ``parse``.
+    perception, threshold_spread, omission, synonyms : float
+        Noise levels (see the module docstring).
+    rng : numpy.random.Generator, optional
+        The source of all noise and word choice.
+    thresholds : (float, float, float)
+        The worker's (none, bare, much) thresholds before ``threshold_spread``.
+    """
+
+    def __init__(
+        self,
+        grammar,
+        perception: float = 0.0,
+        threshold_spread: float = 0.0,
+        omission: float = 0.0,
+        synonyms: float = 0.0,
+        rng: np.random.Generator | None = None,
+        thresholds: Sequence[float] = THRESHOLDS,
+    ) -> None:
+        for name, value in (
+            ("perception", perception),
+            ("threshold_spread", threshold_spread),
+            ("omission", omission),
+            ("synonyms", synonyms),
+        ):
+            if not np.isfinite(value) or value < 0:
+                raise ValueError(f"{name} must be a non-negative number, got {value!r}")
+        if omission > 1 or synonyms > 1:
+            raise ValueError("omission and synonyms are probabilities in [0, 1]")
+        thresholds = tuple(float(t) for t in thresholds)
+        if len(thresholds) != 3 or not (0 <= thresholds[0] < thresholds[1] < thresholds[2]):
+            raise ValueError(f"thresholds must be 0 <= none < bare < much, got {thresholds}")
+        missing = set(AXES) - set(grammar.axes)
+        if missing:
+            raise ValueError(f"grammar {grammar.name!r} has no axis {sorted(missing)}")
+        self.grammar = grammar
+        self.perception = float(perception)
+        self.omission = float(omission)
+        self.synonyms = float(synonyms)
+        self.rng = rng if rng is not None else np.random.default_rng(0)
+        spread = np.exp(threshold_spread * self.rng.standard_normal()) if threshold_spread else 1.0
+        self.thresholds = tuple(t * spread for t in thresholds)
+        self._small = self._degree_words(SMALL_DEGREES, 1)
+        self._large = self._degree_words(LARGE_DEGREES, 3)
+
+    def _degree_words(self, candidates, degree: int) -> tuple[str, ...]:
+        """The candidate degree words the grammar reads as ``degree`` (the first is canonical)."""
+        axis = self.grammar.axes.index("vertical")
+        words = []
+        for word in candidates:
+            try:
+                raw = self.grammar.parse(f"{word} higher").raw
+            except Exception:
+                continue
+            if raw[axis] == degree:
+                words.append(word)
+        if not words:
+            raise ValueError(f"grammar {self.grammar.name!r} reads none of {candidates} as degree {degree}")
+        return tuple(words)
+
+    def perceive(self, first: Sequence[float], second: Sequence[float]) -> np.ndarray:
+        """The (up, right) displacement the worker sees between the two pucks."""
+        seen = picture_axes(np.asarray(second, dtype=float) - np.asarray(first, dtype=float))
+        if self.perception:
+            relative = self.perception / 0.1
+            seen = (
+                seen * np.exp(relative * self.rng.standard_normal(2))
+                + self.perception * self.rng.standard_normal(2)
+            )
+        return seen
+
+    def levels(self, first: Sequence[float], second: Sequence[float]) -> tuple[int, int]:
+        """The signed (vertical, horizontal) levels the worker will put into words."""
+        up, right = self.perceive(first, second)
+        vertical = int(np.sign(up)) * level(abs(up), self.thresholds)
+        horizontal = int(np.sign(right)) * level(abs(right), self.thresholds)
+        if self.omission and vertical and horizontal and self.rng.random() < self.omission:
+            if self.rng.random() < 0.5:
+                vertical = 0
+            else:
+                horizontal = 0
+        return vertical, horizontal
+
+    def _vary(self) -> bool:
+        return bool(self.synonyms) and self.rng.random() < self.synonyms
+
+    def words(self, levels: tuple[int, int]) -> str | None:
+        """Signed (vertical, horizontal) levels as a phrase, or None when both are 0."""
+        parts = []
+        for axis, value in zip(AXES, levels):
+            if value == 0:
+                continue
+            directions = DIRECTION_WORDS[(axis, int(np.sign(value)))]
+            direction = directions[self.rng.integers(len(directions))] if self._vary() else directions[0]
+            comparative = axis == "horizontal" and self._vary()
+            if comparative:
+                direction = f"more {direction}"
+            magnitude = abs(value)
+            if magnitude == 2:
+                parts.append(direction)
+                continue
+            choices = self._small if magnitude == 1 else self._large
+            word = choices[self.rng.integers(len(choices))] if self._vary() else choices[0]
+            parts.append(f"{word} {direction}")
+        if not parts:
+            return None
+        if len(parts) == 2 and self._vary():
+            parts.reverse()
+        return " and ".join(parts)
+
+    def raw(self, levels: tuple[int, int]) -> tuple[int, ...]:
+        """The levels in the grammar's axis order (what its parse of the words must give)."""
+        out = [0] * len(self.grammar.axes)
+        for axis, value in zip(AXES, levels):
+            out[self.grammar.axes.index(axis)] = value
+        return tuple(out)
+
+    def describe(self, first: Sequence[float], second: Sequence[float]) -> str | None:
+        """How the puck at ``second`` lies relative to the puck at ``first``, in words."""
+        levels = self.levels(first, second)
+        phrase = self.words(levels)
+        if phrase is None:
+            return None
+        reading = self.grammar.parse(phrase)
+        if tuple(int(v) for v in reading.raw) != self.raw(levels):
+            raise RuntimeError(
+                f"the phrase {phrase!r} reads as {reading.meaning}, not the levels {levels}"
+            )
+        return phrase

@@ -1,0 +1,108 @@
+"""The Fetch Slide experiment as a :class:`skills.core.Task`.
+
+Task space: the puck goal ``tau = (x, y)`` in metres (:data:`skills.fetch_slide.skill.TASK_SPACE`);
+an execution's result is where the puck came to rest.
+
+Error: the distance in metres between where the puck rests and the target, the env's dense
+reward negated; reward-based searchers minimise it.
+
+Convergence: the env's own success test, the puck resting within 5 cm of the target (its
+``distance_threshold``), for every method.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from skills.core import Task
+from skills.fetch_slide.env import SUCCESS_RADIUS
+
+GRAMMAR = "fetch-slide"
+
+
+def error(result: np.ndarray, target: np.ndarray) -> float:
+    """Distance in metres between where the puck rests and the target (the env's dense cost)."""
+    diff = np.asarray(result, dtype=float)[:2] - np.asarray(target, dtype=float)[:2]
+    return float(np.sqrt(diff @ diff))
+
+
+def converged(result: np.ndarray, target: np.ndarray) -> bool:
+    """The env's success test: the puck rests within 5 cm of the target."""
+    return error(result, target) < SUCCESS_RADIUS
+
+
+def make_skill():
+    from skills.fetch_slide.skill import FetchSlideSkill
+
+    return FetchSlideSkill.load()
+
+
+def make_labeller(noise: float, rng: np.random.Generator):
+    """The crowd worker at one noise level: ``perception = 0.05 noise`` m,
+    ``threshold_spread = noise``, ``omission = noise / 2``, ``synonyms = min(1, 2 noise)``."""
+    from adverbs import load_grammar
+
+    from skills.fetch_slide.labeller import CrowdWorker
+
+    noise = float(noise)
+    return CrowdWorker(
+        load_grammar(GRAMMAR),
+        perception=0.05 * noise,
+        threshold_spread=noise,
+        omission=min(1.0, noise / 2),
+        synonyms=min(1.0, 2 * noise),
+        rng=rng,
+    )
+
+
+def plot_search_from_above(results: dict, out_dir: str | Path, method: str = "asg") -> list[Path]:
+    """The paper's Fig. 2b: trial 0's adverb search seen from above, one puck per execution.
+
+    The executions are replayed (the skill is deterministic) to find where each puck rested,
+    and the noiseless worker's phrase about each is written beside it.
+    """
+    from adverbs import load_grammar
+
+    from skills.fetch_slide.labeller import CrowdWorker
+    from skills.fetch_slide.render import search_picture
+
+    trial = results["per_trial"][0]
+    runs = trial.get("adverb") or [{}]
+    run = runs[0].get(method)
+    if not run or "taus" not in run:
+        return []
+    skill = make_skill()
+    target = np.asarray(trial["target"], dtype=float)
+    worker = CrowdWorker(load_grammar(GRAMMAR), rng=np.random.default_rng(0))
+    rests, phrases = [], []
+    for tau in run["taus"]:
+        rest = skill.execute(tau).result
+        rests.append(rest)
+        phrases.append(None if converged(rest, target) else worker.describe(rest, target))
+    path = Path(out_dir) / "search_from_above.png"
+    search_picture(path, rests, target, phrases,
+                   title=f"trial 0, {method}: {len(rests) - 1} phrases")
+    return [path]
+
+
+def make_task() -> Task:
+    from skills.fetch_slide.skill import TASK_SPACE
+
+    return Task(
+        name="fetch-slide",
+        grammar=GRAMMAR,
+        make_skill=make_skill,
+        make_labeller=make_labeller,
+        error=error,
+        converged=converged,
+        convergence_error=SUCCESS_RADIUS,
+        task_space=TASK_SPACE,
+        default_regressor="svr",
+        training_pairs=50,
+        rollouts_per_update=5,
+        paper={"pi2cma": 16.3, "asg": 3.6, "adverb_worth": 4.6},
+        extra={"plots": plot_search_from_above},
+        trials=18,
+    )

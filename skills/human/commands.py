@@ -1,0 +1,277 @@
+"""The person-in-the-loop sub-commands: ``teach``, ``label`` and ``fit``.
+
+``adverbs teach TASK [--model FILE] [--target V ...|--no-target] [--start V ...] [--seed S]
+[--out DIR] [--max-steps N] [--no-pictures]``
+    Teach a skill in words (see :mod:`skills.human.teach`). Exit status 0 when the person said
+    ``good`` or the target was reached, 1 when the session ended otherwise (``quit``, end of
+    input, the step limit), 2 on a usage or file error, 130 on Ctrl-C.
+``adverbs label TASK --pairs N --out FILE [--seed S] [--who NAME] [--simulated [--noise X]]
+[--no-pictures]``
+    Collect labelled pairs (see :mod:`skills.human.label`). Exit status 0 when FILE holds N
+    labels, 1 when the person stopped before (a rerun goes on), 2 on a usage or file error,
+    130 on Ctrl-C.
+``adverbs fit TASK --labels FILE [--regressor NAME] [--seed S] --out MODEL``
+    Fit a grounding on a label file and save it (see :mod:`skills.human.fit`). Exit status 0,
+    or 2 on a bad label file or option.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from datetime import datetime, timezone
+from pathlib import Path
+
+import numpy as np
+
+from adverbs import AdverbError, load_grammar
+from skills.core import TaskParameterError
+from skills.human.journal import JournalError
+from skills.labels import LabelFileError
+
+EXIT_OK, EXIT_REJECTED, EXIT_USAGE, EXIT_INTERRUPTED = 0, 1, 2, 130
+FILE_ERRORS = (AdverbError, LabelFileError, JournalError, TaskParameterError, OSError,
+               LookupError, RuntimeError)
+
+
+def task_names() -> list[str]:
+    from skills.tasks import TASKS
+
+    return sorted(TASKS)
+
+
+class TaskUnavailableError(RuntimeError):
+    """A registered task whose code cannot be imported here."""
+
+
+def make_task(name: str):
+    from skills.tasks import get_task
+
+    try:
+        return get_task(name)
+    except ImportError as error:
+        raise TaskUnavailableError(f"the task {name!r} cannot be loaded ({error})") from None
+
+
+def _fail(command: str, error: BaseException) -> int:
+    if isinstance(error, OSError) and error.filename:
+        message = f"{error.filename}: {error.strerror or error}"
+    else:
+        message = str(error)
+    print(f"adverbs {command}: error: {message}", file=sys.stderr)
+    return EXIT_USAGE
+
+
+def _add_task(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("task", choices=task_names(), metavar="TASK",
+                        help="the skill: " + " or ".join(task_names()))
+
+
+def _point(parser: argparse.ArgumentParser, values: list[str] | None, option: str, space):
+    """A point of the task space from ``--target 2.5 3`` or ``--target 2.5,3``."""
+    if values is None:
+        return None
+    text = " ".join(values).replace(",", " ").split()
+    try:
+        point = np.array([float(v) for v in text])
+    except ValueError:
+        parser.error(f"{option} takes {space.dim} numbers ({', '.join(space.names)}), "
+                     f"got {' '.join(values)!r}")
+    try:
+        return space.check(point)
+    except TaskParameterError as error:
+        parser.error(f"{option}: {error}")
+
+
+# teach ----------------------------------------------------------------------------------------
+
+def register_teach(subparsers) -> None:
+    teach = subparsers.add_parser(
+        "teach", help="teach a skill by typing adverb phrases",
+        description="Teach a skill in words: watch an execution beside the target, say how the "
+        "next one should differ, until you type 'good' (or the target is reached). "
+        "Every step is saved to DIR/transcript.json as it happens. Exit status: 0 good or "
+        "reached, 1 ended otherwise, 2 usage or file error, 130 interrupted.",
+    )
+    _add_task(teach)
+    teach.add_argument("--model", metavar="FILE",
+                       help="a grounding saved by 'adverbs fit' (default: fit one on the task's "
+                       "simulated labels, seed 0)")
+    teach.add_argument("--target", nargs="+", metavar="V",
+                       help="the target task parameter, one number per coordinate, e.g. "
+                       "'--target 2.5 3' for ball-throw (t_goal, y_goal) (default: drawn from "
+                       "--seed)")
+    teach.add_argument("--no-target", action="store_true",
+                       help="no target known to the program: only you know it, and 'good' ends")
+    teach.add_argument("--start", nargs="+", metavar="V",
+                       help="the first task parameter (default: drawn from --seed)")
+    teach.add_argument("--seed", type=int, default=0, help="draws the target and start (0)")
+    teach.add_argument("--out", metavar="DIR",
+                       help="session folder (default: teach-TASK-<UTC time>)")
+    teach.add_argument("--max-steps", type=int, default=30, metavar="N",
+                       help="stop after N executions (30)")
+    teach.add_argument("--no-pictures", dest="pictures", action="store_false",
+                       help="text summaries only, no PNG")
+    teach.set_defaults(func=run_teach, parser=teach)
+
+
+def load_model(args, task, grammar, command: str):
+    """The grounding of ``--model``, or one fitted on simulated labels (said on stderr)."""
+    from adverbs.grounding import load_grounding
+
+    from skills.human.fit import DEFAULT_LABEL_SEED, simulated_grounding
+
+    if args.model:
+        grounding = load_grounding(args.model, grammar=grammar)
+        regressor = grounding.regressor if isinstance(grounding.regressor, str) else None
+        return grounding, {"source": "file", "path": str(args.model), "regressor": regressor}
+    print(f"adverbs {command}: no --model given: fitting a {task.default_regressor} grounding on "
+          f"{task.training_pairs} simulated labels (seed {DEFAULT_LABEL_SEED}); fit your own with "
+          f"'adverbs label' and 'adverbs fit'.", file=sys.stderr, flush=True)
+    grounding = simulated_grounding(task, grammar)
+    return grounding, {"source": "simulated labels", "seed": DEFAULT_LABEL_SEED,
+                       "pairs": task.training_pairs, "regressor": task.default_regressor}
+
+
+def run_teach(args) -> int:
+    from skills.human.answers import vocabulary
+    from skills.human.prompt import LineReader
+    from skills.human.teach import ENDED_WELL, teach
+
+    if args.max_steps < 1:
+        args.parser.error("--max-steps must be at least 1")
+    if args.no_target and args.target:
+        args.parser.error("--target and --no-target exclude each other")
+    try:
+        task = make_task(args.task)
+        grammar = load_grammar(task.grammar)
+        space = task.task_space
+        target = _point(args.parser, args.target, "--target", space)
+        start = _point(args.parser, args.start, "--start", space)
+        rng = np.random.default_rng(args.seed)
+        drawn_target = space.sample(rng)
+        drawn_start = space.sample(rng)
+        target_source = "given" if target is not None else "drawn"
+        if args.no_target:
+            target, target_source = None, "unknown"
+        elif target is None:
+            target = drawn_target
+        start = drawn_start if start is None else start
+        grounding, model = load_model(args, task, grammar, "teach")
+        stamp = datetime.now(timezone.utc).strftime("%Y%m%d-%H%M%S")
+        out = Path(args.out) if args.out else Path(f"teach-{task.name}-{stamp}")
+        reader = LineReader(words=vocabulary(grammar))
+        status, _ = teach(
+            task, grammar, grounding, out, target, start, reader,
+            header={"seed": args.seed, "target_source": target_source, "grounding": model},
+            pictures=args.pictures, max_steps=args.max_steps,
+        )
+    except BrokenPipeError:
+        raise
+    except FILE_ERRORS as error:
+        return _fail("teach", error)
+    if status == "interrupted":
+        return EXIT_INTERRUPTED
+    return EXIT_OK if status in ENDED_WELL else EXIT_REJECTED
+
+
+# label ----------------------------------------------------------------------------------------
+
+def register_label(subparsers) -> None:
+    label = subparsers.add_parser(
+        "label", help="label pairs of executions with adverb phrases (training data)",
+        description="Show pairs of executions and record how the second differs from the first, "
+        "one JSON line per label, each written the moment it is given; a rerun with the same "
+        "FILE resumes. An empty line or 'same' means no difference worth a word: the pair gets "
+        "no label and the next pair takes its place. Exit status: 0 FILE holds N labels, "
+        "1 stopped before, 2 usage or file error, 130 interrupted.",
+    )
+    _add_task(label)
+    label.add_argument("--pairs", type=int, required=True, metavar="N",
+                       help="how many labels FILE should hold")
+    label.add_argument("--out", required=True, metavar="FILE", help="the label file (JSON Lines)")
+    label.add_argument("--seed", type=int, default=0,
+                       help="draws the pairs; the same seed shows everyone the same pairs (0)")
+    label.add_argument("--who", default="person", metavar="NAME",
+                       help="recorded in each label's 'labeller' field (person)")
+    label.add_argument("--simulated", action="store_true",
+                       help="let the task's simulated person label the same pairs")
+    label.add_argument("--noise", type=float, default=0.0,
+                       help="the simulated person's noise level (0)")
+    label.add_argument("--no-pictures", dest="pictures", action="store_false",
+                       help="text summaries only, no PNG")
+    label.set_defaults(func=run_label, parser=label)
+
+
+def run_label(args) -> int:
+    from skills.human.answers import vocabulary
+    from skills.human.label import label
+    from skills.human.prompt import LineReader
+
+    if args.pairs < 1:
+        args.parser.error("--pairs must be at least 1")
+    if args.noise < 0:
+        args.parser.error("--noise must not be negative")
+    if args.noise and not args.simulated:
+        args.parser.error("--noise applies to --simulated only")
+    try:
+        task = make_task(args.task)
+        grammar = load_grammar(task.grammar)
+        labeller = reader = None
+        who = args.who
+        if args.simulated:
+            labeller = task.make_labeller(args.noise, np.random.default_rng([args.seed, 1]))
+            who = args.who if args.who != "person" else f"simulated (noise {args.noise:g})"
+        else:
+            reader = LineReader(words=vocabulary(grammar))
+        status, _ = label(task, grammar, args.pairs, args.out, args.seed, reader,
+                          labeller=labeller, who=who, pictures=args.pictures)
+    except BrokenPipeError:
+        raise
+    except FILE_ERRORS as error:
+        return _fail("label", error)
+    if status == "interrupted":
+        return EXIT_INTERRUPTED
+    return EXIT_OK if status == "complete" else EXIT_REJECTED
+
+
+# fit ------------------------------------------------------------------------------------------
+
+def register_fit(subparsers) -> None:
+    fit = subparsers.add_parser(
+        "fit", help="fit a grounding on a label file (simulated or human)",
+        description="Train an adverb-skill grounding on a label file and save it for "
+        "'adverbs teach --model' and 'adverbs experiment --model'.",
+    )
+    _add_task(fit)
+    fit.add_argument("--labels", required=True, metavar="FILE", help="a label file (JSON Lines)")
+    fit.add_argument("--regressor", metavar="NAME",
+                     help="mlp, svr, knn, gp or linear (default: the task's)")
+    fit.add_argument("--seed", type=int, default=0, help="seeds the regressor (0)")
+    fit.add_argument("--out", required=True, metavar="MODEL", help="where to save the grounding")
+    fit.set_defaults(func=run_fit, parser=fit)
+
+
+def run_fit(args) -> int:
+    from skills.human.fit import fit_label_file, holdout_report
+
+    try:
+        task = make_task(args.task)
+        grammar = load_grammar(task.grammar)
+        grounding, pairs = fit_label_file(task, grammar, args.labels, args.regressor,
+                                          random_state=args.seed)
+        path = grounding.save(args.out)
+        regressor = args.regressor or task.default_regressor
+        print(f"fitted a {regressor} grounding on {len(pairs)} labelled pairs from {args.labels}; "
+              f"saved to {path}")
+        report = holdout_report(task, grammar, pairs, args.regressor, random_state=args.seed)
+        if report:
+            print(report)
+        if len(pairs) < task.training_pairs:
+            print(f"note: {len(pairs)} pairs; the experiments train on {task.training_pairs}",
+                  file=sys.stderr)
+    except BrokenPipeError:
+        raise
+    except FILE_ERRORS as error:
+        return _fail("fit", error)
+    return EXIT_OK

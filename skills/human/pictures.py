@@ -1,0 +1,146 @@
+"""The pictures a person judges, drawn by each skill's own renderer.
+
+Each skill package may hold a ``render`` module with
+
+- ``render_execution(result, target, path, title=None)``: one execution beside the target
+  (``target`` may be ``None``), written as a PNG at ``path``;
+- ``render_pair(first, second, path, title=None)``: two executions side by side, the second to
+  be described relative to the first;
+- ``describe(result)`` and ``describe_target(target)``, optionally: one line in words about
+  what an execution achieved and about what a target asks for.
+
+A renderer of the table seen from above (Fetch Slide) offers instead
+``table_picture(path, puck, target, gripper_path=None, title=None)`` and
+``pair_picture(path, first, second)``; those are used when present.
+
+``result`` is an execution's outcome in task-space coordinates. A picture that cannot be drawn
+costs the person the picture, never the session: the failure is reported once on stderr and the
+text summary carries on.
+"""
+
+from __future__ import annotations
+
+import importlib
+import shutil
+import sys
+from pathlib import Path
+from typing import IO, Any, Sequence
+
+import numpy as np
+
+from skills.core import Outcome, TaskSpace
+
+
+def format_point(values: Sequence[float], space: TaskSpace) -> str:
+    """``t_goal 2.00 s, y_goal +3.00 m``: a point of task space in its names and units."""
+    units = tuple(space.units) + ("",) * (space.dim - len(space.units))
+    return ", ".join(
+        f"{name} {float(v):+.3g}{(' ' + unit) if unit else ''}"
+        for name, v, unit in zip(space.names, values, units)
+    )
+
+
+class Pictures:
+    """Draws executions for one task into a folder.
+
+    Parameters
+    ----------
+    task_name : str
+        The task ("ball-throw"); its renderer is ``skills.<task_name with _>.render``.
+    space : TaskSpace
+        For the text summaries.
+    folder : path
+        Where the PNGs go.
+    enabled : bool
+        ``False`` draws nothing (the text summaries still use the renderer's words).
+    stderr : text stream
+        Where a failure to draw is reported.
+    """
+
+    def __init__(self, task_name: str, space: TaskSpace, folder: str | Path, enabled: bool = True,
+                 stderr: IO[str] | None = None) -> None:
+        self.task_name = task_name
+        self.space = space
+        self.folder = Path(folder)
+        self.enabled = enabled
+        self.stderr = stderr if stderr is not None else sys.stderr
+        self._module: Any = None
+        self._failed = False
+        module_name = f"skills.{task_name.replace('-', '_')}.render"
+        try:
+            self._module = importlib.import_module(module_name)
+        except ImportError as error:
+            if enabled:
+                self._report(f"no pictures for {task_name}: {module_name} cannot be imported "
+                             f"({error})")
+
+    def _report(self, message: str) -> None:
+        if not self._failed:
+            print(f"note: {message}; going on with text only", file=self.stderr)
+        self._failed = True
+
+    def describe(self, outcome: Outcome) -> str:
+        """One line about what ``outcome`` achieved."""
+        describe = getattr(self._module, "describe", None)
+        if describe is not None:
+            try:
+                return str(describe(outcome.result))
+            except Exception:  # a summary in the skill's words is a nicety; the numbers are not
+                pass
+        text = format_point(outcome.result, self.space)
+        if outcome.info.get("off_table"):
+            text += " (pushed off the table)"
+        return text
+
+    def describe_target(self, target: np.ndarray) -> str:
+        """One line about what ``target`` asks for."""
+        describe = getattr(self._module, "describe_target", None)
+        if describe is not None:
+            try:
+                return str(describe(target))
+            except Exception:
+                pass
+        return format_point(target, self.space)
+
+    def execution(self, outcome: Outcome, target: np.ndarray | None, name: str,
+                  title: str | None = None) -> Path | None:
+        """Draw ``outcome`` beside ``target`` as ``name``.png (and ``current.png``)."""
+        if self._module is not None and hasattr(self._module, "table_picture"):
+            trajectory = outcome.info.get("trajectory") or {}
+            gripper = trajectory.get("gripper") if isinstance(trajectory, dict) else None
+            return self._draw(lambda path: self._module.table_picture(
+                path, outcome.result, target, gripper_path=gripper, title=title), name)
+        return self._draw(lambda path: self._call(
+            "render_execution", outcome.result, target, path, title=title), name)
+
+    def pair(self, first: Outcome, second: Outcome, name: str, title: str | None = None
+             ) -> Path | None:
+        """Draw two outcomes side by side as ``name``.png (and ``current.png``)."""
+        if self._module is not None and hasattr(self._module, "pair_picture"):
+            return self._draw(lambda path: self._module.pair_picture(
+                path, first.result, second.result), name)
+        return self._draw(lambda path: self._call(
+            "render_pair", first.result, second.result, path, title=title), name)
+
+    def _call(self, function: str, *arguments, **keywords):
+        render = getattr(self._module, function, None)
+        if render is None:
+            raise LookupError(f"{self._module.__name__} has no {function}")
+        return render(*arguments, **keywords)
+
+    def _draw(self, render, name: str) -> Path | None:
+        if not self.enabled or self._module is None:
+            return None
+        path = self.folder / f"{name}.png"
+        try:
+            render(path)
+        except Exception as error:  # any failure inside a plotting library
+            self._report(f"drawing {path} failed ({type(error).__name__}: {error})")
+            return None
+        current = self.folder / "current.png"
+        try:
+            shutil.copyfile(path, self.folder / ".current.png.tmp")
+            (self.folder / ".current.png.tmp").replace(current)
+        except OSError:
+            pass
+        return path

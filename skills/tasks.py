@@ -1,0 +1,29 @@
+"""The registry of tasks: a task's command-line name to the factory that builds its
+:class:`skills.core.Task`, imported only when that task is asked for."""
+
+from __future__ import annotations
+
+from functools import lru_cache
+from importlib import import_module
+
+from skills.core import Task
+
+TASKS = {
+    "ball-throw": "skills.ball_throw.task:make_task",
+    "fetch-slide": "skills.fetch_slide.task:make_task",
+}
+
+
+class UnknownTaskError(LookupError):
+    """No task of that name is registered."""
+
+
+@lru_cache(maxsize=None)
+def get_task(name: str) -> Task:
+    """The Task registered under ``name`` (built once per process)."""
+    try:
+        target = TASKS[name]
+    except KeyError:
+        raise UnknownTaskError(f"unknown task {name!r}; known tasks: {', '.join(sorted(TASKS))}") from None
+    module, _, attribute = target.partition(":")
+    return getattr(import_module(module), attribute)()

@@ -1,0 +1,328 @@
+"""A person in the loop: ``adverbs teach``, ``adverbs label`` and ``adverbs fit``, driven by
+scripted people through plain pipes, as a real session would be."""
+
+from __future__ import annotations
+
+import io
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from adverbs import load_grammar
+from skills.human.journal import JournalError, JsonLinesJournal
+from skills.human.label import pair_sequence
+from skills.labels import generate_pairs, load_labels
+from skills.tasks import get_task
+
+ENV = {**os.environ, "OMP_NUM_THREADS": "1", "ADVERBS_HISTORY": "", "PYTHONUNBUFFERED": "1"}
+
+
+def adverbs(*args: str, input: str = "", cwd: Path | None = None, timeout: float = 120):
+    """Run ``adverbs ARGS`` in a fresh process, as a user would, with ``input`` piped in."""
+    return subprocess.run([sys.executable, "-m", "adverbs", *args], input=input, text=True,
+                          capture_output=True, env=ENV, cwd=cwd, timeout=timeout)
+
+
+@dataclass
+class Run:
+    returncode: int
+    stdout: str
+    stderr: str
+
+
+@pytest.fixture
+def cli(capsys, monkeypatch):
+    """Run ``adverbs ARGS`` in this process (faster), with ``input`` as a piped stdin."""
+    from adverbs.cli import main
+
+    monkeypatch.setenv("ADVERBS_HISTORY", "")
+
+    def run(*args: str, input: str = "") -> Run:
+        monkeypatch.setattr(sys, "stdin", io.StringIO(input))
+        try:
+            code = main(list(args))
+        except SystemExit as exit:
+            code = exit.code
+        out, err = capsys.readouterr()
+        return Run(code, out, err)
+
+    return run
+
+
+def spawn(*args: str, cwd: Path | None = None) -> subprocess.Popen:
+    return subprocess.Popen([sys.executable, "-m", "adverbs", *args], stdin=subprocess.PIPE,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            bufsize=1, env=ENV, cwd=cwd)
+
+
+def label_lines(path: Path) -> list[dict]:
+    return [json.loads(line) for line in path.read_text().splitlines()
+            if line.strip() and not line.startswith("#")]
+
+
+def same_lines(path: Path) -> list[dict]:
+    return [json.loads(line[1:]) for line in path.read_text().splitlines()
+            if line.startswith("#")]
+
+
+# teach ----------------------------------------------------------------------------------------
+
+def test_a_scripted_person_teaches_ball_throw_until_the_target_is_reached(tmp_path):
+    """The person reads each step from the transcript (written before the prompt) and answers
+    as Algorithm 1 would, after one misspelt phrase; the session ends at the target."""
+    task = get_task("ball-throw")
+    person = task.make_labeller(0.0, np.random.default_rng(0))
+    out = tmp_path / "session"
+    process = spawn("teach", "ball-throw", "--seed", "4", "--out", str(out))
+    said = []
+    for line in process.stdout:
+        if line.startswith("execution "):
+            transcript = json.loads((out / "transcript.json").read_text())
+            if transcript["steps"][-1]["converged"]:
+                continue
+            seen = np.array(transcript["steps"][-1]["result"])
+            phrase = person.describe(seen, np.array(transcript["target"])) or "good"
+            if not said:
+                process.stdin.write("fastr and higher\n")
+            said.append(phrase)
+            process.stdin.write(phrase + "\n")
+            process.stdin.flush()
+    process.stdin.close()
+    assert process.wait(timeout=60) == 0, process.stderr.read()
+    assert "simulated labels" in process.stderr.read()
+
+    transcript = json.loads((out / "transcript.json").read_text())
+    assert transcript["status"] == "reached"
+    steps = transcript["steps"]
+    final = steps[-1]
+    assert final["converged"] is True and final["phrases"] == []
+    assert task.converged(np.array(final["result"]), np.array(transcript["target"]))
+    assert transcript["corrections"] == len(steps) - 1 >= 1
+    first = steps[0]["phrases"]
+    assert first[0]["text"] == "fastr and higher" and first[0]["accepted"] is False
+    assert first[0]["error"]["kind"] == "UnknownWordError" and first[0]["error"]["column"] == 1
+    for before, after in zip(steps, steps[1:]):
+        accepted = before["phrases"][-1]
+        assert accepted["accepted"] and before["verdict"] == "corrected"
+        assert accepted["next_tau"] == after["tau"]
+        assert np.allclose(np.add(before["tau"], accepted["delta_tau"]), after["tau"])
+    assert [p["text"] for s in steps for p in s["phrases"] if p["accepted"]] == said
+    for step in steps:
+        picture = out / step["picture"]
+        assert picture.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_teach_ends_on_good_and_keeps_everything_said_when_input_ends(tmp_path, cli):
+    model = tmp_path / "model.pkl"
+    assert cli("label", "ball-throw", "--simulated", "--pairs", "30",
+               "--out", str(tmp_path / "sim.jsonl")).returncode == 0
+    assert cli("fit", "ball-throw", "--labels", str(tmp_path / "sim.jsonl"),
+               "--regressor", "svr", "--out", str(model)).returncode == 0
+
+    good = adverbs("teach", "ball-throw", "--model", str(model), "--no-target", "--no-pictures",
+                   "--start", "2", "0", "--out", str(tmp_path / "good"),
+                   input="much higher\nnot a phrase\n\na little faster\ngood\n")
+    assert good.returncode == 0, good.stderr
+    transcript = json.loads((tmp_path / "good" / "transcript.json").read_text())
+    assert transcript["status"] == "good" and transcript["target"] is None
+    assert transcript["grounding"] == {"source": "file", "path": str(model), "regressor": "svr"}
+    texts = [[p["text"] for p in s["phrases"]] for s in transcript["steps"]]
+    assert texts == [["much higher"], ["not a phrase", "a little faster"], []]
+    assert transcript["steps"][1]["tau"][1] > 0  # "much higher" moved the throw up
+    assert transcript["steps"][-1]["verdict"] == "good"
+    assert "error:" in good.stdout and "phrase>" not in good.stdout
+
+    cut = adverbs("teach", "ball-throw", "--model", str(model), "--no-pictures", "--seed", "1",
+                  "--out", str(tmp_path / "cut"), input="much lower\n")
+    assert cut.returncode == 1
+    transcript = json.loads((tmp_path / "cut" / "transcript.json").read_text())
+    assert transcript["status"] == "end of input"
+    assert transcript["steps"][0]["phrases"][0]["text"] == "much lower"
+    assert len(transcript["steps"]) == 2
+
+
+def test_teach_interrupted_by_ctrl_c_keeps_the_transcript(tmp_path):
+    out = tmp_path / "session"
+    process = spawn("teach", "ball-throw", "--seed", "2", "--no-pictures", "--out", str(out))
+    executions = 0
+    for line in process.stdout:
+        if line.startswith("execution "):
+            executions += 1
+            if executions == 1:
+                process.stdin.write("much higher\n")
+                process.stdin.flush()
+            else:
+                break
+    process.send_signal(signal.SIGINT)
+    _, err = process.communicate(timeout=30)
+    assert process.returncode == 130 and "Traceback" not in err
+    transcript = json.loads((out / "transcript.json").read_text())
+    assert transcript["status"] == "interrupted"
+    assert [[p["text"] for p in s["phrases"]] for s in transcript["steps"]] == [["much higher"], []]
+
+
+def test_teach_reports_a_corrupt_model_file_and_a_bad_target(tmp_path, cli):
+    corrupt = tmp_path / "corrupt.pkl"
+    corrupt.write_bytes(b"\x80\x04not a pickle at all")
+    result = cli("teach", "ball-throw", "--model", str(corrupt), "--out", str(tmp_path / "s"))
+    assert result.returncode == 2
+    assert str(corrupt) in result.stderr and "Traceback" not in result.stderr
+    outside = cli("teach", "ball-throw", "--target", "9", "0", "--out", str(tmp_path / "s"))
+    assert outside.returncode == 2 and "t_goal = 9 lies outside [1, 4]" in outside.stderr
+
+
+# label ----------------------------------------------------------------------------------------
+
+def test_label_stopped_by_end_of_input_loses_nothing_and_a_rerun_resumes(tmp_path, cli):
+    labels = tmp_path / "labels.jsonl"
+    first = adverbs("label", "ball-throw", "--pairs", "4", "--out", str(labels), "--seed", "7",
+                    "--no-pictures", input="a little faster\nfaster and hihger\nsame\nmuch lower\n")
+    assert first.returncode == 1, first.stderr
+    assert "unknown word 'hihger'" in first.stdout
+    assert [r["phrase"] for r in label_lines(labels)] == ["a little faster", "much lower"]
+    assert [r["pair"] for r in same_lines(labels)] == [1]
+
+    second = cli("label", "ball-throw", "--pairs", "4", "--out", str(labels), "--seed", "7",
+                 "--no-pictures", input="higher\n\nslower\nlower\n")
+    assert second.returncode == 0, second.stderr
+    assert "resuming" in second.stdout and "holds 4 labels" in second.stdout
+    records = label_lines(labels)
+    assert [r["phrase"] for r in records] == ["a little faster", "much lower", "higher", "slower"]
+    assert [r["pair"] for r in records] == [0, 2, 3, 5]
+    assert [r["pair"] for r in same_lines(labels)] == [1, 4]
+    sequence = pair_sequence(get_task("ball-throw").task_space, 7)
+    pairs = {i: (tau, tau_prime) for i, tau, tau_prime in (next(sequence) for _ in range(6))}
+    for record in records:
+        tau, tau_prime = pairs[record["pair"]]
+        assert record["tau"] == tau.tolist() and record["tau_prime"] == tau_prime.tolist()
+    task = get_task("ball-throw")
+    loaded = load_labels(labels, load_grammar("ball-throw"), task.task_space)
+    assert [p.phrase for p in loaded] == [r["phrase"] for r in records]
+
+    done = cli("label", "ball-throw", "--pairs", "4", "--out", str(labels), "--seed", "7")
+    assert done.returncode == 0 and "already holds 4 labels" in done.stdout
+    other_seed = cli("label", "ball-throw", "--pairs", "5", "--out", str(labels), "--seed", "8")
+    assert other_seed.returncode == 2 and "seed 7" in other_seed.stderr
+
+
+def test_label_interrupted_by_ctrl_c_keeps_every_label_given(tmp_path, cli):
+    labels = tmp_path / "labels.jsonl"
+    process = spawn("label", "ball-throw", "--pairs", "5", "--out", str(labels), "--no-pictures")
+    for phrase in ("a little higher", "much slower"):
+        process.stdin.write(phrase + "\n")
+        process.stdin.flush()
+    deadline = time.monotonic() + 30
+    while time.monotonic() < deadline:
+        if labels.exists() and len(label_lines(labels)) == 2:
+            break
+        time.sleep(0.05)
+    process.send_signal(signal.SIGINT)
+    _, err = process.communicate(timeout=30)
+    assert process.returncode == 130, err
+    assert "Traceback" not in err
+    assert [r["phrase"] for r in label_lines(labels)] == ["a little higher", "much slower"]
+    assert labels.read_text().endswith("\n")
+
+    rerun = cli("label", "ball-throw", "--pairs", "3", "--out", str(labels), "--no-pictures",
+                input="faster\n")
+    assert rerun.returncode == 0
+    assert [r["pair"] for r in label_lines(labels)] == [0, 1, 2]
+
+
+def test_a_label_cut_short_by_a_crash_is_dropped_with_a_warning(tmp_path, cli):
+    labels = tmp_path / "labels.jsonl"
+    assert cli("label", "ball-throw", "--pairs", "2", "--out", str(labels), "--no-pictures",
+               input="higher\n").returncode == 1
+    whole = labels.read_bytes()
+    labels.write_bytes(whole + b'{"phrase": "much low')
+    rerun = cli("label", "ball-throw", "--pairs", "2", "--out", str(labels), "--no-pictures",
+                input="lower\n")
+    assert rerun.returncode == 0
+    assert "dropped a partially written last line" in rerun.stderr
+    assert f"{labels}:2" in rerun.stderr
+    assert [r["phrase"] for r in label_lines(labels)] == ["higher", "lower"]
+
+
+def test_simulated_labels_of_a_seed_are_the_pairs_the_experiments_draw(tmp_path, cli):
+    labels = tmp_path / "sim.jsonl"
+    assert cli("label", "ball-throw", "--simulated", "--pairs", "10", "--seed", "3",
+               "--out", str(labels)).returncode == 0
+    task = get_task("ball-throw")
+    expected = generate_pairs(task, 10, rng=np.random.default_rng(3))
+    records = label_lines(labels)
+    assert [(r["phrase"], tuple(r["tau"]), tuple(r["tau_prime"])) for r in records] == [
+        (p.phrase, p.tau, p.tau_prime) for p in expected]
+    assert all(r["labeller"] == "simulated (noise 0)" for r in records)
+
+
+# fit ------------------------------------------------------------------------------------------
+
+def test_fit_on_labels_then_experiment_with_the_model(tmp_path, cli):
+    labels, model = tmp_path / "labels.jsonl", tmp_path / "model.pkl"
+    assert cli("label", "ball-throw", "--simulated", "--pairs", "30",
+               "--out", str(labels)).returncode == 0
+    fit = cli("fit", "ball-throw", "--labels", str(labels), "--regressor", "svr",
+              "--out", str(model))
+    assert fit.returncode == 0, fit.stderr
+    assert "on 30 labelled pairs" in fit.stdout and "held-out" in fit.stdout
+    run = cli("experiment", "ball-throw", "--model", str(model), "--trials", "3",
+              "--methods", "asg", "--noise", "0", "--no-plots", "--out", str(tmp_path / "x"))
+    assert run.returncode == 0, run.stderr
+    results = json.loads((tmp_path / "x" / "results.json").read_text())
+    assert results["model"] == str(model) and results["trials"] == 3
+    assert "asg" in results["methods"]
+    run = cli("experiment", "ball-throw", "--labels", str(labels), "--trials", "2",
+              "--methods", "asg", "--noise", "0", "--no-plots", "--out", str(tmp_path / "y"))
+    assert run.returncode == 0, run.stderr
+    assert json.loads((tmp_path / "y" / "results.json").read_text())["labels"] == str(labels)
+
+
+def test_fit_refuses_labels_of_another_grammar_and_malformed_lines(tmp_path, cli):
+    foreign = tmp_path / "fetch.jsonl"
+    foreign.write_text(json.dumps({"phrase": "to the left", "tau": [1.3, 0.7],
+                                   "tau_prime": [1.2, 0.8], "grammar": "fetch-slide",
+                                   "axes": ["vertical", "lateral"]}) + "\n")
+    result = cli("fit", "ball-throw", "--labels", str(foreign), "--out", str(tmp_path / "m"))
+    assert result.returncode == 2 and "Traceback" not in result.stderr
+    assert f"{foreign}:1" in result.stderr and "axes" in result.stderr
+    assert not (tmp_path / "m").exists()
+    resumed = cli("label", "ball-throw", "--pairs", "1", "--out", str(foreign))
+    assert resumed.returncode == 2 and f"{foreign}:1" in resumed.stderr
+
+    broken = tmp_path / "broken.jsonl"
+    broken.write_text('{"phrase": "higher"}\n{not json\n{"phrase": "lower"}\n')
+    result = cli("fit", "ball-throw", "--labels", str(broken), "--out", str(tmp_path / "m"))
+    assert result.returncode == 2 and f"{broken}:1" in result.stderr
+
+
+# the journal ----------------------------------------------------------------------------------
+
+def test_the_journal_keeps_comments_and_refuses_a_corrupt_middle_line(tmp_path):
+    journal = JsonLinesJournal(tmp_path / "j.jsonl")
+    journal.append({"a": 1})
+    journal.append({"same": True}, comment=True)
+    with open(journal.path, "a") as handle:
+        handle.write("# a note in words\n")
+    entries, warnings = journal.recover()
+    assert [(e.record, e.comment) for e in entries] == [
+        ({"a": 1}, False), ({"same": True}, True), ({}, True)]
+    assert warnings == []
+    with open(journal.path, "a") as handle:
+        handle.write('{"a": 2}')  # complete, only the newline missing
+    entries, warnings = journal.recover()
+    assert entries[-1].record == {"a": 2} and "missing final newline" in warnings[0]
+    assert journal.path.read_text().endswith('{"a": 2}\n')
+    with open(journal.path, "a") as handle:
+        handle.write('oops\n{"a": 3}\n')
+    before = journal.path.read_bytes()
+    with pytest.raises(JournalError, match=r"j\.jsonl:5"):
+        journal.recover()
+    assert journal.path.read_bytes() == before

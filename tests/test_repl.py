@@ -1,0 +1,139 @@
+"""``adverbs repl`` driven through pipes, as a script would drive it."""
+
+from __future__ import annotations
+
+import contextlib
+import io
+import json
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+from adverbs import load_grammar
+from adverbs.cli import main
+from adverbs.repl import PhraseShell, complete, lexicon_phrases
+
+CHECKOUT = Path(__file__).resolve().parents[1]
+GRIPPER = CHECKOUT / "examples" / "gripper.ccg"
+
+
+def session_process(*lines: str, grammar: str = "fetch-slide") -> subprocess.CompletedProcess:
+    """A session of ``adverbs repl`` as its own process, its input piped in."""
+    return subprocess.run([sys.executable, "-m", "adverbs", "repl", "--grammar", grammar],
+                          input="".join(line + "\n" for line in lines), capture_output=True,
+                          text=True, timeout=60, cwd=CHECKOUT)
+
+
+def session(*lines: str, grammar: str = "fetch-slide") -> subprocess.CompletedProcess:
+    """The same session run in this process (faster), input from a pipe-like stream."""
+    out, err = io.StringIO(), io.StringIO()
+    saved = sys.stdin
+    sys.stdin = io.StringIO("".join(line + "\n" for line in lines))
+    try:
+        with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+            status = main(["repl", "--grammar", grammar])
+    finally:
+        sys.stdin = saved
+    return subprocess.CompletedProcess(lines, status, out.getvalue(), err.getvalue())
+
+
+def test_a_piped_session_answers_phrases_like_parse_without_prompt_noise():
+    result = session_process("a little higher and much more to the left")
+    assert result.returncode == 0, result.stderr
+    parsed = subprocess.run([sys.executable, "-m", "adverbs", "parse", "-g", "fetch-slide",
+                             "a little higher and much more to the left"],
+                            capture_output=True, text=True, timeout=60, cwd=CHECKOUT)
+    assert result.stdout == parsed.stdout
+    assert "adverbs>" not in result.stdout and result.stderr == ""
+
+
+def test_axes_and_lexicon_with_file_and_line():
+    result = session(":axes", ":lexicon to the")
+    out = result.stdout
+    assert re.search(r"1\s+vertical\s+\+ higher\s+- lower", out)
+    assert re.search(r"2\s+horizontal\s+\+ right\s+- left", out)
+    lines = (CHECKOUT / "grammars" / "fetch-slide.ccg").read_text().splitlines()
+    line = next(i for i, text in enumerate(lines, 1) if text.startswith("left,"))
+    assert re.search(rf"to the left\s+S\\S\s+2·left\s+\S*fetch-slide\.ccg:{line}\b", out)
+    assert "to the right" in out and "higher" not in out.split("to the right")[-1]
+
+
+def test_the_whole_lexicon_lists_core_entries_with_their_source():
+    out = session(":lexicon").stdout
+    lines = (CHECKOUT / "grammars" / "core.ccg").read_text().splitlines()
+    line = next(i for i, text in enumerate(lines, 1) if text.startswith("much,"))
+    assert re.search(rf"^much\s+\(S\\S\)/\(S\\S\)\s+×3/2\s+\S*core\.ccg:{line}$", out, re.M)
+
+
+def test_derivations_switch_off_and_on():
+    out = session(":derivations off", "much higher", ":derivations on", "much lower").stdout
+    first, second = out.split("derivations on")
+    assert "derivations off" in first and "derivation:" not in first
+    assert "meaning: 3·higher" in first
+    assert "derivation:" in second and "meaning: 3·lower" in second
+
+
+def test_load_another_grammar_file_and_an_extra_axis():
+    out = session(f":load {GRIPPER}", "much harder", ":load ball-throw", f":extend {GRIPPER}",
+                  ":axes", ":json on", "faster and a bit softer").stdout
+    assert "loaded grammar gripper" in out and "meaning: 3·harder" in out
+    assert re.search(r"3\s+force\s+\+ harder\s+- softer", out)
+    answer = json.loads(out.strip().splitlines()[-1])
+    assert answer["axes"] == ["speed", "height", "force"] and answer["raw"] == [2, 0, -1]
+
+
+def test_a_broken_grammar_file_keeps_the_old_grammar(tmp_path):
+    broken = tmp_path / "broken.ccg"
+    broken.write_text("axis force harder / softer\n")
+    out = session(f":load {broken}", "much higher").stdout
+    assert f"{broken}:1:" in out and out.startswith("error:")
+    assert "meaning: 3·higher" in out
+
+
+def test_errors_json_help_unknown_commands_and_quit():
+    out = session(":json on", "higer", ":bogus", ":help", ":quit", "higher").stdout.splitlines()
+    assert json.loads(out[0]) == {"json": True}
+    error = json.loads(out[1])["error"]
+    assert error["type"] == "UnknownWordError" and error["suggestions"][0] == "higher"
+    assert out[2] == "unknown command ':bogus'; :help lists the commands"
+    help_text = "\n".join(out[3:])
+    for command in ("help", "axes", "lexicon", "derivations", "load", "quit"):
+        assert f":{command}" in help_text
+    assert not any(line.startswith("{") for line in out[3:]), "nothing after :quit is answered"
+
+
+def test_end_of_input_ends_the_session():
+    result = session_process(":axes", "higher")
+    assert result.returncode == 0 and result.stdout.count("phrase: ") == 1
+
+
+def test_a_registered_command_joins_the_table():
+    class Shell(PhraseShell):
+        pass
+
+    Shell.register_command("count", lambda shell, argument: str(len(argument.split())),
+                           usage=":count WORDS", summary="count words")
+    shell = Shell(load_grammar("ball-throw"), interactive=False)
+    assert shell.handle(":count a b c") == "3"
+    assert ":count WORDS" in shell.handle(":help")
+    assert "count" not in PhraseShell.commands
+
+
+def test_tab_completion_of_lexicon_words_and_commands():
+    entries = lexicon_phrases(load_grammar("fetch-slide"))
+    commands = list(PhraseShell.commands)
+    assert complete("much more to th", entries, commands) == ["the left", "the right"]
+    assert complete("a li", entries, commands) == ["little", "little bit"]
+    assert complete("much more to the ", entries, commands) == ["left", "right"]
+    assert complete("to the l", entries, commands) == ["left"]
+    assert "higher" in complete("Hig", entries, commands)
+    assert "hit the puck" in complete("h", entries, commands)
+    assert complete(":de", entries, commands) == [":derivations"]
+    assert complete("zz", entries, commands) == []
+
+
+def test_a_bare_command_name_works_when_it_is_no_lexicon_word():
+    out = session("help", "higher", "quit", "lower").stdout
+    assert "Commands:" in out and "meaning: 2·higher" in out
+    assert "lower" not in out.split("meaning: 2·higher")[1]

@@ -1,0 +1,105 @@
+"""The testbed: phrases with their expected raw vectors, and phrases that must be rejected.
+
+Each ``tests/testbed/*.txt`` names its grammar (``grammar: NAME``) and holds one case a line:
+``PHRASE => RAW...`` or ``PHRASE !! ErrorType [@ COLUMN]`` (see ``fetch-slide.txt``).
+"""
+
+from __future__ import annotations
+
+import ast
+from dataclasses import dataclass
+from fractions import Fraction
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import adverbs
+from adverbs.semantics import normalize
+
+TESTBED = Path(__file__).parent / "testbed"
+
+
+@dataclass(frozen=True)
+class Case:
+    grammar: str
+    phrase: str
+    raw: tuple[Fraction, ...] | None
+    error: str | None
+    column: int | None
+    where: str
+
+
+def _phrase(text: str) -> str:
+    text = text.strip()
+    if text.startswith('"'):
+        return ast.literal_eval(text)
+    return text
+
+
+def read_testbed(path: Path) -> list[Case]:
+    grammar = None
+    cases = []
+    for number, line in enumerate(path.read_text(encoding="utf-8").splitlines(), start=1):
+        stripped = line.strip()
+        if not stripped or stripped.startswith("#"):
+            continue
+        where = f"{path.name}:{number}"
+        if stripped.startswith("grammar:"):
+            grammar = stripped.split(":", 1)[1].strip()
+            continue
+        assert grammar is not None, f"{where}: a case before any 'grammar:' line"
+        if "!!" in stripped and (not stripped.startswith('"') or stripped.rindex('"') < stripped.index("!!")):
+            phrase, expectation = stripped.rsplit("!!", 1)
+            error, _, column = expectation.partition("@")
+            cases.append(Case(grammar, _phrase(phrase), None, error.strip(),
+                              int(column) if column.strip() else None, where))
+        else:
+            phrase, expectation = stripped.rsplit("=>", 1)
+            raw = tuple(Fraction(value) for value in expectation.split())
+            cases.append(Case(grammar, _phrase(phrase), raw, None, None, where))
+    return cases
+
+
+CASES = [case for path in sorted(TESTBED.glob("*.txt")) for case in read_testbed(path)]
+GRAMMARS: dict[str, adverbs.Grammar] = {}
+
+
+def grammar_of(case: Case) -> adverbs.Grammar:
+    if case.grammar not in GRAMMARS:
+        GRAMMARS[case.grammar] = adverbs.load_grammar(case.grammar)
+    return GRAMMARS[case.grammar]
+
+
+def test_testbed_covers_both_shipped_grammars():
+    assert {case.grammar for case in CASES} == set(adverbs.list_grammars())
+    assert sum(case.error is None for case in CASES) > 40
+    assert sum(case.error is not None for case in CASES) > 30
+
+
+@pytest.mark.parametrize("case", [c for c in CASES if c.error is None], ids=lambda c: f"{c.where} {c.phrase!r}")
+def test_accepted_phrase_has_its_raw_vector(case):
+    grammar = grammar_of(case)
+    reading = grammar.parse(case.phrase)
+    assert reading.raw == case.raw
+    assert all(isinstance(value, Fraction) for value in reading.raw)
+    assert reading.normalized == normalize(case.raw)
+    np.testing.assert_allclose(reading.vector, [float(v) for v in normalize(case.raw)], rtol=0, atol=1e-15)
+    np.testing.assert_array_equal(grammar.embed(case.phrase), reading.vector)
+    assert [r.raw for r in grammar.parse_all(case.phrase)] == [case.raw]
+
+
+@pytest.mark.parametrize("case", [c for c in CASES if c.error is not None], ids=lambda c: f"{c.where} {c.phrase!r}")
+def test_rejected_phrase_has_its_error(case):
+    grammar = grammar_of(case)
+    error_type = getattr(adverbs, case.error)
+    for attempt in (grammar.parse, grammar.parse_all, grammar.embed):
+        with pytest.raises(error_type) as caught:
+            attempt(case.phrase)
+        error = caught.value
+        assert type(error).__name__ == case.error
+        assert error.phrase == case.phrase
+        assert 1 <= error.column <= max(len(case.phrase), 1)
+        if case.column is not None:
+            assert error.column == case.column, error.message
+        assert error.message
