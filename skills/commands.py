@@ -83,5 +83,9 @@ def run_experiment_command(args: argparse.Namespace) -> int:
     plots = [] if args.no_plots else plot_results(results, out)
     print(format_table(results))
     print(f"wrote {path}" + "".join(f", {p}" for p in plots))
-    print(f"wall time {time.perf_counter() - started:.1f} s with {args.jobs} job(s)")
+    run = results["run"]
+    print(f"wall time {time.perf_counter() - started:.1f} s with {args.jobs} job(s); "
+          f"the trials took {run['trial_cpu_time_s']:.1f} s of CPU; "
+          f"load average at the end {run['load_average'][0]:.1f}" if run.get("load_average")
+          else f"wall time {time.perf_counter() - started:.1f} s with {args.jobs} job(s)")
     return EXIT_OK

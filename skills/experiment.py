@@ -143,6 +143,7 @@ def run_trial(task_name: str, index: int, seed: int, noise: Sequence[float], reg
     from skills.labels import fit_grounding, generate_pairs
     from skills.searchers.adverb import AdverbSearch
 
+    cpu_started = time.process_time()
     task = _task(task_name)
     skill = _skill(task_name)
     trial_seq = _child(np.random.SeedSequence(seed), index)
@@ -182,6 +183,7 @@ def run_trial(task_name: str, index: int, seed: int, noise: Sequence[float], reg
                 level_out[name] = _summary(result, keep_trace and level_index == 0,
                                            keep_path and level_index == 0)
         out["adverb"].append(level_out)
+    out["cpu_s"] = time.process_time() - cpu_started
     return out
 
 
@@ -198,6 +200,9 @@ def _stats(runs: list[dict]) -> dict:
         "paper_episodes_mean": float(paper.mean()),
         "paper_episodes_median": float(np.median(paper)),
         "paper_episodes_std": sd(paper),
+        "paper_episodes_mean_when_converged": (
+            float(paper[paper_converged].mean()) if paper_converged.any() else None
+        ),
         "converged_fraction": float(converged.mean()),
         "paper_converged_fraction": float(paper_converged.mean()),
         "final_error_median": float(np.median([r["final_error"] for r in runs])),
@@ -270,7 +275,9 @@ def run_experiment(config: ExperimentConfig, progress="stderr") -> dict:
         for i in range(trials)
     )
     per_trial = []
+    cpu = 0.0
     for done, trial in enumerate(jobs, start=1):
+        cpu += trial.pop("cpu_s")
         per_trial.append(trial)
         _progress(done, trials, started, progress)
     wall = time.perf_counter() - started
@@ -310,10 +317,10 @@ def run_experiment(config: ExperimentConfig, progress="stderr") -> dict:
         "convergence_error": task.convergence_error,
         "rollouts_per_update": task.rollouts_per_update,
         "budget": {"max_episodes": task.max_episodes, "max_corrections": task.max_corrections},
-        "per_trial": [
-            {k: v for k, v in t.items()} for t in per_trial
-        ],
-        "run": {"wall_time_s": wall, "jobs": config.jobs},
+        "per_trial": per_trial,
+        # Timings differ from run to run; everything above is the same for the same seed.
+        "run": {"wall_time_s": wall, "trial_cpu_time_s": cpu, "jobs": config.jobs,
+                "load_average": list(os.getloadavg()) if hasattr(os, "getloadavg") else None},
     }
 
 
@@ -414,22 +421,32 @@ def plot_results(results: dict, out_dir: str | Path, task: Task | None = None) -
 
     methods = list(results["methods"])
     if all("trace" in runs_of(m)[0] for m in methods):
-        horizon = int(max(np.percentile([r["episodes"] for r in runs_of(m)], 90) for m in methods)) + 2
+        horizon = int(max(max(r["episodes"] for r in runs_of(m)) for m in methods)) + 1
         horizon = max(horizon, 5)
-        fig, ax = plt.subplots(figsize=(6.4, 4.2))
+        fig, (ax, bx) = plt.subplots(1, 2, figsize=(11.0, 4.2))
         x = np.arange(1, horizon + 1)
         for name in methods:
-            curves = _error_curves(runs_of(name), horizon)
+            runs = runs_of(name)
+            curves = _error_curves(runs, horizon)
             low, mid, high = np.percentile(curves, [25, 50, 75], axis=0)
             ax.plot(x, mid, color=colours.get(name), label=LABELS.get(name, name))
             ax.fill_between(x, low, high, color=colours.get(name), alpha=0.2, linewidth=0)
+            done = np.array([r["episodes"] if r["converged"] else np.inf for r in runs])
+            bx.step(x, (done[None, :] <= x[:, None]).mean(axis=1), where="post",
+                    color=colours.get(name), label=LABELS.get(name, name))
         ax.axhline(task.convergence_error, color="red", linestyle="--", linewidth=1,
-                   label="always converged below")
+                   label="converged whenever below")
+        for axis in (ax, bx):
+            axis.set_xscale("log")
+            axis.set_xlabel("episodes (every execution)")
         ax.set_yscale("log")
-        ax.set_xlabel("episodes (executions)")
-        ax.set_ylabel("error of the current estimate (range-scaled)")
-        ax.set_title(f"{results['task']}: median and quartiles over {results['trials']} trials")
-        ax.legend(fontsize=8)
+        ax.set_ylabel("error of the current estimate")
+        ax.set_title("error: median and quartiles")
+        bx.set_ylabel("fraction of trials converged")
+        bx.set_ylim(0, 1.02)
+        bx.set_title("converged by the task's test")
+        ax.legend(fontsize=7)
+        fig.suptitle(f"{results['task']}: {results['trials']} trials, noise {results['noise'][0]:g}")
         fig.tight_layout()
         path = out_dir / "error_curves.png"
         fig.savefig(path, dpi=120)

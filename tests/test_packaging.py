@@ -92,14 +92,25 @@ def test_every_package_of_the_checkout_is_in_the_wheel(wheel):
                          f"[tool.setuptools] packages in pyproject.toml): {missing}")
 
 
-def test_every_grammar_file_is_in_the_wheel(wheel):
+def _data_files(package: str, folder: Path):
+    """Wheel names of the non-Python files of a package (its sub-packages list their own)."""
+    for path in folder.rglob("*"):
+        relative = path.relative_to(folder)
+        inner = [folder.joinpath(*relative.parts[:i]) for i in range(1, len(relative.parts))]
+        if (not path.is_file() or path.suffix in (".py", ".pyc") or "__pycache__" in relative.parts
+                or any((part / "__init__.py").exists() for part in inner)):
+            continue
+        yield path, "/".join([*package.split("."), *relative.parts])
+
+
+def test_every_grammar_file_and_data_file_is_in_the_wheel(wheel):
     names = set(zipfile.ZipFile(wheel).namelist())
-    data_files = [path for path in (CHECKOUT / "grammars").iterdir()
-                  if path.is_file() and path.suffix not in (".py", ".pyc")]
-    assert data_files, "the checkout ships no grammar files"
-    missing = [path.name for path in data_files
-               if f"adverbs/grammars/{path.name}" not in names]
-    assert not missing, f"grammar files missing from the wheel (package-data): {missing}"
+    assert any(path.suffix == ".ccg" for path in (CHECKOUT / "grammars").iterdir()), \
+        "the checkout ships no grammar files"
+    missing = [str(path) for package, folder in _package_dirs().items()
+               for path, name in _data_files(package, folder) if name not in names]
+    assert not missing, ("files missing from the wheel (add them to "
+                         f"[tool.setuptools.package-data]): {missing}")
 
 
 LOAD_EVERY_GRAMMAR = r"""

@@ -5,10 +5,14 @@ from __future__ import annotations
 import contextlib
 import io
 import json
+import os
 import re
 import subprocess
 import sys
+import time
 from pathlib import Path
+
+import pytest
 
 from adverbs import load_grammar
 from adverbs.cli import main
@@ -137,3 +141,49 @@ def test_a_bare_command_name_works_when_it_is_no_lexicon_word():
     out = session("help", "higher", "quit", "lower").stdout
     assert "Commands:" in out and "meaning: 2·higher" in out
     assert "lower" not in out.split("meaning: 2·higher")[1]
+
+
+def _read_until(descriptor: int, marker: bytes, timeout: float = 20.0) -> bytes:
+    import select
+
+    received = b""
+    deadline = time.monotonic() + timeout
+    while marker not in received and time.monotonic() < deadline:
+        ready, _, _ = select.select([descriptor], [], [], 0.1)
+        if ready:
+            try:
+                chunk = os.read(descriptor, 4096)
+            except OSError:
+                break
+            if not chunk:
+                break
+            received += chunk
+    return received
+
+
+@pytest.mark.skipif(not hasattr(os, "openpty"), reason="needs a pseudo-terminal")
+def test_on_a_terminal_the_prompt_completes_words_and_recalls_history():
+    import pty
+
+    leader, follower = pty.openpty()
+    environment = dict(os.environ, ADVERBS_HISTORY="", TERM="xterm")
+    process = subprocess.Popen([sys.executable, "-m", "adverbs", "repl", "-g", "fetch-slide"],
+                               stdin=follower, stdout=follower, stderr=follower, cwd=CHECKOUT,
+                               env=environment, close_fds=True)
+    os.close(follower)
+    try:
+        assert b"adverbs> " in _read_until(leader, b"adverbs> ")
+        os.write(leader, b"much more to th\t")
+        _read_until(leader, b"e", timeout=2)
+        os.write(leader, b"l\t\n")
+        first = _read_until(leader, b"adverbs> ")
+        assert b"phrase: much more to the left" in first and b"meaning: 3\xc2\xb7left" in first
+        os.write(leader, b"\x1b[A\n")
+        again = _read_until(leader, b"adverbs> ")
+        assert b"phrase: much more to the left" in again
+        os.write(leader, b":quit\n")
+        assert process.wait(timeout=20) == 0
+    finally:
+        if process.poll() is None:
+            process.kill()
+        os.close(leader)

@@ -4,6 +4,9 @@ Error: the distance between outcome and target with both coordinates scaled by t
 ``‖(r - τ*) / (high - low)‖₂`` (3 s and 30 m), so a second and two metres weigh alike and the
 reward of the reward-based searchers is its negative.
 
+Reward-based searchers start with a standard deviation of a quarter of each range, never
+explore less than a tenth of it nor more than half.
+
 Convergence: the noiseless simulated person has nothing to say about the execution against the
 target, every axis within Algorithm 1's no-adverb threshold (see
 :mod:`skills.ball_throw.labeller`). The same test ends every method's search. The no-adverb
@@ -83,4 +86,9 @@ def make_task() -> Task:
         rollouts_per_update=10,
         paper={"pi2cma": 34.1, "asg": 2.1, "adverb_worth": 16.4},
         trials=100,
+        # Initial exploration a quarter of each range, as in the notes' probe; the floor of a
+        # tenth of each range is the best of the floors tried (0.001 to 0.25 of the range):
+        # PI²-CMA's h = 10 weights collapse the covariance within a few updates, and a low
+        # floor leaves the mean to crawl (0.01: 53 rollouts on average, 0.1: 27).
+        exploration=(0.25, 0.1, 0.5),
     )
