@@ -32,7 +32,8 @@ def register_experiment(subparsers) -> None:
                              "(default: the task's, mlp for ball-throw)")
     parser.add_argument("--noise", type=float, nargs="+", default=None, metavar="LEVEL",
                         help="label noise levels; the table shows the first "
-                             "(default: 0 0.1 0.2 0.3)")
+                             "(default: 0 0.1 0.2 0.3). With --labels or --model the noise "
+                             "reaches only the corrections, not the grounding's labels")
     parser.add_argument("--methods", nargs="+", default=None, metavar="METHOD",
                         help="methods to run (default: asg asg-halving asg-projected pi2cma cmaes cem)")
     parser.add_argument("--jobs", type=int, default=1, help="trials run in parallel (joblib)")

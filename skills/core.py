@@ -195,6 +195,9 @@ class Task:
         PI²-CMA's K (10 for Ball-Throw, 5 for Fetch Slide).
     paper : dict
         The paper's figures, ``{"pi2cma": 34.1, "asg": 2.1}``, printed beside ours.
+    extra : dict
+        Anything else; ``extra["plots"]``, a callable ``(results, out_dir) -> list of paths``,
+        adds the task's own plots to the experiment's.
     trials : int
         How many trials the experiment runs when the user names no number.
     max_corrections : int

@@ -34,7 +34,7 @@ import os
 import sys
 import tempfile
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
 from typing import Sequence
@@ -232,8 +232,9 @@ def _fixed_grounding(config: ExperimentConfig, task: Task, regressor: str):
 
         grammar = _grammar(config.task)
         pairs = load_labels(config.labels, grammar, task.task_space)
-        seed = int(np.random.default_rng(_child(np.random.SeedSequence(config.seed), 2**31)).integers(2**31 - 1))
-        return fit_grounding(pairs, grammar, task.task_space, regressor, random_state=seed)
+        rng = np.random.default_rng(_child(np.random.SeedSequence(config.seed), 2**31))
+        return fit_grounding(pairs, grammar, task.task_space, regressor,
+                             random_state=int(rng.integers(2**31 - 1)))
     return None
 
 
@@ -256,10 +257,10 @@ def run_experiment(config: ExperimentConfig, progress="stderr") -> dict:
     if unknown:
         raise ValueError(f"unknown method(s) {unknown}; known: {', '.join(METHODS)}")
     methods = tuple(m for m in METHODS if m in config.methods)
-    noise = tuple(float(n) for n in config.noise) or (0.0,)
+    noise = tuple(dict.fromkeys(float(n) for n in config.noise)) or (0.0,)
     if any(not math.isfinite(n) or n < 0 for n in noise):
         raise ValueError(f"noise levels must be non-negative numbers, got {list(noise)}")
-    if any(m in ADVERB_METHODS for m in methods) and config.regressor is not None and not (config.model):
+    if any(m in ADVERB_METHODS for m in methods) and config.regressor is not None and not config.model:
         from adverbs.grounding import make_regressor
 
         make_regressor(regressor)
@@ -347,7 +348,7 @@ def format_table(results: dict) -> str:
         )
     for key, value in results.get("adverb_worth", {}).items():
         reward, adverb = key.split("/")
-        if value is None:
+        if value is None or reward == "cem":
             continue
         line = (f"one adverb ({LABELS.get(adverb, adverb)}) is worth {value:.1f} "
                 f"{LABELS.get(reward, reward)} reward samples")
@@ -400,7 +401,11 @@ def _error_curves(runs: list[dict], horizon: int) -> np.ndarray:
 
 
 def plot_results(results: dict, out_dir: str | Path, task: Task | None = None) -> list[Path]:
-    """Draw the error curves (Fig. 1c), one trial's search (Fig. 1b) and episodes by noise."""
+    """Draw the error curves (Fig. 1c), one trial's search (Fig. 1b) and episodes by noise.
+
+    A task may add its own plots as ``task.extra["plots"]``, a callable
+    ``(results, out_dir) -> list of paths``.
+    """
     import matplotlib
 
     matplotlib.use("Agg")
@@ -516,4 +521,7 @@ def plot_results(results: dict, out_dir: str | Path, task: Task | None = None) -
         fig.savefig(path, dpi=120)
         plt.close(fig)
         written.append(path)
+    task_plots = task.extra.get("plots")
+    if callable(task_plots):
+        written.extend(task_plots(results, out_dir) or [])
     return written

@@ -12,8 +12,10 @@ Episodes are counted two ways:
     (the start, or the initial mean), each rollout, and each evaluation of a reward-based
     searcher's mean after an update.
 ``paper_episodes``
-    the paper's convention: for an adverb search the phrases given (turns of feedback); for a
-    reward-based search ``K × updates`` until its *mean* is judged converged.
+    the paper's convention: for an adverb search the turns of feedback (a noisy person may
+    say nothing about an execution that is not converged; the search then stays put, the
+    same τ runs again and the silent turn counts); for a reward-based search ``K × updates``
+    until its *mean* is judged converged.
 
 A search that exhausts its budget is not converged; its counts are then the budget it used
 (a lower bound on what it would have needed).

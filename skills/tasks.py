@@ -26,4 +26,8 @@ def get_task(name: str) -> Task:
     except KeyError:
         raise UnknownTaskError(f"unknown task {name!r}; known tasks: {', '.join(sorted(TASKS))}") from None
     module, _, attribute = target.partition(":")
-    return getattr(import_module(module), attribute)()
+    try:
+        factory = getattr(import_module(module), attribute)
+    except (ImportError, AttributeError) as exc:
+        raise UnknownTaskError(f"task {name!r} is unavailable: cannot load {target} ({exc})") from None
+    return factory()

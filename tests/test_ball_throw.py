@@ -5,6 +5,8 @@ from __future__ import annotations
 import gymnasium as gym
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from adverbs import load_grammar
 from skills.ball_throw import ENV_ID, physics
@@ -157,3 +159,30 @@ def test_gymnasium_env_is_registered_and_follows_the_api():
     env.reset(seed=1)
     _, reward, *_ = env.step(np.array([1.0, -15.0]))
     assert reward < 0
+
+
+def test_env_can_be_made_by_module_prefix():
+    env = gym.make(f"skills.ball_throw:{ENV_ID}")
+    observation, _ = env.reset(seed=0)
+    assert TASK_SPACE.contains(observation)
+
+
+times = st.floats(1.0, 4.0, allow_nan=False)
+heights = st.floats(-15.0, 15.0, allow_nan=False)
+
+
+@settings(max_examples=200)
+@given(times, heights, times, heights)
+def test_every_phrase_parses_back_to_the_levels_meant(t1, y1, t2, y2):
+    grammar = load_grammar("ball-throw")
+    labeller = BallThrowLabeller(grammar)
+    levels = algorithm1([t1, y1], [t2, y2])
+    phrase = labeller.describe([t1, y1], [t2, y2])
+    assert (phrase is None) == (levels == (0, 0))
+    if phrase is not None:
+        assert tuple(int(v) for v in grammar.parse(phrase).raw) == labeller.raw(levels)
+    # the sign says which way the second throw lies
+    if levels[0]:
+        assert (levels[0] > 0) == (t2 < t1)
+    if levels[1]:
+        assert (levels[1] > 0) == (y2 > y1)

@@ -5,7 +5,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from adverbs import load_grammar
+from skills.ball_throw.task import make_task
+from skills.search import run_search
 from skills.searchers import CEM, CMAES, PI2CMA
+from skills.searchers.adverb import AdverbSearch
 from skills.searchers.pi2cma import clip_eigenvalues, probability_weights
 
 OPTIMUM = np.array([1.0, -2.0, 0.5])
@@ -126,11 +130,6 @@ def test_cem_moves_towards_the_optimum():
 
 
 # --- the search loop and the adverb searcher -------------------------------------------------
-
-from adverbs import load_grammar  # noqa: E402
-from skills.ball_throw.task import make_task  # noqa: E402
-from skills.search import run_search  # noqa: E402
-from skills.searchers.adverb import AdverbSearch  # noqa: E402
 
 
 class FixedStep:

@@ -28,11 +28,14 @@ Errata fixed against the printed algorithm:
    when the second throw is later; a later arrival means a slower throw, so it flips the
    *time* level: ``t_adv <- -t_adv``. Without the fix the time axis always said "faster" and
    the height's sign depended on the time.
-3. *Positive means the positive pole.* With both fixes the levels are signed on the grammar's
-   poles: ``+speed`` = "faster" (the second throw arrives earlier), ``+height`` = "higher".
-   The printed comments ("slower, not faster"; "higher, not lower") are inconsistent with their
-   own tests for the height (``δτ_1 <= 0`` means the second throw is *lower*); the sign here
-   follows the geometry.
+3. *The height's comment.* The printed flip ``if δτ_1 <= 0 then y_adv <- -y_adv`` carries the
+   comment "higher, not lower", but ``δτ_1 <= 0`` means the second throw is *lower* and the
+   flip makes the level say so. The test is kept and the comment read as "lower, not
+   higher". The levels are thus signed on the grammar's poles: ``+speed`` = "faster" (the
+   second throw arrives earlier), ``+height`` = "higher".
+
+"First" is the execution the thresholds are taken at: in a search, the execution just seen
+(the target is "second"), in the training pairs the first of the pair.
 
 The levels become words (``"a little faster and much higher"``) and every phrase this labeller
 writes parses back through the ``ball-throw`` grammar to the levels it meant.

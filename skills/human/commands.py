@@ -31,7 +31,7 @@ from skills.labels import LabelFileError
 
 EXIT_OK, EXIT_REJECTED, EXIT_USAGE, EXIT_INTERRUPTED = 0, 1, 2, 130
 FILE_ERRORS = (AdverbError, LabelFileError, JournalError, TaskParameterError, OSError,
-               LookupError, RuntimeError)
+               LookupError)
 
 
 def task_names() -> list[str]:
@@ -40,17 +40,11 @@ def task_names() -> list[str]:
     return sorted(TASKS)
 
 
-class TaskUnavailableError(RuntimeError):
-    """A registered task whose code cannot be imported here."""
-
-
 def make_task(name: str):
+    """The registered task ``name``; an unknown or unloadable one raises ``LookupError``."""
     from skills.tasks import get_task
 
-    try:
-        return get_task(name)
-    except ImportError as error:
-        raise TaskUnavailableError(f"the task {name!r} cannot be loaded ({error})") from None
+    return get_task(name)
 
 
 def _fail(command: str, error: BaseException) -> int:

@@ -52,8 +52,8 @@ class AdverbSearch:
     start : array_like
         τ₀.
     update : {"asg", "halving", "projected"}
-        The paper's plain update, the halving one or the halving and projected one (see the
-        module docstring).
+        The paper's plain update or one of the updates that read the phrases' history (see
+        the module docstring).
     shrink : float
         The factor ``s_i`` is multiplied by on each sign flip (0.5 halves).
     """
