@@ -326,3 +326,22 @@ def test_the_journal_keeps_comments_and_refuses_a_corrupt_middle_line(tmp_path):
     with pytest.raises(JournalError, match=r"j\.jsonl:5"):
         journal.recover()
     assert journal.path.read_bytes() == before
+
+
+# pictures -------------------------------------------------------------------------------------
+
+def test_a_drawn_throw_is_the_flight_that_meets_the_wall_where_and_when_it_hit(tmp_path):
+    from skills.ball_throw.physics import trajectory
+    from skills.ball_throw.render import flight, render_execution, render_pair
+    from skills.ball_throw.skill import launch_velocity
+
+    for hit in ([1.0, -15.0], [2.5, 3.0], [4.0, 15.0]):
+        s, x, h = flight(*hit)
+        assert (s[-1], x[-1]) == (hit[0], 1.0) and h[-1] == pytest.approx(hit[1], abs=1e-12)
+        simulated = trajectory(launch_velocity(hit), samples=len(s))
+        assert np.allclose(np.stack([x, h], axis=1), simulated, atol=1e-9)
+    one = render_execution([2.0, 3.0], [3.1, -5.0], tmp_path / "one.png", title="execution 0")
+    two = render_pair([2.0, 3.0], [1.3, 10.0], tmp_path / "pair.png")
+    for picture in (one, two):
+        assert picture.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["one.png", "pair.png"]

@@ -7,7 +7,6 @@ grammar through ``importlib.resources``, which is what an installed copy does.
 
 from __future__ import annotations
 
-import importlib.util
 import json
 import os
 import shutil
@@ -45,12 +44,12 @@ def _copy_source(destination: Path) -> Path:
 
 
 def _build_wheel(source: Path, out: Path) -> Path:
-    if importlib.util.find_spec("build") is not None:
-        command = [sys.executable, "-m", "build", "--wheel", "--outdir", str(out), str(source)]
-    else:
-        command = [sys.executable, "-m", "pip", "wheel", "--no-deps", "--quiet",
-                   "--wheel-dir", str(out), str(source)]
-    result = subprocess.run(command, capture_output=True, text=True, timeout=300)
+    # pip is in every venv; run it from the copy's folder so that nothing in the checkout (a
+    # stray build/ folder, say) shadows the build tools.
+    command = [sys.executable, "-m", "pip", "wheel", "--no-deps", "--quiet",
+               "--wheel-dir", str(out), str(source)]
+    result = subprocess.run(command, capture_output=True, text=True, timeout=300,
+                            cwd=source.parent)
     assert result.returncode == 0, f"wheel build failed:\n{result.stdout}\n{result.stderr}"
     wheels = sorted(out.glob("adverbs-*.whl"))
     assert len(wheels) == 1, wheels

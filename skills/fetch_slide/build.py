@@ -51,7 +51,7 @@ SEARCH_STD = np.concatenate([np.full(2 * N_BASIS, 0.03), [0.03, 0.03], [0.1]])
 MIN_PUCK_MOVE = 1e-3
 """A puck that moved less than this (metres) was not touched."""
 
-MAX_KEPT_OUTCOME_STEP = 0.005
+MAX_KEPT_OUTCOME_STEP = 0.01
 """Training pairs are thinned to one per square of this side (metres) in outcome space."""
 
 KEPT_MARGIN = 0.03
@@ -310,6 +310,8 @@ def provenance(
         "complete": len(records) == len(grid),
         "training_pairs": n_pairs,
         "episodes": int(sum(g["episodes"] for g in per_goal)),
+        "search_core_seconds": float(sum(records[i].get("seconds", 0.0) for i in records)),
+        "thinning": {"cell": MAX_KEPT_OUTCOME_STEP, "margin": KEPT_MARGIN},
         "per_goal": per_goal,
         "per_goal_summary": {
             "median_best_distance": float(np.median(finite)) if finite.size else None,

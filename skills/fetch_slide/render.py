@@ -204,7 +204,7 @@ def accuracy_map(
     pts = to_picture(np.asarray(taus))
     cm = 100 * np.asarray(distances)
     sc = ax.scatter(pts[:, 0], pts[:, 1], c=cm, cmap="viridis_r", s=18, vmin=0,
-                    vmax=max(5.0, float(np.percentile(cm, 95))), zorder=4, edgecolors="none")
+                    vmax=max(0.5, float(np.percentile(cm, 99))), zorder=4, edgecolors="none")
     fig.colorbar(sc, ax=ax, label="error (cm)", shrink=0.7)
     fig.tight_layout()
     return _save(fig, path, dpi)
