@@ -94,3 +94,14 @@ def test_an_interrupted_build_resumes_to_the_same_skill(tmp_path, monkeypatch):
     other = build.BuildConfig(goals=4, seed=4, budget=7, rollouts=4)
     with pytest.raises(build.CheckpointError, match="belongs to a build"):
         build.build(other, tmp_path / "c.npz", tmp_path / "b.jsonl", progress=lambda m: None)
+
+
+@pytest.mark.parametrize("option, value, message", [("--budget", "5", "--budget must be at least"),
+                                                    ("--goals", "2", "--goals must be at least 4")])
+def test_build_skill_refuses_settings_that_cannot_build(tmp_path, capsys, option, value, message):
+    from adverbs.cli import main
+
+    status = main(["build-skill", "fetch-slide", option, value, "--out", str(tmp_path / "s.npz")])
+    assert status == 2
+    assert message in capsys.readouterr().err
+    assert not list(tmp_path.iterdir())

@@ -62,6 +62,10 @@ def run_build_skill(args: argparse.Namespace) -> int:
     out = args.out or _default_out()
     checkpoint = args.checkpoint or out.with_suffix(".checkpoint.jsonl")
     config = BuildConfig(goals=args.goals, seed=args.seed, budget=args.budget)
+    if config.goals < 4:
+        print(f"adverbs build-skill: --goals must be at least 4 (a 2 x 2 grid), got {config.goals}",
+              file=sys.stderr)
+        return EXIT_USAGE
     least = len(DEMONSTRATIONS) + config.rollouts
     if config.budget < least:
         print(f"adverbs build-skill: --budget must be at least {least}", file=sys.stderr)
