@@ -207,6 +207,8 @@ class Task:
     exploration : tuple of float
         Reward-based searchers' initial, smallest and largest standard deviation, each as a
         fraction of every coordinate's range.
+    error_label : str
+        What ``error`` measures, for the plots' axes ("distance to the target (m)").
     """
 
     name: str
@@ -226,3 +228,4 @@ class Task:
     max_corrections: int = 20
     max_episodes: int = 500
     exploration: tuple[float, float, float] = (0.25, 0.01, 0.5)
+    error_label: str = "error"

@@ -445,7 +445,7 @@ def plot_results(results: dict, out_dir: str | Path, task: Task | None = None) -
             axis.set_xscale("log")
             axis.set_xlabel("episodes (every execution)")
         ax.set_yscale("log")
-        ax.set_ylabel("error of the current estimate")
+        ax.set_ylabel(f"{task.error_label} of the current estimate")
         ax.set_title("error: median and quartiles")
         bx.set_ylabel("fraction of trials converged")
         bx.set_ylim(0, 1.02)

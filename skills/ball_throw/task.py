@@ -91,4 +91,5 @@ def make_task() -> Task:
         # PI²-CMA's h = 10 weights collapse the covariance within a few updates, and a low
         # floor leaves the mean to crawl (0.01: 53 rollouts on average, 0.1: 27).
         exploration=(0.25, 0.1, 0.5),
+        error_label="range-scaled distance",
     )

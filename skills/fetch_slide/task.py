@@ -105,4 +105,9 @@ def make_task() -> Task:
         paper={"pi2cma": 16.3, "asg": 3.6, "adverb_worth": 4.6},
         extra={"plots": plot_search_from_above},
         trials=18,
+        # The same exploration as Ball-Throw's: a floor of a tenth of each range gives PI²-CMA
+        # its best figures here too (18 trials, seed 0, paper_episodes: floor 0.01 -> 62.5,
+        # 0.05 -> 34.7, 0.1 -> 26.1), so the baseline is as strong as we can make it.
+        exploration=(0.25, 0.1, 0.5),
+        error_label="distance to the target (m)",
     )
