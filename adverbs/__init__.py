@@ -36,8 +36,6 @@ Categories and combinators: :mod:`adverbs.categories` (``Category.parse``, ``for
 
 from __future__ import annotations
 
-from pathlib import Path
-
 from adverbs.categories import Atom, Category, Functor
 from adverbs.derivation import Derivation
 from adverbs.errors import (

@@ -14,9 +14,7 @@ clipped into the box.
 
 from __future__ import annotations
 
-import os
 import pickle
-import tempfile
 import warnings
 from pathlib import Path
 from typing import Any, Sequence
@@ -28,6 +26,7 @@ from sklearn.exceptions import ConvergenceWarning
 from sklearn.pipeline import make_pipeline
 from sklearn.preprocessing import StandardScaler
 
+from adverbs.atomic import write_bytes
 from adverbs.errors import AdverbError
 
 __all__ = ["AdverbGrounding", "GroundingError", "REGRESSORS", "make_regressor", "load_grounding"]
@@ -215,7 +214,7 @@ class AdverbGrounding(RegressorMixin, BaseEstimator):
             "axes": tuple(self.axes),
             "estimator": self,
         }
-        _atomic_write_bytes(path, pickle.dumps(payload, protocol=pickle.HIGHEST_PROTOCOL))
+        write_bytes(path, pickle.dumps(payload, protocol=pickle.HIGHEST_PROTOCOL))
         return path
 
 
@@ -251,20 +250,3 @@ def load_grounding(path: str | Path, grammar: Any = None, axes: Sequence[str] | 
             f"not for axes {expected}"
         )
     return estimator
-
-
-def _atomic_write_bytes(path: Path, data: bytes) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "wb") as handle:
-            handle.write(data)
-            handle.flush()
-            os.fsync(handle.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except OSError:
-            pass
-        raise

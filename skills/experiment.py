@@ -28,11 +28,9 @@ numbers are the same for any ``jobs``.
 from __future__ import annotations
 
 import inspect
-import json
 import math
 import os
 import sys
-import tempfile
 import time
 from dataclasses import dataclass
 from functools import lru_cache
@@ -40,6 +38,8 @@ from pathlib import Path
 from typing import Sequence
 
 import numpy as np
+
+from adverbs.atomic import replacing, write_json
 
 from skills.core import Task
 from skills.search import run_search
@@ -369,23 +369,19 @@ def format_table(results: dict) -> str:
 
 def write_results(out_dir: str | Path, results: dict) -> Path:
     """Write ``out_dir/results.json`` atomically."""
-    out_dir = Path(out_dir)
-    out_dir.mkdir(parents=True, exist_ok=True)
-    path = out_dir / "results.json"
-    fd, tmp = tempfile.mkstemp(dir=out_dir, prefix=".results.", suffix=".tmp")
+    path = Path(out_dir) / "results.json"
+    write_json(path, results)
+    return path
+
+
+def _save_figure(fig, path: Path) -> Path:
+    import matplotlib.pyplot as plt
+
     try:
-        with os.fdopen(fd, "w", encoding="utf-8") as handle:
-            json.dump(results, handle, indent=1)
-            handle.write("\n")
-            handle.flush()
-            os.fsync(handle.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except OSError:
-            pass
-        raise
+        with replacing(path) as handle:
+            fig.savefig(handle, format="png", dpi=120)
+    finally:
+        plt.close(fig)
     return path
 
 
@@ -453,10 +449,7 @@ def plot_results(results: dict, out_dir: str | Path, task: Task | None = None) -
         ax.legend(fontsize=7)
         fig.suptitle(f"{results['task']}: {results['trials']} trials, noise {results['noise'][0]:g}")
         fig.tight_layout()
-        path = out_dir / "error_curves.png"
-        fig.savefig(path, dpi=120)
-        plt.close(fig)
-        written.append(path)
+        written.append(_save_figure(fig, out_dir / "error_curves.png"))
 
     first = per_trial[0]
     if task.task_space.dim == 2 and any("taus" in runs_of(m)[0] for m in methods):
@@ -492,10 +485,7 @@ def plot_results(results: dict, out_dir: str | Path, task: Task | None = None) -
         ax.set_title("one trial's search over the error contours (red: converged zone)")
         ax.legend(fontsize=7, loc="best")
         fig.tight_layout()
-        path = out_dir / "search_trial0.png"
-        fig.savefig(path, dpi=120)
-        plt.close(fig)
-        written.append(path)
+        written.append(_save_figure(fig, out_dir / "search_trial0.png"))
 
     adverb = [m for m in methods if m in ADVERB_METHODS]
     if adverb:
@@ -517,10 +507,7 @@ def plot_results(results: dict, out_dir: str | Path, task: Task | None = None) -
         ax.set_title(f"{results['task']}: episodes against label noise")
         ax.legend(fontsize=8)
         fig.tight_layout()
-        path = out_dir / "episodes_vs_noise.png"
-        fig.savefig(path, dpi=120)
-        plt.close(fig)
-        written.append(path)
+        written.append(_save_figure(fig, out_dir / "episodes_vs_noise.png"))
     task_plots = task.extra.get("plots")
     if callable(task_plots):
         written.extend(task_plots(results, out_dir) or [])

@@ -19,13 +19,13 @@ the grammar the file is loaded against. Blank lines and lines starting with ``#`
 from __future__ import annotations
 
 import json
-import os
-import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Iterable, Sequence
 
 import numpy as np
+
+from adverbs.atomic import write_text
 
 from skills.core import Task, TaskSpace
 
@@ -102,7 +102,7 @@ def save_labels(path: str | Path, pairs: Iterable[LabelledPair], grammar) -> Pat
             "grammar": grammar.name,
             "axes": list(grammar.axes),
         }))
-    _atomic_write_text(path, "".join(line + "\n" for line in lines))
+    write_text(path, "".join(line + "\n" for line in lines))
     return path
 
 
@@ -197,20 +197,3 @@ def fit_grounding(pairs: Sequence[LabelledPair], grammar, task_space: TaskSpace,
         axes=tuple(grammar.axes), grammar=grammar.name, random_state=random_state,
     )
     return grounding.fit(X, y)
-
-
-def _atomic_write_text(path: Path, text: str) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as handle:
-            handle.write(text)
-            handle.flush()
-            os.fsync(handle.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except OSError:
-            pass
-        raise

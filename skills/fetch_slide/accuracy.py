@@ -11,13 +11,14 @@ radius, per goal) and ``accuracy_map.png`` (each goal coloured by its error over
 from __future__ import annotations
 
 import argparse
-import json
 import os
 import sys
 import time
 from pathlib import Path
 
 import numpy as np
+
+from adverbs.atomic import write_json
 
 
 def held_out_accuracy(skill, goals: int, seed: int) -> dict:
@@ -69,10 +70,7 @@ def main(argv: list[str] | None = None) -> int:
         "goals_done": skill.provenance.get("goals_done"),
         "command": skill.provenance.get("command"),
     }
-    args.out.mkdir(parents=True, exist_ok=True)
-    tmp = args.out / ".accuracy.json.tmp"
-    tmp.write_text(json.dumps(report, indent=1) + "\n")
-    os.replace(tmp, args.out / "accuracy.json")
+    write_json(args.out / "accuracy.json", report)
     accuracy_map(args.out / "accuracy_map.png", np.asarray(report["taus"]),
                  np.asarray(report["distances"]), training=skill.outcomes,
                  title=f"held-out error (K={skill.n_neighbors})\nmedian "

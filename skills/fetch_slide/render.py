@@ -10,11 +10,12 @@ Every function draws with matplotlib's Agg backend and writes PNG files atomical
 
 from __future__ import annotations
 
-import os
 from pathlib import Path
 from typing import Sequence
 
 import numpy as np
+
+from adverbs.atomic import replacing
 
 from skills.fetch_slide.env import PUCK_RADIUS, PUCK_START, TABLE_X, TABLE_Y
 
@@ -101,14 +102,14 @@ def draw_target(ax, xy: Sequence[float]) -> None:
 
 
 def _save(fig, path: str | Path, dpi: int = 100) -> Path:
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp.png")
-    fig.savefig(tmp, dpi=dpi, format="png")
     import matplotlib.pyplot as plt
 
-    plt.close(fig)
-    os.replace(tmp, path)
+    path = Path(path)
+    try:
+        with replacing(path) as handle:
+            fig.savefig(handle, dpi=dpi, format="png")
+    finally:
+        plt.close(fig)
     return path
 
 

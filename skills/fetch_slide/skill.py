@@ -28,6 +28,8 @@ from typing import Any, Sequence
 
 import numpy as np
 
+from adverbs.atomic import replacing, write_text
+
 from skills.core import Outcome, TaskSpace
 from skills.fetch_slide import dmp
 from skills.fetch_slide.env import PUCK_START, Episode, FetchSlide, process_env
@@ -233,15 +235,10 @@ class FetchSlideSkill:
         """Write the training pairs (``.npz``) and the provenance (``.json``) atomically."""
         path = Path(path)
         provenance_path = Path(provenance_path) if provenance_path else path.with_suffix(".json")
-        path.parent.mkdir(parents=True, exist_ok=True)
-        tmp = path.with_name(path.name + ".tmp.npz")
-        np.savez_compressed(
-            tmp, outcomes=self.outcomes, thetas=self.thetas, n_neighbors=np.array(self.n_neighbors)
-        )
-        tmp.replace(path)
-        tmp_json = provenance_path.with_name(provenance_path.name + ".tmp")
-        tmp_json.write_text(json.dumps(self.provenance, indent=1, sort_keys=True) + "\n")
-        tmp_json.replace(provenance_path)
+        with replacing(path) as handle:
+            np.savez_compressed(handle, outcomes=self.outcomes, thetas=self.thetas,
+                                n_neighbors=np.array(self.n_neighbors))
+        write_text(provenance_path, json.dumps(self.provenance, indent=1, sort_keys=True) + "\n")
 
     @classmethod
     def load(
