@@ -9,8 +9,9 @@
     grammar-file error.
 ``adverbs grammars``
     Lists the shipped grammars with their axes and verbs.
-``adverbs repl --grammar NAME|PATH``
-    An interactive prompt (see :mod:`adverbs.repl`).
+``adverbs repl --grammar NAME|PATH [--model FILE]``
+    An interactive prompt (see :mod:`adverbs.repl`); ``--model`` loads a saved grounding for
+    its ``:apply PHRASE at TAU`` command.
 """
 
 from __future__ import annotations
@@ -57,6 +58,8 @@ def register(subparsers) -> None:
         description="Type phrases and see their derivations; ':help' lists the commands.",
     )
     _add_grammar_argument(repl)
+    repl.add_argument("--model", metavar="FILE",
+                      help="a grounding saved by 'adverbs fit', for ':apply PHRASE at TAU'")
     repl.set_defaults(func=run_repl)
 
 
@@ -164,4 +167,11 @@ def run_repl(args: argparse.Namespace) -> int:
     grammar = load_for_command(args)
     if grammar is None:
         return EXIT_USAGE
-    return PhraseShell(grammar, grammar_spec=args.grammar, extras=list(args.extra)).run()
+    shell = PhraseShell(grammar, grammar_spec=args.grammar, extras=list(args.extra))
+    if args.model:
+        try:
+            shell.use_grounding(args.model)
+        except AdverbError as error:
+            print(f"adverbs: {error}", file=sys.stderr)
+            return EXIT_USAGE
+    return shell.run()

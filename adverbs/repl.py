@@ -96,13 +96,16 @@ class PhraseShell:
         Where lines come from and answers go (default: the process's).
     interactive : bool, optional
         Whether to show a prompt and use readline; by default, when ``stdin`` is a terminal.
+    grounding : AdverbGrounding, optional
+        The grounding ``:apply`` uses (``:model`` replaces it).
     """
 
     commands: dict[str, Command] = {}
 
     def __init__(self, grammar, *, grammar_spec: str | None = None,
                  extras: Sequence[str] = (), stdin: TextIO | None = None,
-                 stdout: TextIO | None = None, interactive: bool | None = None):
+                 stdout: TextIO | None = None, interactive: bool | None = None,
+                 grounding=None, model_path: str | None = None):
         self.grammar = grammar
         self.grammar_spec = grammar_spec or grammar.name
         self.extras = list(extras)
@@ -112,6 +115,8 @@ class PhraseShell:
         self.show_derivation = True
         self.as_json = False
         self.finished = False
+        self.grounding = grounding
+        self.model_path = model_path
         self._entries = lexicon_phrases(grammar)
 
     @classmethod
@@ -236,6 +241,13 @@ class PhraseShell:
         self.grammar, self.grammar_spec, self.extras = grammar, spec, list(extras)
         self._entries = lexicon_phrases(grammar)
 
+    def use_grounding(self, path: str) -> None:
+        """Load the grounding saved at ``path`` for ``:apply``; it must fit the grammar's axes."""
+        from adverbs.grounding import load_grounding
+
+        self.grounding = load_grounding(path, grammar=self.grammar)
+        self.model_path = path
+
 
 def _on_off(argument: str, current: bool, what: str) -> bool:
     word = argument.lower()
@@ -310,6 +322,58 @@ def _grammar(shell: PhraseShell, argument: str) -> str:
     return f"{text}\n  loaded from: {shell.grammar_spec}{extras}"
 
 
+def _describe_grounding(shell: PhraseShell) -> str:
+    grounding = shell.grounding
+    regressor = grounding.regressor
+    name = regressor if isinstance(regressor, str) else type(regressor).__name__
+    text = f"grounding {shell.model_path}: {name} over the axes {', '.join(grounding.axes)}"
+    if grounding.low is not None and grounding.high is not None:
+        box = " × ".join(f"[{lo:g}, {hi:g}]" for lo, hi in zip(grounding.low, grounding.high))
+        text += f"; steps stay inside {box}"
+    return text
+
+
+def _model(shell: PhraseShell, argument: str) -> str:
+    if argument:
+        shell.use_grounding(argument)
+        return f"loaded {_describe_grounding(shell)}"
+    if shell.grounding is None:
+        return "no grounding loaded; usage: :model FILE (a grounding saved by 'adverbs fit')"
+    return _describe_grounding(shell)
+
+
+def _apply(shell: PhraseShell, argument: str) -> str:
+    phrase, at, where = argument.rpartition(" at ")
+    if not at or not phrase.strip() or not where.strip():
+        return "usage: :apply PHRASE at TAU, e.g. ':apply a little higher at 2.5, 3'"
+    grounding = shell.grounding
+    if grounding is None:
+        return "no grounding loaded: start with 'adverbs repl --model FILE' or use :model FILE"
+    if tuple(grounding.axes) != tuple(shell.grammar.axes):
+        return (f"the grounding was fitted for the axes {', '.join(grounding.axes)}, the "
+                f"grammar has {', '.join(shell.grammar.axes)}; :load its grammar or :model "
+                f"another file")
+    try:
+        tau = [float(v) for v in where.replace("[", " ").replace("]", " ").replace(",", " ").split()]
+    except ValueError:
+        return f"TAU must be numbers, got {where.strip()!r}"
+    if len(tau) != grounding.n_tau_:
+        return f"TAU needs {grounding.n_tau_} numbers, got {len(tau)}"
+    if grounding.low is not None and grounding.high is not None:
+        for index, (value, lo, hi) in enumerate(zip(tau, grounding.low, grounding.high), 1):
+            if not lo <= value <= hi:
+                return f"TAU's coordinate {index} = {value:g} lies outside [{lo:g}, {hi:g}]"
+    phrase = phrase.strip()
+    try:
+        reading = shell.grammar.parse(phrase)
+    except AdverbError as error:
+        return printing.format_error(phrase, error)
+    step = grounding.step(tau, reading.vector)
+    moved = ", ".join(f"{t + d:.4g}" for t, d in zip(tau, step))
+    return (f"{reading.meaning} at τ = [{', '.join(f'{t:.4g}' for t in tau)}]: "
+            f"δτ = [{', '.join(f'{d:+.4g}' for d in step)}], τ' = [{moved}]")
+
+
 for _name, _function, _usage, _summary in [
     ("help", _help, ":help [COMMAND]", "list the commands, or explain one"),
     ("axes", _axes, ":axes", "list the axes with their pole words"),
@@ -320,6 +384,10 @@ for _name, _function, _usage, _summary in [
     ("grammar", _grammar, ":grammar", "show the current grammar"),
     ("load", _load, ":load NAME|PATH", "switch to another grammar (by name or file)"),
     ("extend", _extend, ":extend PATH", "load an extra axis file over the current grammar"),
+    ("model", _model, ":model [FILE]",
+     "load a grounding saved by 'adverbs fit' (or show the one loaded)"),
+    ("apply", _apply, ":apply PHRASE at TAU",
+     "show the step δτ the grounding gives for PHRASE at the task parameter TAU"),
     ("quit", _quit, ":quit", "leave (end of input does too)"),
 ]:
     PhraseShell.register_command(_name, _function, usage=_usage, summary=_summary)

@@ -345,3 +345,28 @@ def test_a_drawn_throw_is_the_flight_that_meets_the_wall_where_and_when_it_hit(t
     for picture in (one, two):
         assert picture.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["one.png", "pair.png"]
+
+
+# the REPL -------------------------------------------------------------------------------------
+
+def test_repl_apply_shows_the_step_a_saved_grounding_gives(tmp_path, cli):
+    from adverbs.grounding import load_grounding
+
+    labels, model = tmp_path / "labels.jsonl", tmp_path / "model.pkl"
+    assert cli("label", "ball-throw", "--simulated", "--pairs", "30",
+               "--out", str(labels)).returncode == 0
+    assert cli("fit", "ball-throw", "--labels", str(labels), "--regressor", "svr",
+               "--out", str(model)).returncode == 0
+    lines = (":apply much higher at 2.5, 0\n:apply a little fastr at 2 0\n"
+             ":apply higher at 9 0\n:load fetch-slide\n:apply higher at 1.3 0.7\n")
+    run = cli("repl", "-g", "ball-throw", "--model", str(model), input=lines)
+    assert run.returncode == 0, run.stderr
+    answers = run.stdout.splitlines()
+    step = load_grounding(model).step([2.5, 0.0], load_grammar("ball-throw").embed("much higher"))
+    assert answers[0] == (f"3·higher at τ = [2.5, 0]: δτ = [{step[0]:+.4g}, {step[1]:+.4g}], "
+                          f"τ' = [{2.5 + step[0]:.4g}, {step[1]:.4g}]")
+    assert step[1] > 0
+    assert "unknown word 'fastr'" in run.stdout and "lies outside [1, 4]" in run.stdout
+    assert "fitted for the axes speed, height" in answers[-1]
+    wrong = cli("repl", "-g", "fetch-slide", "--model", str(model))
+    assert wrong.returncode == 2 and "fitted for the grammar 'ball-throw'" in wrong.stderr

@@ -16,12 +16,12 @@ from __future__ import annotations
 
 import io
 import os
-import tempfile
 from pathlib import Path
 from typing import Sequence
 
 import numpy as np
 
+from adverbs.atomic import write_bytes
 from skills.ball_throw.physics import GRAVITY, WALL_DISTANCE
 from skills.ball_throw.skill import TASK_SPACE
 
@@ -110,19 +110,10 @@ def _draw_time_view(ax, results, colours, names, target, limits) -> None:
 
 
 def _save(fig, path: str | os.PathLike[str]) -> Path:
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
     buffer = io.BytesIO()
     fig.savefig(buffer, format="png", dpi=90)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "wb") as handle:
-            handle.write(buffer.getvalue())
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-    return path
+    write_bytes(path, buffer.getvalue())
+    return Path(path)
 
 
 def render_execution(

@@ -1,8 +1,8 @@
 """Files that survive an interrupted session.
 
 Two kinds: a JSON document rewritten whole after every step (a teaching transcript), always
-through a temporary file and ``os.replace`` so a reader sees the old or the new version and
-never half of one; and a JSON Lines journal that only ever grows (a label file), one record per
+through :mod:`adverbs.atomic` so a reader sees the old or the new version and never half of
+one; and a JSON Lines journal that only ever grows (a label file), one record per
 line, flushed and fsynced the moment it is given. A crash can at worst cut the last line short;
 :meth:`JsonLinesJournal.recover` finds such a line, drops it with a warning and leaves the file
 ready for the next append.
@@ -19,12 +19,13 @@ from __future__ import annotations
 import json
 import os
 import signal
-import tempfile
 import threading
 from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Iterable
+
+from adverbs.atomic import write_text
 
 COMMENT = b"# "
 
@@ -37,29 +38,10 @@ class JournalError(ValueError):
         super().__init__(f"{path}:{line}: {message}")
 
 
-def write_bytes_atomic(path: str | os.PathLike[str], data: bytes) -> None:
-    """Write ``data`` to ``path`` through a temporary file in the same folder."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "wb") as handle:
-            handle.write(data)
-            handle.flush()
-            os.fsync(handle.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except FileNotFoundError:
-            pass
-        raise
-
-
 def write_json_atomic(path: str | os.PathLike[str], document: Any) -> None:
     """Write ``document`` as indented JSON to ``path``, atomically."""
     text = json.dumps(document, indent=2, ensure_ascii=False) + "\n"
-    write_bytes_atomic(path, text.encode("utf-8"))
+    write_text(path, text)
 
 
 @dataclass(frozen=True)

@@ -56,8 +56,13 @@ def _labels(count: int) -> str:
     return f"{count} label{'' if count == 1 else 's'}"
 
 
-def _same_pair(recorded, drawn) -> bool:
-    return len(recorded) == len(drawn) and bool(np.allclose(recorded, drawn, rtol=0, atol=1e-9))
+def _same_pair(recorded, drawn: np.ndarray) -> bool:
+    if not isinstance(recorded, list) or len(recorded) != len(drawn):
+        return False
+    try:
+        return bool(np.allclose(np.asarray(recorded, dtype=float), drawn, rtol=0, atol=1e-9))
+    except (TypeError, ValueError):
+        return False
 
 
 def answered_pairs(entries: list[Entry], path: Path, grammar, seed: int, space: TaskSpace
@@ -89,13 +94,17 @@ def answered_pairs(entries: list[Entry], path: Path, grammar, seed: int, space: 
                 "this line has no pair number and seed, so the file was not written by "
                 "'adverbs label' and cannot be resumed; choose another --out",
             )
+        if not isinstance(record["pair"], int) or isinstance(record["pair"], bool) \
+                or record["pair"] < 0:
+            raise LabelFileError(path, entry.line,
+                                 f"'pair' must be a pair number, got {record['pair']!r}")
         if record["seed"] != seed:
             raise LabelFileError(
                 path, entry.line,
                 f"the file holds pairs of seed {record['seed']}; rerun with --seed {record['seed']} "
                 f"or choose another --out",
             )
-        answered[int(record["pair"])] = not entry.comment
+        answered[record["pair"]] = not entry.comment
         labels += 0 if entry.comment else 1
     if answered:
         check = {i: None for i in answered}
@@ -107,9 +116,9 @@ def answered_pairs(entries: list[Entry], path: Path, grammar, seed: int, space: 
             record = entry.record
             if "pair" not in record:
                 continue
-            drawn = check[int(record["pair"])]
-            if not (_same_pair(record.get("tau", []), drawn[0])
-                    and _same_pair(record.get("tau_prime", []), drawn[1])):
+            drawn = check[record["pair"]]
+            if not (_same_pair(record.get("tau"), drawn[0])
+                    and _same_pair(record.get("tau_prime"), drawn[1])):
                 raise LabelFileError(
                     path, entry.line,
                     f"pair {record['pair']} is not the pair seed {seed} draws for this task; "

@@ -21,13 +21,13 @@ text summary carries on.
 from __future__ import annotations
 
 import importlib
-import shutil
 import sys
 from pathlib import Path
 from typing import IO, Any, Sequence
 
 import numpy as np
 
+from adverbs.atomic import write_bytes
 from skills.core import Outcome, TaskSpace
 
 
@@ -137,10 +137,8 @@ class Pictures:
         except Exception as error:  # any failure inside a plotting library
             self._report(f"drawing {path} failed ({type(error).__name__}: {error})")
             return None
-        current = self.folder / "current.png"
         try:
-            shutil.copyfile(path, self.folder / ".current.png.tmp")
-            (self.folder / ".current.png.tmp").replace(current)
+            write_bytes(self.folder / "current.png", path.read_bytes())
         except OSError:
             pass
         return path
