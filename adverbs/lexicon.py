@@ -64,7 +64,16 @@ class Lexicon:
 
 
 def shipped_directory():
-    return resources.files("adverbs.grammars")
+    """The folder of the shipped grammar files.
+
+    Installed, they are the package ``adverbs.grammars``; in a checkout imported without an
+    install (``python -m adverbs`` from the repository) they are the top-level ``grammars/``
+    folder beside ``adverbs/``, which is what the package is built from.
+    """
+    try:
+        return resources.files("adverbs.grammars")
+    except ModuleNotFoundError:
+        return Path(__file__).resolve().parent.parent / "grammars"
 
 
 def shipped_names() -> list[str]:

@@ -56,6 +56,8 @@ from typing import Sequence
 
 import numpy as np
 
+from skills.wording import LARGE, SMALL, degree_words, in_grammar_order, level
+
 T_MAX = 4.0
 Y_MIN = -15.0
 
@@ -79,18 +81,6 @@ def height_thresholds(y_first: float) -> tuple[float, float, float]:
     return tuple(base + slope * reach for base, slope in HEIGHT_THRESHOLDS)
 
 
-def level(magnitude: float, thresholds: tuple[float, float, float]) -> int:
-    """0, 1, 2 or 3 for a difference of ``magnitude`` against (none, bare, much) thresholds."""
-    none, bare, much = thresholds
-    if magnitude <= none:
-        return 0
-    if magnitude > much:
-        return 3
-    if magnitude > bare:
-        return 2
-    return 1
-
-
 def algorithm1(first: Sequence[float], second: Sequence[float]) -> tuple[int, int]:
     """The corrected Algorithm 1: signed levels ``(speed, height)`` of ``second`` against ``first``.
 
@@ -110,34 +100,6 @@ def algorithm1(first: Sequence[float], second: Sequence[float]) -> tuple[int, in
 def nothing_to_say(first: Sequence[float], second: Sequence[float]) -> bool:
     """Whether every axis lies within Algorithm 1's no-adverb threshold."""
     return algorithm1(first, second) == (0, 0)
-
-
-_DEGREE_WORDS: dict[tuple, tuple[str, ...]] = {}
-
-
-def degree_words(grammar, candidates: Sequence[str], degree: int) -> tuple[str, ...]:
-    """The candidate degree words ``grammar`` reads as ``degree`` (the first is canonical).
-
-    Probing parses a phrase per candidate, so the answer is kept per grammar.
-    """
-    from adverbs import AdverbError
-
-    key = (grammar.name, tuple(grammar.axes), tuple(candidates), degree)
-    if key not in _DEGREE_WORDS:
-        pole = grammar.poles["height"][0]
-        height = grammar.axes.index("height")
-        words = []
-        for word in candidates:
-            try:
-                raw = grammar.parse(f"{word} {pole}").raw
-            except AdverbError:
-                continue
-            if raw[height] == degree:
-                words.append(word)
-        if not words:
-            raise ValueError(f"grammar {grammar.name!r} reads none of {list(candidates)} as degree {degree}")
-        _DEGREE_WORDS[key] = tuple(words)
-    return _DEGREE_WORDS[key]
 
 
 class BallThrowLabeller:
@@ -168,9 +130,8 @@ class BallThrowLabeller:
         missing = {"speed", "height"} - set(grammar.axes)
         if missing:
             raise ValueError(f"grammar {grammar.name!r} has no axis {sorted(missing)}")
-        self._order = tuple(grammar.axes.index(a) for a in ("speed", "height"))
-        self._small = degree_words(grammar, SMALL_DEGREES, 1)
-        self._large = degree_words(grammar, LARGE_DEGREES, 3)
+        self._small = degree_words(grammar, SMALL_DEGREES, SMALL)
+        self._large = degree_words(grammar, LARGE_DEGREES, LARGE)
 
     def perceive(self, first: Sequence[float], second: Sequence[float]) -> np.ndarray:
         """The second execution as the person perceives it relative to the first."""
@@ -222,7 +183,4 @@ class BallThrowLabeller:
 
     def raw(self, levels: tuple[int, int]) -> tuple[int, ...]:
         """The levels in the grammar's axis order (what its parse of the words should give)."""
-        out = [0] * len(self.grammar.axes)
-        for index, value in zip(self._order, levels):
-            out[index] = value
-        return tuple(out)
+        return in_grammar_order(self.grammar, ("speed", "height"), levels)

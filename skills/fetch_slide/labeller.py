@@ -37,6 +37,7 @@ from typing import Sequence
 import numpy as np
 
 from skills.fetch_slide.render import picture_axes
+from skills.wording import LARGE, SMALL, degree_words, in_grammar_order, level
 
 THRESHOLDS = (0.02, 0.07, 0.20)
 """(none, bare, much) thresholds of the noiseless worker, in metres of displacement seen."""
@@ -50,18 +51,6 @@ DIRECTION_WORDS = {
     ("horizontal", -1): ("to the left", "left"),
 }
 AXES = ("vertical", "horizontal")
-
-
-def level(magnitude: float, thresholds: Sequence[float] = THRESHOLDS) -> int:
-    """0, 1, 2 or 3 for a displacement of ``magnitude`` against (none, bare, much) thresholds."""
-    none, bare, much = thresholds
-    if magnitude <= none:
-        return 0
-    if magnitude > much:
-        return 3
-    if magnitude > bare:
-        return 2
-    return 1
 
 
 def levels_between(
@@ -123,23 +112,8 @@ class CrowdWorker:
         self.rng = rng if rng is not None else np.random.default_rng(0)
         spread = np.exp(threshold_spread * self.rng.standard_normal()) if threshold_spread else 1.0
         self.thresholds = tuple(t * spread for t in thresholds)
-        self._small = self._degree_words(SMALL_DEGREES, 1)
-        self._large = self._degree_words(LARGE_DEGREES, 3)
-
-    def _degree_words(self, candidates, degree: int) -> tuple[str, ...]:
-        """The candidate degree words the grammar reads as ``degree`` (the first is canonical)."""
-        axis = self.grammar.axes.index("vertical")
-        words = []
-        for word in candidates:
-            try:
-                raw = self.grammar.parse(f"{word} higher").raw
-            except Exception:
-                continue
-            if raw[axis] == degree:
-                words.append(word)
-        if not words:
-            raise ValueError(f"grammar {self.grammar.name!r} reads none of {candidates} as degree {degree}")
-        return tuple(words)
+        self._small = degree_words(grammar, SMALL_DEGREES, SMALL)
+        self._large = degree_words(grammar, LARGE_DEGREES, LARGE)
 
     def perceive(self, first: Sequence[float], second: Sequence[float]) -> np.ndarray:
         """The (up, right) displacement the worker sees between the two pucks."""
@@ -193,10 +167,7 @@ class CrowdWorker:
 
     def raw(self, levels: tuple[int, int]) -> tuple[int, ...]:
         """The levels in the grammar's axis order (what its parse of the words must give)."""
-        out = [0] * len(self.grammar.axes)
-        for axis, value in zip(AXES, levels):
-            out[self.grammar.axes.index(axis)] = value
-        return tuple(out)
+        return in_grammar_order(self.grammar, AXES, levels)
 
     def describe(self, first: Sequence[float], second: Sequence[float]) -> str | None:
         """How the puck at ``second`` lies relative to the puck at ``first``, in words."""

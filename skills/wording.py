@@ -1,0 +1,65 @@
+"""How a simulated person puts a difference into words on the paper's degree scale.
+
+Both simulated people (Ball-Throw's Algorithm 1, Fetch Slide's crowd worker) measure the
+difference between two executions on each adverb axis, turn it into a level 0-3 against three
+thresholds, and say each level with the grammar's words: level 1 with a small degree word ("a
+little higher"), 2 with the bare adverb ("higher"), 3 with a large degree word ("much higher");
+Spiegel & Konidaris 2022, Algorithm 1.
+"""
+
+from __future__ import annotations
+
+from fractions import Fraction
+from typing import Sequence
+
+SMALL = Fraction(1, 2)
+"""The scale of a small degree word: it makes a bare adverb's 2 into 1."""
+LARGE = Fraction(3, 2)
+"""The scale of a large degree word: it makes a bare adverb's 2 into 3."""
+
+
+def level(magnitude: float, thresholds: Sequence[float]) -> int:
+    """0, 1, 2 or 3 for a difference of ``magnitude`` against (none, bare, much) thresholds.
+
+    At most ``none`` is not worth a word (0); above ``much`` is "much" (3); above ``bare`` the
+    bare adverb (2); anything between is "a little" (1).
+    """
+    none, bare, much = thresholds
+    if magnitude <= none:
+        return 0
+    if magnitude > much:
+        return 3
+    if magnitude > bare:
+        return 2
+    return 1
+
+
+def degree_words(grammar, candidates: Sequence[str], scale: Fraction) -> tuple[str, ...]:
+    """The ``candidates`` that ``grammar``'s lexicon has as degree words of ``scale``, in order.
+
+    The first one is the person's usual word; the others are their synonyms. Raises
+    ``ValueError`` when the grammar has none of them.
+    """
+    scales = {
+        " ".join(entry.words): entry.meaning.value
+        for entry in grammar.lexicon
+        if entry.kind == "degree"
+    }
+    words = tuple(word for word in candidates if scales.get(word.lower()) == scale)
+    if not words:
+        raise ValueError(
+            f"grammar {grammar.name!r} has none of {list(candidates)} as a degree word of "
+            f"scale {scale}"
+        )
+    return words
+
+
+def in_grammar_order(grammar, axes: Sequence[str], levels: Sequence[int]) -> tuple[int, ...]:
+    """Signed ``levels`` over ``axes`` placed in the grammar's axis order (0 on other axes).
+
+    This is the raw vector the grammar must give for the person's words.
+    """
+    out = [0] * len(grammar.axes)
+    for axis, value in zip(axes, levels):
+        out[grammar.axes.index(axis)] = int(value)
+    return tuple(out)
