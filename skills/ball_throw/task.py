@@ -89,7 +89,8 @@ def make_task() -> Task:
         # Initial exploration a quarter of each range, as in the notes' probe; the floor of a
         # tenth of each range is the best of the floors tried (0.001 to 0.25 of the range):
         # PI²-CMA's h = 10 weights collapse the covariance within a few updates, and a low
-        # floor leaves the mean to crawl (0.01: 53 rollouts on average, 0.1: 27).
+        # floor leaves the mean to crawl (100 trials, seed 0, paper_episodes: 0.01 -> 53.2,
+        # 0.1 -> 29.2, 0.2 -> 28.6).
         exploration=(0.25, 0.1, 0.5),
         error_label="range-scaled distance",
     )
