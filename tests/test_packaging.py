@@ -12,11 +12,15 @@ import os
 import shutil
 import subprocess
 import sys
-import tomllib
 import zipfile
 from pathlib import Path
 
 import pytest
+
+try:
+    import tomllib
+except ModuleNotFoundError:  # Python 3.10
+    import tomli as tomllib
 
 CHECKOUT = Path(__file__).resolve().parents[1]
 NOT_SHIPPED = {"tests", "benchmarks", "examples", "build", "dist", ".git", ".ci"}
