@@ -13,6 +13,9 @@
 ``adverbs fit TASK --labels FILE [--regressor NAME] [--seed S] --out MODEL``
     Fit a grounding on a label file and save it (see :mod:`skills.human.fit`). Exit status 0,
     or 2 on a bad label file or option.
+``adverbs agreement TASK FILE [FILE ...] [--reference FILE] [--json]``
+    Compare label files of the same pairs, pair by pair (see :mod:`skills.human.agreement`).
+    Exit status 0, or 2 on a bad label file or option.
 """
 
 from __future__ import annotations
@@ -268,4 +271,47 @@ def run_fit(args) -> int:
         raise
     except FILE_ERRORS as error:
         return _fail("fit", error)
+    return EXIT_OK
+
+
+# agreement ------------------------------------------------------------------------------------
+
+def register_agreement(subparsers) -> None:
+    agreement = subparsers.add_parser(
+        "agreement", help="how far label files of the same pairs agree, pair by pair",
+        description="Join label files written by 'adverbs label' with the same seed on their "
+        "pair numbers and compare each with a reference (default: the first FILE): the pairs "
+        "in common, those one side called 'same', and per axis the agreement in sign, in level "
+        "(exactly, within one) and Cohen's kappa of the signed levels. Exit status: 0, or 2 on "
+        "a usage or file error.",
+    )
+    _add_task(agreement)
+    agreement.add_argument("files", nargs="+", metavar="FILE", help="label files (JSON Lines)")
+    agreement.add_argument("--reference", metavar="FILE",
+                           help="the file every FILE is compared with (default: the first FILE)")
+    agreement.add_argument("--json", action="store_true", help="print one JSON object")
+    agreement.set_defaults(func=run_agreement, parser=agreement)
+
+
+def run_agreement(args) -> int:
+    import json
+
+    from skills.human.agreement import agreement_report, format_agreement
+
+    if args.reference is None and len(args.files) < 2:
+        args.parser.error("give at least two files, or --reference FILE")
+    try:
+        task = make_task(args.task)
+        grammar = load_grammar(task.grammar)
+        report = agreement_report(task, grammar, args.files, args.reference)
+    except BrokenPipeError:
+        raise
+    except FILE_ERRORS as error:
+        return _fail("agreement", error)
+    if not report["files"]:
+        args.parser.error("every FILE is the reference itself: nothing to compare")
+    if args.json:
+        print(json.dumps(report, indent=2))
+    else:
+        print(format_agreement(report), end="")
     return EXIT_OK

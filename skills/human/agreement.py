@@ -1,0 +1,251 @@
+"""How far people's labels agree, pair by pair: the files of ``adverbs label`` joined on ``pair``.
+
+Files labelled with the same task and seed hold answers about the same pairs ``(τ, τ')`` (pair
+``i`` is the ``i``-th draw of the seed, :func:`skills.human.label.pair_sequence`). For each file
+and a reference (the simulated person, say), the pairs both answered are split into those both
+gave a phrase for and those one side or both called "same" (the ``# {"same": true}`` comment
+lines). Every phrase is parsed through the task's grammar; on each axis a phrase has a *signed
+level*, its normalised value times 3 (Spiegel & Konidaris 2022, §3: "a little" 1, a bare adverb 2,
+"much" 3; minus for the negative pole word, 0 for an axis the phrase does not mention), and per
+axis the two sides agree
+
+* in sign when both levels are positive, both negative or both 0;
+* exactly when the levels are equal, within one when they differ by at most 1;
+* beyond chance by Cohen's kappa, the signed levels taken as categories.
+"""
+
+from __future__ import annotations
+
+import warnings
+from dataclasses import dataclass
+from fractions import Fraction
+from pathlib import Path
+
+import numpy as np
+
+from skills.core import Task
+from skills.human.journal import JsonLinesJournal
+from skills.human.label import answered_pairs
+from skills.labels import LabelFileError, load_labels
+
+__all__ = ["PairAnswers", "read_pair_answers", "signed_levels", "compare_answers",
+           "agreement_report", "format_agreement"]
+
+
+@dataclass(frozen=True)
+class PairAnswers:
+    """One label file by pair number: ``phrases[i]`` for a labelled pair, ``same`` for the
+    pairs called "same", ``levels[i]`` the signed level per axis of ``phrases[i]``."""
+
+    path: str
+    labeller: str | None
+    seed: int
+    phrases: dict[int, str]
+    levels: dict[int, tuple[Fraction, ...]]
+    same: frozenset[int]
+
+    @property
+    def answered(self) -> frozenset[int]:
+        return frozenset(self.phrases) | self.same
+
+
+def signed_levels(reading) -> tuple[Fraction, ...]:
+    """The signed level of each axis of ``reading``: ``3 · normalized``, in [-3, 3]."""
+    return tuple(3 * value for value in reading.normalized)
+
+
+def read_pair_answers(path: str | Path, task: Task, grammar, seed: int | None = None,
+                      reference: str | None = None) -> PairAnswers:
+    """Read a label file written by ``adverbs label`` for ``task``, without changing it.
+
+    Parameters
+    ----------
+    seed : int, optional
+        The seed the file must have been labelled with (default: the one it records).
+    reference : str, optional
+        Where ``seed`` came from, named in the error when the file's differs.
+
+    Raises
+    ------
+    LabelFileError
+        The file is malformed, of another grammar, task or seed, has a line without a pair
+        number, answers a pair twice, or ends in a cut-off line; the message names the line.
+    """
+    path = Path(path)
+    pairs = load_labels(path, grammar, task.task_space)
+    data = path.read_bytes()
+    if not data.endswith(b"\n"):
+        raise LabelFileError(
+            path, data.count(b"\n") + 1,
+            "the last line has no line end, so it may have been cut off; rerun the "
+            "'adverbs label' command that wrote the file to repair it")
+    entries, _ = JsonLinesJournal(path).recover()
+    lines: dict[int, int] = {}
+    labeller = None
+    for entry in entries:
+        record = entry.record
+        if entry.comment and not record.get("same"):
+            continue
+        if "pair" not in record or "seed" not in record:
+            raise LabelFileError(
+                path, entry.line,
+                "this line has no pair number and seed; only files written by 'adverbs label' "
+                "join on pairs")
+        if "grammar" in record and record["grammar"] != grammar.name:
+            raise LabelFileError(
+                path, entry.line,
+                f"labelled with the {record['grammar']!r} grammar, not the {task.name!r} task's "
+                f"{grammar.name!r}")
+        if seed is None:
+            seed = record["seed"]
+        if record["seed"] != seed:
+            source = f"the reference {reference}" if reference else "its first label"
+            raise LabelFileError(
+                path, entry.line,
+                f"labelled on the pairs of seed {record['seed']!r}, but {source} has seed "
+                f"{seed!r}; files of different seeds share no pairs")
+        pair = record["pair"]
+        if isinstance(pair, int) and not isinstance(pair, bool) and pair in lines:
+            raise LabelFileError(path, entry.line,
+                                 f"pair {pair} is answered a second time (first on line "
+                                 f"{lines[pair]})")
+        lines[pair] = entry.line
+        if labeller is None and isinstance(record.get("labeller"), str):
+            labeller = record["labeller"]
+    answered, _ = answered_pairs(entries, path, grammar, seed, task.task_space)
+    labelled = [entry for entry in entries if not entry.comment]
+    phrases = {entry.record["pair"]: pair.phrase for entry, pair in zip(labelled, pairs)}
+    levels = {i: signed_levels(grammar.parse(phrase)) for i, phrase in phrases.items()}
+    same = frozenset(i for i, has_phrase in answered.items() if not has_phrase)
+    return PairAnswers(str(path), labeller, seed, phrases, levels, same)
+
+
+def _kappa(first: list[Fraction], second: list[Fraction]) -> float | None:
+    """Cohen's kappa, or ``None`` when it is undefined (no pairs, or one category in all)."""
+    from sklearn.metrics import cohen_kappa_score
+
+    if not first or len(set(first) | set(second)) < 2:
+        return None
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        kappa = cohen_kappa_score([str(v) for v in first], [str(v) for v in second])
+    return None if not np.isfinite(kappa) else float(kappa)
+
+
+def _share(count: int, total: int) -> dict:
+    return {"agree": count, "fraction": count / total if total else None}
+
+
+def compare_answers(answers: PairAnswers, reference: PairAnswers, axes) -> dict:
+    """The agreement of ``answers`` with ``reference``, as a JSON-ready dict.
+
+    ``compared`` are the pairs both gave a phrase for; the per-axis figures count those.
+    """
+    common = answers.answered & reference.answered
+    compared = sorted(set(answers.phrases) & set(reference.phrases))
+    per_axis = {}
+    for k, axis in enumerate(axes):
+        mine = [answers.levels[i][k] for i in compared]
+        theirs = [reference.levels[i][k] for i in compared]
+        pairs = list(zip(mine, theirs))
+        per_axis[axis] = {
+            "sign": _share(sum((a > 0) - (a < 0) == (b > 0) - (b < 0) for a, b in pairs),
+                           len(pairs)),
+            "exact": _share(sum(a == b for a, b in pairs), len(pairs)),
+            "within_one": _share(sum(abs(a - b) <= 1 for a, b in pairs), len(pairs)),
+            "kappa": _kappa(mine, theirs),
+        }
+    return {
+        "path": answers.path,
+        "labeller": answers.labeller,
+        "labels": len(answers.phrases),
+        "same": len(answers.same),
+        "common": len(common),
+        "compared": len(compared),
+        "same_here_only": len((answers.same - reference.same) & common),
+        "same_reference_only": len((reference.same - answers.same) & common),
+        "same_both": len(answers.same & reference.same),
+        "only_here": len(answers.answered - reference.answered),
+        "only_reference": len(reference.answered - answers.answered),
+        "axes": per_axis,
+        "pairs": [{"pair": i, "phrase": answers.phrases[i],
+                   "reference_phrase": reference.phrases[i],
+                   "levels": [_number(v) for v in answers.levels[i]],
+                   "reference_levels": [_number(v) for v in reference.levels[i]]}
+                  for i in compared],
+    }
+
+
+def _number(value: Fraction) -> int | float:
+    return int(value) if value.denominator == 1 else float(value)
+
+
+def agreement_report(task: Task, grammar, paths, reference: str | Path | None = None) -> dict:
+    """Every file of ``paths`` against ``reference`` (default: the first of ``paths``).
+
+    The reference is read first and fixes the seed; a file that is the reference is not
+    compared with itself.
+    """
+    paths = [Path(p) for p in paths]
+    reference = paths[0] if reference is None else Path(reference)
+    base = read_pair_answers(reference, task, grammar)
+    others = [p for p in paths if not _same_file(p, reference)]
+    files = [read_pair_answers(p, task, grammar, base.seed, str(reference)) for p in others]
+    return {
+        "task": task.name,
+        "grammar": grammar.name,
+        "axes": list(grammar.axes),
+        "seed": base.seed,
+        "reference": {"path": base.path, "labeller": base.labeller,
+                      "labels": len(base.phrases), "same": len(base.same)},
+        "files": [compare_answers(f, base, grammar.axes) for f in files],
+    }
+
+
+def _same_file(a: Path, b: Path) -> bool:
+    try:
+        return a.samefile(b)
+    except OSError:
+        return a == b
+
+
+def _who(path: str, labeller: str | None) -> str:
+    return path if not labeller else f"{path} ({labeller})"
+
+
+def _cell(share: dict, total: int) -> str:
+    if not total:
+        return "-"
+    return f"{share['agree']}/{total} ({100 * share['fraction']:.0f}%)"
+
+
+def format_agreement(report: dict) -> str:
+    """The report of :func:`agreement_report` as text, one block per file."""
+    ref = report["reference"]
+    lines = [f"{report['task']} (grammar {report['grammar']}), seed {report['seed']}; reference "
+             f"{_who(ref['path'], ref['labeller'])}: {ref['labels']} labels, {ref['same']} "
+             f"called same"]
+    for f in report["files"]:
+        lines.append("")
+        lines.append(f"{_who(f['path'], f['labeller'])}: {f['labels']} labels, {f['same']} called "
+                     f"same")
+        lines.append(f"  pairs in common: {f['common']}, {f['compared']} with a phrase on both "
+                     f"sides; called same by this file only {f['same_here_only']}, by the "
+                     f"reference only {f['same_reference_only']}, by both {f['same_both']}")
+        if f["only_here"] or f["only_reference"]:
+            lines.append(f"  pairs answered in this file only {f['only_here']}, in the reference "
+                         f"only {f['only_reference']}")
+        width = max(len("axis"), *(len(a) for a in f["axes"]))
+        total = f["compared"]
+        rows = [("axis", "sign", "same level", "within one", "kappa")]
+        for axis, figures in f["axes"].items():
+            kappa = figures["kappa"]
+            rows.append((axis, _cell(figures["sign"], total), _cell(figures["exact"], total),
+                         _cell(figures["within_one"], total),
+                         "undefined" if kappa is None else f"{kappa:.2f}"))
+        widths = [width] + [max(len(r[c]) for r in rows) for c in range(1, 5)]
+        for row in rows:
+            lines.append("  " + "  ".join(cell.ljust(w) for cell, w in zip(row, widths)).rstrip())
+    if not report["files"]:
+        lines.append("no file to compare with the reference")
+    return "\n".join(lines) + "\n"
