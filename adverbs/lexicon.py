@@ -94,11 +94,14 @@ def resolve(name_or_path, relative_to: Path | None = None) -> Path:
         for option in (beside, beside.with_name(beside.name + GRAMMAR_SUFFIX)):
             if option.is_file():
                 return option
+    # A bare name (no folder, no suffix) is a shipped grammar's name first, so that a stray
+    # file called "ball-throw" in the working directory cannot stand in for the shipped one.
+    if "/" not in text and "\\" not in text and not text.endswith(GRAMMAR_SUFFIX):
+        shipped = shipped_directory() / (text + GRAMMAR_SUFFIX)
+        if shipped.is_file():
+            return Path(str(shipped))
     if candidate.is_file():
         return candidate
-    shipped = shipped_directory() / (text + GRAMMAR_SUFFIX)
-    if "/" not in text and "\\" not in text and shipped.is_file():
-        return Path(str(shipped))
     raise FileNotFoundError(text)
 
 

@@ -63,3 +63,30 @@ def in_grammar_order(grammar, axes: Sequence[str], levels: Sequence[int]) -> tup
     for axis, value in zip(axes, levels):
         out[grammar.axes.index(axis)] = int(value)
     return tuple(out)
+
+
+def omit_one(levels: tuple[int, int], probability: float, rng) -> tuple[int, int]:
+    """With ``probability``, when both axes deserve a word, leave one of them out (either one
+    equally likely): a person who mentions only what struck them most."""
+    first, second = levels
+    if probability and first and second and rng.random() < probability:
+        if rng.random() < 0.5:
+            first = 0
+        else:
+            second = 0
+    return first, second
+
+
+def checked(grammar, phrase: str | None, raw: Sequence[int]) -> str | None:
+    """``phrase`` after putting it through ``grammar``, which must read it as ``raw``.
+
+    Every phrase a simulated person says goes through the grammar, so the labels exercise the
+    same parser as a real person's words; a phrase that means something else than the levels
+    intended is a bug in the person's wording and raises ``RuntimeError``.
+    """
+    if phrase is None:
+        return None
+    reading = grammar.parse(phrase)
+    if tuple(int(v) for v in reading.raw) != tuple(raw):
+        raise RuntimeError(f"the phrase {phrase!r} reads as {reading.meaning}, not {tuple(raw)}")
+    return phrase

@@ -421,3 +421,11 @@ def test_parser_arithmetic_agrees_with_the_semantic_functions(fetch):
             assert reading.derivation.to_json()["meaning"] == reading.meaning or verb
             count += 1
     assert count > 1000
+
+
+def test_a_file_named_like_a_shipped_grammar_does_not_stand_in_for_it(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "ball-throw").write_text("notes to self\n")
+    assert adverbs.load_grammar("ball-throw").parse("a little faster").raw == (1, 0)
+    with pytest.raises(adverbs.GrammarFileError):
+        adverbs.load_grammar("./ball-throw")

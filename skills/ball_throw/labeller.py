@@ -56,7 +56,9 @@ from typing import Sequence
 
 import numpy as np
 
-from skills.wording import LARGE, SMALL, degree_words, in_grammar_order, level
+from skills.wording import (
+    LARGE, SMALL, checked, degree_words, in_grammar_order, level, omit_one,
+)
 
 T_MAX = 4.0
 Y_MIN = -15.0
@@ -147,13 +149,7 @@ class BallThrowLabeller:
 
     def levels(self, first: Sequence[float], second: Sequence[float]) -> tuple[int, int]:
         """The signed (speed, height) levels the person will put into words."""
-        t_adv, y_adv = algorithm1(first, self.perceive(first, second))
-        if self.skip and t_adv and y_adv and self.rng.random() < self.skip:
-            if self.rng.random() < 0.5:
-                t_adv = 0
-            else:
-                y_adv = 0
-        return t_adv, y_adv
+        return omit_one(algorithm1(first, self.perceive(first, second)), self.skip, self.rng)
 
     def words(self, levels: tuple[int, int]) -> str | None:
         """Put signed (speed, height) levels into a phrase, or None when both are 0."""
@@ -178,8 +174,12 @@ class BallThrowLabeller:
         return " and ".join(parts)
 
     def describe(self, first: Sequence[float], second: Sequence[float]) -> str | None:
-        """How ``second`` lies relative to ``first``, in words, or None with nothing to say."""
-        return self.words(self.levels(first, second))
+        """How ``second`` lies relative to ``first``, in words, or None with nothing to say.
+
+        The phrase has been through the grammar, which reads it as the levels meant.
+        """
+        levels = self.levels(first, second)
+        return checked(self.grammar, self.words(levels), self.raw(levels))
 
     def raw(self, levels: tuple[int, int]) -> tuple[int, ...]:
         """The levels in the grammar's axis order (what its parse of the words should give)."""

@@ -86,7 +86,7 @@ def make_task() -> Task:
         rollouts_per_update=10,
         paper={"pi2cma": 34.1, "asg": 2.1, "adverb_worth": 16.4},
         trials=100,
-        # Initial exploration a quarter of each range, as in the notes' probe; the floor of a
+        # Initial exploration a quarter of each range; the floor of a
         # tenth of each range is the best of the floors tried (0.001 to 0.25 of the range):
         # PI²-CMA's h = 10 weights collapse the covariance within a few updates, and a low
         # floor leaves the mean to crawl (100 trials, seed 0, paper_episodes: 0.01 -> 53.2,

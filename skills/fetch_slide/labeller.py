@@ -37,7 +37,9 @@ from typing import Sequence
 import numpy as np
 
 from skills.fetch_slide.render import picture_axes
-from skills.wording import LARGE, SMALL, degree_words, in_grammar_order, level
+from skills.wording import (
+    LARGE, SMALL, checked, degree_words, in_grammar_order, level, omit_one,
+)
 
 THRESHOLDS = (0.02, 0.07, 0.20)
 """(none, bare, much) thresholds of the noiseless worker, in metres of displacement seen."""
@@ -131,12 +133,7 @@ class CrowdWorker:
         up, right = self.perceive(first, second)
         vertical = int(np.sign(up)) * level(abs(up), self.thresholds)
         horizontal = int(np.sign(right)) * level(abs(right), self.thresholds)
-        if self.omission and vertical and horizontal and self.rng.random() < self.omission:
-            if self.rng.random() < 0.5:
-                vertical = 0
-            else:
-                horizontal = 0
-        return vertical, horizontal
+        return omit_one((vertical, horizontal), self.omission, self.rng)
 
     def _vary(self) -> bool:
         return bool(self.synonyms) and self.rng.random() < self.synonyms
@@ -172,12 +169,4 @@ class CrowdWorker:
     def describe(self, first: Sequence[float], second: Sequence[float]) -> str | None:
         """How the puck at ``second`` lies relative to the puck at ``first``, in words."""
         levels = self.levels(first, second)
-        phrase = self.words(levels)
-        if phrase is None:
-            return None
-        reading = self.grammar.parse(phrase)
-        if tuple(int(v) for v in reading.raw) != self.raw(levels):
-            raise RuntimeError(
-                f"the phrase {phrase!r} reads as {reading.meaning}, not the levels {levels}"
-            )
-        return phrase
+        return checked(self.grammar, self.words(levels), self.raw(levels))

@@ -107,7 +107,7 @@ def make_task() -> Task:
         trials=18,
         # The same exploration as Ball-Throw's: a floor of a tenth of each range gives PI²-CMA
         # its best figures here too (18 trials, seed 0, paper_episodes: floor 0.01 -> 62.5,
-        # 0.05 -> 34.7, 0.1 -> 26.1), so the baseline is as strong as we can make it.
+        # 0.05 -> 34.7, 0.1 -> 26.1): the strongest baseline of those tried.
         exploration=(0.25, 0.1, 0.5),
         error_label="distance to the target (m)",
     )

@@ -8,22 +8,11 @@ from typing import Sequence
 
 import numpy as np
 
-from skills.searchers.pi2cma import clip_eigenvalues, weighted_covariance
+from skills.searchers.pi2cma import (
+    as_box, as_generator, clip_eigenvalues, sample_gaussian, weighted_covariance,
+)
 
 __all__ = ["CMAES", "CEM"]
-
-
-def _bounds(bounds, n):
-    if bounds is None:
-        return None
-    low, high = (np.broadcast_to(np.asarray(b, dtype=float), (n,)).copy() for b in bounds)
-    if np.any(low >= high):
-        raise ValueError("bounds need low < high in every coordinate")
-    return low, high
-
-
-def _rng(seed):
-    return seed if isinstance(seed, np.random.Generator) else np.random.default_rng(seed)
 
 
 class CMAES:
@@ -66,8 +55,8 @@ class CMAES:
         stds = np.broadcast_to(np.asarray(std, dtype=float), (n,)).copy()
         if np.any(stds <= 0) or not np.all(np.isfinite(stds)):
             raise ValueError(f"std must be positive and finite, got {stds.tolist()}")
-        self.bounds = _bounds(bounds, n)
-        self.rng = _rng(seed)
+        self.bounds = as_box(bounds, n)
+        self.rng = as_generator(seed)
         rng = self.rng
         opts = {
             "CMA_stds": stds.tolist(),
@@ -164,17 +153,12 @@ class CEM:
         self._floor = None if min_std is None else np.broadcast_to(
             np.asarray(min_std, dtype=float), (n,)
         ).copy()
-        self.bounds = _bounds(bounds, n)
-        self.rng = _rng(seed)
+        self.bounds = as_box(bounds, n)
+        self.rng = as_generator(seed)
         self.updates = 0
 
     def ask(self) -> np.ndarray:
-        samples = self.rng.multivariate_normal(
-            self.mean, self.covariance, size=self.rollouts, method="eigh"
-        )
-        if self.bounds is not None:
-            samples = np.clip(samples, *self.bounds)
-        return samples
+        return sample_gaussian(self.rng, self.mean, self.covariance, self.rollouts, self.bounds)
 
     def tell(self, thetas: np.ndarray, costs: Sequence[float]) -> None:
         thetas = np.asarray(thetas, dtype=float)

@@ -19,7 +19,10 @@ from typing import Sequence
 
 import numpy as np
 
-__all__ = ["PI2CMA", "probability_weights", "weighted_covariance", "clip_eigenvalues"]
+__all__ = [
+    "PI2CMA", "probability_weights", "weighted_covariance", "clip_eigenvalues", "sample_gaussian",
+    "as_box", "as_generator",
+]
 
 
 def probability_weights(costs: Sequence[float], eliteness: float) -> np.ndarray:
@@ -71,6 +74,30 @@ def clip_eigenvalues(
     clipped = (vectors * values) @ vectors.T
     clipped = 0.5 * (clipped + clipped.T)
     return clipped * np.outer(d, d)
+
+
+def as_box(bounds, n: int) -> tuple[np.ndarray, np.ndarray] | None:
+    """``(low, high)`` as two float vectors of length ``n`` (None stays None)."""
+    if bounds is None:
+        return None
+    low, high = (np.broadcast_to(np.asarray(b, dtype=float), (n,)).copy() for b in bounds)
+    if np.any(low >= high):
+        raise ValueError("bounds need low < high in every coordinate")
+    return low, high
+
+
+def as_generator(seed) -> np.random.Generator:
+    """A numpy Generator: ``seed`` itself when it is one, else ``default_rng(seed)``."""
+    return seed if isinstance(seed, np.random.Generator) else np.random.default_rng(seed)
+
+
+def sample_gaussian(rng: np.random.Generator, mean: np.ndarray, covariance: np.ndarray, k: int,
+                    bounds: tuple[np.ndarray, np.ndarray] | None = None) -> np.ndarray:
+    """``k`` samples of N(mean, covariance), clipped into ``bounds``: shape ``(k, n)``."""
+    samples = rng.multivariate_normal(mean, covariance, size=k, method="eigh")
+    if bounds is not None:
+        samples = np.clip(samples, *bounds)
+    return samples
 
 
 def _as_vector(value, n: int, name: str) -> np.ndarray:
@@ -152,14 +179,8 @@ class PI2CMA:
             raise ValueError(f"eliteness must be a non-negative number, got {eliteness!r}")
         self.eliteness = float(eliteness)
         self._scale, self._min_var, self._max_var = self._exploration_bounds(min_std, max_std, n)
-        if bounds is None:
-            self.bounds = None
-        else:
-            low, high = (np.broadcast_to(np.asarray(b, dtype=float), (n,)).copy() for b in bounds)
-            if np.any(low >= high):
-                raise ValueError("bounds need low < high in every coordinate")
-            self.bounds = (low, high)
-        self.rng = seed if isinstance(seed, np.random.Generator) else np.random.default_rng(seed)
+        self.bounds = as_box(bounds, n)
+        self.rng = as_generator(seed)
         self.covariance = clip_eigenvalues(self.covariance, self._min_var, self._max_var, self._scale)
         self.updates = 0
 
@@ -187,12 +208,7 @@ class PI2CMA:
 
     def ask(self) -> np.ndarray:
         """Draw K samples θ_k ~ N(θ, Σ), clipped into ``bounds``: shape ``(rollouts, n)``."""
-        samples = self.rng.multivariate_normal(
-            self.mean, self.covariance, size=self.rollouts, method="eigh"
-        )
-        if self.bounds is not None:
-            samples = np.clip(samples, *self.bounds)
-        return samples
+        return sample_gaussian(self.rng, self.mean, self.covariance, self.rollouts, self.bounds)
 
     def tell(self, thetas: np.ndarray, costs: Sequence[float]) -> None:
         """Update the mean and covariance from executed samples and their costs."""
