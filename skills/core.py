@@ -201,7 +201,8 @@ class Task:
     trials : int
         How many trials the experiment runs when the user names no number.
     max_corrections : int
-        An adverb search gives up after this many phrases.
+        An adverb search gives up after this many turns of feedback (a turn in which a noisy
+        person says nothing counts too).
     max_episodes : int
         A reward-based search gives up after this many executions.
     exploration : tuple of float
