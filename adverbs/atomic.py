@@ -50,5 +50,8 @@ def write_text(path: str | os.PathLike[str], text: str) -> None:
     write_bytes(path, text.encode("utf-8"))
 
 
-def write_json(path: str | os.PathLike[str], document: Any, indent: int | None = 1) -> None:
-    write_text(path, json.dumps(document, indent=indent) + "\n")
+def write_json(path: str | os.PathLike[str], document: Any, indent: int | None = 1,
+               ensure_ascii: bool = True) -> None:
+    """``document`` as JSON and a final newline; ``indent`` and ``ensure_ascii`` as in
+    :func:`json.dumps` (``ensure_ascii=False`` writes non-ASCII text as UTF-8)."""
+    write_text(path, json.dumps(document, indent=indent, ensure_ascii=ensure_ascii) + "\n")

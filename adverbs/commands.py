@@ -23,8 +23,7 @@ from typing import Iterable, TextIO
 
 from adverbs import AdverbError, AmbiguousPhraseError, load_grammar
 from adverbs import printing
-
-EXIT_OK, EXIT_REJECTED, EXIT_USAGE = 0, 1, 2
+from adverbs.cli import EXIT_OK, EXIT_REJECTED, EXIT_USAGE
 
 
 def register(subparsers) -> None:

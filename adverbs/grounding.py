@@ -77,6 +77,10 @@ def _linear(random_state):
     return Ridge(alpha=1e-3)
 
 
+REGRESSOR_FAILURES = (ValueError, TypeError, ArithmeticError, IndexError)
+"""What a regressor raises for data it cannot fit or predict from (numpy's LinAlgError is a
+ValueError); each becomes a :class:`GroundingError` naming the regressor."""
+
 REGRESSORS = {"mlp": _mlp, "svr": _svr, "knn": _knn, "gp": _gp, "linear": _linear}
 """Named regressors: a feed-forward network (the paper's Ball-Throw choice), a multi-output
 support-vector machine (the paper's Fetch Slide choice), k nearest neighbours, a Gaussian
@@ -113,6 +117,8 @@ class AdverbGrounding(RegressorMixin, BaseEstimator):
     ----------
     n_tau_ : int
         Task coordinates, learned from ``y``.
+    n_tuples_ : int
+        The tuples it was fitted on.
     model_ : estimator
         The fitted pipeline (standardised inputs and outputs around the regressor).
     """
@@ -153,17 +159,48 @@ class AdverbGrounding(RegressorMixin, BaseEstimator):
             )
         if not (np.all(np.isfinite(X)) and np.all(np.isfinite(y))):
             raise GroundingError("fit data must be finite")
+        regressor = self._regressor()
+        neighbours = getattr(regressor, "n_neighbors", None)
+        if isinstance(neighbours, int) and X.shape[0] < neighbours:
+            raise GroundingError(
+                f"the {self._regressor_name()} regressor averages {neighbours} neighbours, so it "
+                f"needs at least {neighbours} tuples; got {X.shape[0]}"
+            )
         self.n_tau_ = y.shape[1]
         self.n_features_in_ = X.shape[1]
+        self.n_tuples_ = X.shape[0]
         self.model_ = TransformedTargetRegressor(
-            regressor=make_pipeline(StandardScaler(), self._regressor()),
+            regressor=make_pipeline(StandardScaler(), regressor),
             transformer=StandardScaler(),
         )
-        with warnings.catch_warnings():
-            # An iteration cap reached on thirty tuples is not worth a warning to the user.
-            warnings.simplefilter("ignore", ConvergenceWarning)
-            self.model_.fit(X, y)
+        try:
+            with warnings.catch_warnings():
+                # An iteration cap reached on thirty tuples is not worth a warning to the user.
+                warnings.simplefilter("ignore", ConvergenceWarning)
+                self.model_.fit(X, y)
+        except REGRESSOR_FAILURES as error:
+            del self.model_
+            raise self._failure("cannot be fitted on {tuples} tuples", error) from None
+        # A regressor can accept data it cannot predict from (a nearest-neighbour model told
+        # fewer tuples than neighbours): one trial step here, so that no saved grounding fails
+        # on its first phrase.
+        try:
+            self._predict_standardised(X[:1])
+        except REGRESSOR_FAILURES as error:
+            del self.model_
+            raise self._failure("cannot predict after fitting on {tuples} tuples", error) from None
         return self
+
+    def _regressor_name(self) -> str:
+        return self.regressor if isinstance(self.regressor, str) else type(self.regressor).__name__
+
+    def _failure(self, doing: str, error: Exception) -> GroundingError:
+        """``doing`` may name ``{tuples}``, the number of tuples the regressor was given."""
+        tuples = getattr(self, "n_tuples_", "an unknown number of")
+        return GroundingError(
+            f"the {self._regressor_name()} regressor {doing.format(tuples=tuples)} "
+            f"({type(error).__name__}: {error})"
+        )
 
     def _predict_standardised(self, X: np.ndarray) -> np.ndarray:
         # The same arithmetic as model_.predict, without re-validating the input at every
@@ -187,7 +224,10 @@ class AdverbGrounding(RegressorMixin, BaseEstimator):
         X = np.asarray(X, dtype=float)
         if X.ndim != 2 or X.shape[1] != self.n_features_in_:
             raise GroundingError(f"predict needs rows of {self.n_features_in_} values, got shape {X.shape}")
-        delta = self._predict_standardised(X)
+        try:
+            delta = self._predict_standardised(X)
+        except REGRESSOR_FAILURES as error:
+            raise self._failure("fitted on {tuples} tuples cannot predict", error) from None
         if clip and (self.low is not None or self.high is not None):
             tau = X[:, : self.n_tau_]
             low = -np.inf if self.low is None else np.asarray(self.low, dtype=float)

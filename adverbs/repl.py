@@ -20,16 +20,14 @@ New commands plug in through :meth:`PhraseShell.register_command`::
 from __future__ import annotations
 
 import json
-import os
 import sys
-import tempfile
 from dataclasses import dataclass
-from pathlib import Path
 from typing import Callable, Sequence, TextIO
 
 from adverbs import AdverbError, load_grammar
 from adverbs import printing
 from adverbs.commands import answer_phrase
+from adverbs.history import history_path, load_history, save_history
 
 PROMPT = "adverbs> "
 
@@ -186,23 +184,12 @@ class PhraseShell:
 
     # Readline: history and completion --------------------------------------------------------
 
-    def _history_path(self) -> Path | None:
-        configured = os.environ.get("ADVERBS_HISTORY")
-        if configured is not None:
-            return Path(configured) if configured else None
-        return Path.home() / ".adverbs_history"
-
     def _setup_readline(self):
         try:
             import readline
         except ImportError:
             return None
-        path = self._history_path()
-        if path is not None and path.exists():
-            try:
-                readline.read_history_file(str(path))
-            except OSError:
-                pass
+        load_history(readline, history_path())
         readline.set_completer_delims(" \t\n")
         readline.set_completer(self._readline_completer)
         if "libedit" in (readline.__doc__ or ""):
@@ -221,17 +208,7 @@ class PhraseShell:
         return matches[state] if state < len(matches) else None
 
     def _save_history(self, readline) -> None:
-        path = self._history_path()
-        if path is None:
-            return
-        try:
-            readline.set_history_length(1000)
-            handle, temporary = tempfile.mkstemp(prefix=".adverbs_history.", dir=path.parent)
-            os.close(handle)
-            readline.write_history_file(temporary)
-            os.replace(temporary, path)
-        except OSError:
-            pass
+        save_history(readline, history_path())
 
     # Grammar switching ------------------------------------------------------------------------
 

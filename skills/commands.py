@@ -6,7 +6,43 @@ import argparse
 import sys
 import time
 
-EXIT_OK, EXIT_REJECTED, EXIT_USAGE = 0, 1, 2
+from adverbs.cli import (EXIT_OK, EXIT_USAGE, check_output_directory, describe_os_error,
+                         non_negative_float, positive_int, seed)
+
+# Error classes of modules imported only with the task that raises them.
+_LAZY_INPUT_ERRORS = (
+    ("skills.fetch_slide.skill", "SkillFileError"),
+    ("skills.fetch_slide.build", "CheckpointError"),
+)
+
+
+def input_errors() -> tuple[type[Exception], ...]:
+    """The errors that report bad input (a name, a value, a file's contents), not a bug.
+
+    A command catches these and prints their message; anything else surfaces as a traceback.
+    An error class whose module was never imported cannot have been raised, so those are
+    left out rather than imported for nothing.
+    """
+    from adverbs import AdverbError
+
+    from skills.core import TaskParameterError
+    from skills.journal import JournalError
+    from skills.labels import LabelFileError
+    from skills.tasks import UnknownTaskError
+
+    errors: list[type[Exception]] = [AdverbError, TaskParameterError, JournalError,
+                                     LabelFileError, UnknownTaskError]
+    for module, name in _LAZY_INPUT_ERRORS:
+        loaded = sys.modules.get(module)
+        if loaded is not None and hasattr(loaded, name):
+            errors.append(getattr(loaded, name))
+    return tuple(errors)
+
+
+def error_message(error: BaseException) -> str:
+    """The one-line message of an input error (``UnknownTaskError`` is a ``LookupError``,
+    whose ``str`` would quote it)."""
+    return str(error.args[0]) if isinstance(error, LookupError) and error.args else str(error)
 
 
 def register_experiment(subparsers) -> None:
@@ -24,19 +60,21 @@ def register_experiment(subparsers) -> None:
         ),
     )
     parser.add_argument("task", metavar="TASK", help=f"the task: {', '.join(sorted(TASKS))}")
-    parser.add_argument("--trials", type=int, default=None,
+    parser.add_argument("--trials", type=positive_int, default=None,
                         help="number of trials (default: the task's, 100 for ball-throw)")
-    parser.add_argument("--seed", type=int, default=0, help="seed of every draw (default 0)")
+    parser.add_argument("--seed", type=seed, default=0, help="seed of every draw (default 0)")
     parser.add_argument("--regressor", default=None,
                         help="the grounding's regressor: mlp, svr, knn, gp, linear "
                              "(default: the task's, mlp for ball-throw)")
-    parser.add_argument("--noise", type=float, nargs="+", default=None, metavar="LEVEL",
+    parser.add_argument("--noise", type=non_negative_float, nargs="+", default=None,
+                        metavar="LEVEL",
                         help="label noise levels; the table shows the first "
                              "(default: 0 0.1 0.2 0.3). With --labels or --model the noise "
                              "reaches only the corrections, not the grounding's labels")
     parser.add_argument("--methods", nargs="+", default=None, metavar="METHOD",
                         help="methods to run (default: asg asg-halving asg-projected pi2cma cmaes cem)")
-    parser.add_argument("--jobs", type=int, default=1, help="trials run in parallel (joblib)")
+    parser.add_argument("--jobs", type=positive_int, default=1,
+                        help="trials run in parallel (joblib, default 1)")
     parser.add_argument("--out", default=None, metavar="DIR",
                         help="directory for results.json and plots (default: results/TASK)")
     parser.add_argument("--labels", default=None, metavar="FILE",
@@ -47,20 +85,27 @@ def register_experiment(subparsers) -> None:
     parser.set_defaults(func=run_experiment_command)
 
 
-def run_experiment_command(args: argparse.Namespace) -> int:
-    from adverbs.errors import AdverbError
+def _fail(error: BaseException) -> int:
+    print(f"adverbs experiment: {error_message(error)}", file=sys.stderr)
+    return EXIT_USAGE
 
+
+def run_experiment_command(args: argparse.Namespace) -> int:
     from skills.experiment import (DEFAULT_NOISE, METHODS, ExperimentConfig, format_table,
                                    plot_results, run_experiment, write_results)
-    from skills.labels import LabelFileError
-    from skills.tasks import UnknownTaskError
+    from skills.tasks import get_task
 
-    if args.jobs < 1:
-        print("adverbs experiment: --jobs must be at least 1", file=sys.stderr)
+    unknown = [m for m in args.methods or () if m not in METHODS]
+    if unknown:
+        print(f"adverbs experiment: --methods: unknown method(s) {', '.join(unknown)}; "
+              f"known: {', '.join(METHODS)}", file=sys.stderr)
         return EXIT_USAGE
-    if args.trials is not None and args.trials < 1:
-        print("adverbs experiment: --trials must be at least 1", file=sys.stderr)
-        return EXIT_USAGE
+    try:
+        task = get_task(args.task)
+        # Checked before the run, so hours of trials never end on a folder nobody can write.
+        out = check_output_directory(args.out or f"results/{task.name}", "--out")
+    except input_errors() as error:
+        return _fail(error)
     config = ExperimentConfig(
         task=args.task,
         trials=args.trials,
@@ -75,14 +120,16 @@ def run_experiment_command(args: argparse.Namespace) -> int:
     started = time.perf_counter()
     try:
         results = run_experiment(config)
-    except (UnknownTaskError, LabelFileError, AdverbError, ValueError) as exc:
-        message = exc.args[0] if isinstance(exc, UnknownTaskError) and exc.args else exc
-        print(f"adverbs experiment: {message}", file=sys.stderr)
-        return EXIT_USAGE
-    out = args.out or f"results/{results['task']}"
-    path = write_results(out, results)
-    plots = [] if args.no_plots else plot_results(results, out)
+    except input_errors() as error:
+        return _fail(error)
     print(format_table(results))
+    try:
+        path = write_results(out, results)
+        plots = [] if args.no_plots else plot_results(results, out)
+    except OSError as error:
+        print(f"adverbs experiment: cannot write the results: {describe_os_error(error, out)}",
+              file=sys.stderr)
+        return EXIT_USAGE
     print(f"wrote {path}" + "".join(f", {p}" for p in plots))
     run = results["run"]
     print(f"wall time {time.perf_counter() - started:.1f} s with {args.jobs} job(s); "

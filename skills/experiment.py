@@ -22,7 +22,9 @@ labels the training pairs and answers the adverb searches; the reward-based sear
 phrase, so they run once per trial.
 
 Every trial's randomness comes from ``SeedSequence(seed)`` through fixed spawn keys, so the
-numbers are the same for any ``jobs``.
+numbers are the same for any ``jobs``. The keys of a noise level's streams hold the level's
+value (its float64 bit pattern), not its place in the list, so a level's numbers are the same
+whatever other levels are asked for.
 """
 
 from __future__ import annotations
@@ -43,6 +45,7 @@ from adverbs.atomic import replacing, write_json
 
 from skills.core import Task
 from skills.search import run_search
+from skills.tasks import get_task
 
 __all__ = ["ExperimentConfig", "METHODS", "run_experiment", "format_table", "write_results",
            "plot_results", "run_trial"]
@@ -82,23 +85,21 @@ def _child(seq: np.random.SeedSequence, *keys: int) -> np.random.SeedSequence:
     return np.random.SeedSequence(seq.entropy, spawn_key=tuple(seq.spawn_key) + tuple(keys))
 
 
-@lru_cache(maxsize=None)
-def _task(name: str) -> Task:
-    from skills.tasks import get_task
-
-    return get_task(name)
+def _noise_key(level: float) -> int:
+    """The spawn key of a noise level's streams: its float64 bit pattern (0.0 and -0.0 give 0)."""
+    return int(np.float64(level + 0.0).view(np.uint64))
 
 
 @lru_cache(maxsize=None)
 def _skill(name: str):
-    return _task(name).make_skill()
+    return get_task(name).make_skill()
 
 
 @lru_cache(maxsize=None)
 def _grammar(name: str):
     from adverbs import load_grammar
 
-    return load_grammar(_task(name).grammar)
+    return load_grammar(get_task(name).grammar)
 
 
 def reward_searcher(name: str, task: Task, start: np.ndarray, rng: np.random.Generator):
@@ -144,7 +145,7 @@ def run_trial(task_name: str, index: int, seed: int, noise: Sequence[float], reg
     from skills.searchers.adverb import AdverbSearch
 
     cpu_started = time.process_time()
-    task = _task(task_name)
+    task = get_task(task_name)
     skill = _skill(task_name)
     trial_seq = _child(np.random.SeedSequence(seed), index)
     draw = np.random.default_rng(_child(trial_seq, 0))
@@ -166,7 +167,8 @@ def run_trial(task_name: str, index: int, seed: int, noise: Sequence[float], reg
     for level_index, level in enumerate(noise):
         level_out = {}
         if adverb:
-            label_rng = np.random.default_rng(_child(trial_seq, 2, level_index, 0))
+            level_key = _noise_key(level)
+            label_rng = np.random.default_rng(_child(trial_seq, 2, level_key, 0))
             trial_grounding = grounding
             if trial_grounding is None:
                 pairs = generate_pairs(task, noise=level, rng=label_rng, skill=skill)
@@ -175,7 +177,7 @@ def run_trial(task_name: str, index: int, seed: int, noise: Sequence[float], reg
                     random_state=int(label_rng.integers(2**31 - 1)),
                 )
             for name in adverb:
-                rng = np.random.default_rng(_child(trial_seq, 2, level_index, 1 + METHODS.index(name)))
+                rng = np.random.default_rng(_child(trial_seq, 2, level_key, 1 + METHODS.index(name)))
                 labeller = task.make_labeller(level, rng)
                 searcher = AdverbSearch(trial_grounding, grammar, start, update=ADVERB_METHODS[name])
                 result = run_search(searcher, skill, target, task.error, task.converged,
@@ -221,8 +223,15 @@ def _progress(done: int, total: int, started: float, stream) -> None:
     stream.flush()
 
 
-def _fixed_grounding(config: ExperimentConfig, task: Task, regressor: str):
-    """The one grounding every trial uses when the user gives labels or a model."""
+def _fixed_grounding(config: ExperimentConfig, task: Task, regressor: str,
+                     methods: Sequence[str]):
+    """The one grounding every trial uses when the user gives labels or a model.
+
+    None when no adverb method runs: only adverb searches use a grounding, so the label or
+    model file is then neither read nor fitted.
+    """
+    if not any(m in ADVERB_METHODS for m in methods):
+        return None
     if config.model:
         from adverbs.grounding import load_grounding
 
@@ -248,7 +257,7 @@ def run_experiment(config: ExperimentConfig, progress="stderr") -> dict:
 
     if progress == "stderr":
         progress = sys.stderr
-    task = _task(config.task)
+    task = get_task(config.task)
     trials = task.trials if config.trials is None else int(config.trials)
     if trials < 1:
         raise ValueError(f"--trials must be positive, got {trials}")
@@ -257,14 +266,14 @@ def run_experiment(config: ExperimentConfig, progress="stderr") -> dict:
     if unknown:
         raise ValueError(f"unknown method(s) {unknown}; known: {', '.join(METHODS)}")
     methods = tuple(m for m in METHODS if m in config.methods)
-    noise = tuple(dict.fromkeys(float(n) for n in config.noise)) or (0.0,)
+    noise = tuple(dict.fromkeys(float(n) + 0.0 for n in config.noise)) or (0.0,)
     if any(not math.isfinite(n) or n < 0 for n in noise):
         raise ValueError(f"noise levels must be non-negative numbers, got {list(noise)}")
     if any(m in ADVERB_METHODS for m in methods) and config.regressor is not None and not config.model:
         from adverbs.grounding import make_regressor
 
         make_regressor(regressor)
-    grounding = _fixed_grounding(config, task, regressor)
+    grounding = _fixed_grounding(config, task, regressor, methods)
 
     started = time.perf_counter()
     if progress is not None:
@@ -407,7 +416,7 @@ def plot_results(results: dict, out_dir: str | Path, task: Task | None = None) -
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    task = task or _task(results["task"])
+    task = task or get_task(results["task"])
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     written = []

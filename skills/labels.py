@@ -61,17 +61,34 @@ class LabelledPair:
         return tuple(b - a for a, b in zip(self.tau, self.tau_prime))
 
 
-def generate_pairs(task: Task, n: int | None = None, noise: float = 0.0,
-                   rng: np.random.Generator | None = None, skill=None, labeller=None,
+def generate_pairs(task: Task, n: int | None = None, noise: float = 0.0, *,
+                   rng: np.random.Generator, skill=None, labeller=None,
                    max_draws: int | None = None) -> list[LabelledPair]:
     """Draw ``n`` labelled pairs (default ``task.training_pairs``) uniformly from the task space.
 
     Both task parameters of a pair are executed and the labeller compares the two outcomes.
+
+    Parameters
+    ----------
+    task : Task
+        Its task space is sampled, its skill executed and its labeller asked.
+    n : int, optional
+        Number of pairs (default ``task.training_pairs``).
+    noise : float
+        Label noise of the task's simulated labeller (unused when ``labeller`` is given).
+    rng : numpy.random.Generator
+        Every draw comes from it (the pairs and the default labeller's noise), so the same
+        generator state gives the same pairs; there is deliberately no unseeded default.
+    skill, labeller : optional
+        Default ``task.make_skill()`` and ``task.make_labeller(noise, rng)``.
+    max_draws : int, optional
+        Pairs drawn at most before giving up (default ``100 * n``).
     """
+    if not isinstance(rng, np.random.Generator):
+        raise TypeError(f"rng must be a numpy.random.Generator, got {type(rng).__name__}")
     n = task.training_pairs if n is None else int(n)
     if n < 1:
         raise ValueError(f"the number of pairs must be positive, got {n}")
-    rng = np.random.default_rng() if rng is None else rng
     skill = task.make_skill() if skill is None else skill
     labeller = task.make_labeller(noise, rng) if labeller is None else labeller
     max_draws = 100 * n if max_draws is None else max_draws

@@ -18,7 +18,9 @@ Episodes are counted two ways:
     until its *mean* is judged converged.
 
 A search that exhausts its budget is not converged; its counts are then the budget it used
-(a lower bound on what it would have needed).
+(a lower bound on what it would have needed). A reward-based search never runs more than
+``max_episodes`` executions: it stops before a round of ``K`` rollouts and the mean's
+evaluation (``K + 1`` executions) that would take it past the budget.
 """
 
 from __future__ import annotations
@@ -94,7 +96,9 @@ def run_search(searcher, skill, target: np.ndarray, error: Callable, converged: 
     labeller : Labeller, optional
         Required for phrase searchers: ``describe(result, target)`` gives the phrase.
     max_episodes : int
-        Budget of executions for a reward-based search.
+        Budget of executions for a reward-based search, never exceeded: the first execution
+        always runs, and a round of ``K`` rollouts plus the mean's evaluation runs only if all
+        ``K + 1`` executions fit in what is left.
     max_corrections : int
         Budget of phrases for an adverb search.
     """
@@ -104,6 +108,8 @@ def run_search(searcher, skill, target: np.ndarray, error: Callable, converged: 
             raise ValueError("a phrase searcher needs a labeller")
         return _phrase_search(searcher, skill, target, error, converged, labeller, max_corrections)
     if searcher.feedback == "cost":
+        if int(max_episodes) != max_episodes or max_episodes < 1:
+            raise ValueError(f"max_episodes must be a positive integer, got {max_episodes!r}")
         return _cost_search(searcher, skill, target, error, converged, max_episodes)
     raise ValueError(f"unknown feedback {searcher.feedback!r}: expected 'cost' or 'phrase'")
 
@@ -152,8 +158,12 @@ def _cost_search(searcher, skill, target, error, converged, max_episodes):
     result.means.append(list(map(float, mean)))
     e, mean_converged = run(mean)
     result.trace.append((executions, e))
-    while not mean_converged and executions < max_episodes:
+    while not mean_converged:
         thetas = searcher.ask()
+        # The round is K rollouts and one evaluation of the updated mean; asking first gives K
+        # for any searcher, and an unanswered ask is harmless because the search ends here.
+        if executions + len(thetas) + 1 > max_episodes:
+            break
         costs = [run(theta)[0] for theta in thetas]
         rollouts += len(thetas)
         searcher.tell(thetas, costs)

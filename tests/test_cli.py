@@ -225,3 +225,36 @@ def test_a_plug_in_command_that_cannot_load_leaves_the_others_working(monkeypatc
     result = adverbs("broken")
     assert result.returncode == 2
     assert "no_such_module" in result.stderr and "Traceback" not in result.stderr
+
+
+def test_main_returns_the_status_of_a_usage_error_instead_of_exiting(capsys):
+    assert main(["grammars", "--no-such-option"]) == 2
+    assert "unrecognized arguments: --no-such-option" in capsys.readouterr().err
+    assert main(["grammars", "--help"]) == 0
+
+
+@pytest.mark.parametrize("arguments, message", [
+    (["build-skill", "fetch-slide", "--seed", "-1"], "argument --seed: a seed is a whole number"),
+    (["experiment", "ball-throw", "--jobs", "0"], "argument --jobs: must be at least 1, got 0"),
+])
+def test_a_bad_number_is_refused_by_the_real_process(arguments, message):
+    result = adverbs_process(*arguments)
+    assert result.returncode == 2
+    assert message in result.stderr and "Traceback" not in result.stderr
+
+
+def test_the_argument_types_say_what_was_expected():
+    import argparse
+
+    from adverbs.cli import MAX_SEED, non_negative_float, non_negative_int, positive_int, seed
+
+    assert positive_int("3") == 3 and non_negative_int("0") == 0 and seed(str(MAX_SEED)) == MAX_SEED
+    assert non_negative_float("0.25") == 0.25
+    for parse, text, message in [(positive_int, "0", "at least 1"),
+                                 (positive_int, "1.5", "whole number"),
+                                 (non_negative_int, "-1", "negative"),
+                                 (seed, "-1", "from 0 to"), (seed, str(MAX_SEED + 1), "from 0 to"),
+                                 (non_negative_float, "-0.5", "at least 0"),
+                                 (non_negative_float, "inf", "finite")]:
+        with pytest.raises(argparse.ArgumentTypeError, match=message):
+            parse(text)

@@ -53,14 +53,21 @@ def test_same_seed_same_numbers_for_any_jobs():
 @pytest.mark.parametrize("arguments, message", [
     (["--regressor", "forest"], "unknown regressor 'forest'; known regressors: gp, knn, linear, mlp, svr"),
     (["--methods", "sgd"], "unknown method"),
-    (["--noise", "-1"], "noise levels must be non-negative"),
-    (["--jobs", "0"], "--jobs must be at least 1"),
+    (["--noise", "-1"], "argument --noise: must be a finite number of at least 0, got -1"),
+    (["--jobs", "0"], "argument --jobs: must be at least 1, got 0"),
 ])
 def test_bad_arguments_get_clear_errors(tmp_path, capsys, arguments, message):
     status = main(["experiment", "ball-throw", "--trials", "1", "--out", str(tmp_path), *arguments])
     assert status == 2
     assert message in capsys.readouterr().err
     assert not (tmp_path / "results.json").exists()
+
+
+def test_bad_noise_levels_get_clear_errors_through_the_api():
+    for noise in ((-1.0,), (0.0, float("nan"))):
+        with pytest.raises(ValueError, match="noise levels must be non-negative numbers"):
+            run_experiment(ExperimentConfig(task="ball-throw", trials=1, noise=noise,
+                                            methods=("pi2cma",)), progress=None)
 
 
 def test_unknown_task(tmp_path, capsys):
@@ -87,3 +94,43 @@ def test_a_label_file_serves_every_trial_and_a_bad_one_is_named(tmp_path, capsys
                    "--out", str(tmp_path / "bad")])
     assert status == 2
     assert f"{labels}:4: labelled for axes" in capsys.readouterr().err
+
+
+def _adverb_numbers(results, level):
+    """Every adverb run's counts at ``level``, trial by trial (traces left out: only the first
+    level listed keeps them)."""
+    index = results["noise"].index(level)
+    kept = ("episodes", "paper_episodes", "converged", "paper_converged", "final_error")
+    return [{name: {k: run[k] for k in kept} for name, run in trial["adverb"][index].items()}
+            for trial in results["per_trial"]]
+
+
+def test_a_noise_level_gives_the_same_numbers_whatever_other_levels_are_listed():
+    def run(noise):
+        config = ExperimentConfig(task="ball-throw", trials=3, seed=0, noise=noise,
+                                  methods=("asg", "asg-halving"))
+        return run_experiment(config, progress=None)
+
+    alone, first, last = run((0.2,)), run((0.2, 0.0)), run((0.0, 0.3, 0.2))
+    assert _adverb_numbers(alone, 0.2) == _adverb_numbers(first, 0.2) == _adverb_numbers(last, 0.2)
+    assert alone["by_noise"]["0.2"] == first["by_noise"]["0.2"] == last["by_noise"]["0.2"]
+    assert _adverb_numbers(first, 0.0) == _adverb_numbers(last, 0.0)
+    # the noisy person really is another person: the streams differ between levels
+    assert _adverb_numbers(last, 0.3) != _adverb_numbers(last, 0.2)
+
+
+def test_a_label_file_is_left_alone_when_no_adverb_method_runs(tmp_path, capsys):
+    bad = tmp_path / "labels.jsonl"
+    bad.write_text("this is not JSON\n")
+    status = main(["experiment", "ball-throw", "--trials", "2", "--noise", "0",
+                   "--methods", "pi2cma", "--labels", str(bad), "--out", str(tmp_path / "run"),
+                   "--no-plots"])
+    assert status == 0
+    results = json.loads((tmp_path / "run" / "results.json").read_text())
+    assert set(results["methods"]) == {"pi2cma"}
+    capsys.readouterr()
+    status = main(["experiment", "ball-throw", "--trials", "2", "--noise", "0",
+                   "--methods", "asg", "--labels", str(bad), "--out", str(tmp_path / "asg"),
+                   "--no-plots"])
+    assert status == 2
+    assert f"{bad}:1" in capsys.readouterr().err

@@ -2,10 +2,18 @@
 
 from __future__ import annotations
 
+import os
+
 import numpy as np
 import pytest
 
-from skills.fetch_slide.env import PUCK_START, FetchSlide, process_env
+from skills.fetch_slide.env import (
+    PUCK_START,
+    THREAD_VARIABLES,
+    FetchSlide,
+    pin_threads,
+    process_env,
+)
 
 GOAL = (1.5, 0.8)
 
@@ -71,3 +79,18 @@ def test_a_puck_pushed_off_the_table_is_reported():
 def test_a_goal_must_be_a_position(env):
     with pytest.raises(ValueError, match="goal"):
         env.reset([np.nan, 0.7])
+
+
+def test_pin_threads_limits_the_blas_already_loaded_to_one_thread(monkeypatch):
+    from threadpoolctl import threadpool_info, threadpool_limits
+
+    for name in THREAD_VARIABLES:
+        monkeypatch.delenv(name, raising=False)
+    with threadpool_limits(2, user_api="blas"):
+        # The pools read the environment only when they load, so widen them first.
+        widened = [pool for pool in threadpool_info() if pool["user_api"] == "blas"]
+        assert widened and all(pool["num_threads"] == 2 for pool in widened)
+        pin_threads()
+        blas = [pool for pool in threadpool_info() if pool["user_api"] == "blas"]
+        assert blas and all(pool["num_threads"] == 1 for pool in blas)
+        assert all(os.environ[name] == "1" for name in THREAD_VARIABLES)

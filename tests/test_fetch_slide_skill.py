@@ -88,12 +88,45 @@ def test_an_interrupted_build_resumes_to_the_same_skill(tmp_path, monkeypatch):
     (tmp_path / "b.jsonl").write_text("\n".join(lines[:3]) + "\n" + lines[3][:100])
     said = []
     resumed = build.build(config, tmp_path / "b.npz", tmp_path / "b.jsonl", progress=said.append)
-    assert "2 done, 2 to search" in said[0]
+    assert "b.jsonl:4: dropped a partially written last line" in said[0]
+    assert "2 done, 2 to search" in said[1]
     np.testing.assert_array_equal(resumed.outcomes, whole.outcomes)
     np.testing.assert_array_equal(resumed.thetas, whole.thetas)
     other = build.BuildConfig(goals=4, seed=4, budget=7, rollouts=4)
     with pytest.raises(build.CheckpointError, match="belongs to a build"):
         build.build(other, tmp_path / "c.npz", tmp_path / "b.jsonl", progress=lambda m: None)
+
+
+def test_a_build_cut_off_while_writing_its_header_resumes(tmp_path, monkeypatch):
+    monkeypatch.setattr(build, "DEMONSTRATIONS", build.DEMONSTRATIONS[12:15])
+    config = build.BuildConfig(goals=4, seed=3, budget=7, rollouts=4)
+    checkpoint = tmp_path / "a.jsonl"
+    header = json.dumps({"config": config.to_json()})
+    checkpoint.write_text(header[:20])
+    first = build.build(config, tmp_path / "a.npz", checkpoint, progress=lambda m: None)
+    lines = checkpoint.read_text().splitlines()
+    assert lines[0] == header and len(lines) == 5
+    said = []
+    again = build.build(config, tmp_path / "b.npz", checkpoint, progress=said.append)
+    assert "4 done, 0 to search" in said[0]
+    np.testing.assert_array_equal(again.thetas, first.thetas)
+    # A second resume after the goals are in sees the same file, header first.
+    said.clear()
+    build.build(config, tmp_path / "c.npz", checkpoint, progress=said.append)
+    assert "4 done, 0 to search" in said[0]
+    assert checkpoint.read_text().splitlines() == lines
+    assert not [p.name for p in tmp_path.iterdir() if p.name.endswith(".tmp")]
+
+
+def test_a_checkpoint_without_a_header_is_refused_where_it_goes_wrong(tmp_path):
+    config = build.BuildConfig(goals=4, seed=3, budget=7, rollouts=4)
+    checkpoint = tmp_path / "a.jsonl"
+    checkpoint.write_text(json.dumps({"index": 0, "samples": []}) + "\n")
+    with pytest.raises(build.CheckpointError, match=r"a\.jsonl:1: the first line .* header"):
+        build.build(config, tmp_path / "a.npz", checkpoint, progress=lambda m: None)
+    checkpoint.write_text(json.dumps({"config": config.to_json()}) + "\n{not json\n\n")
+    with pytest.raises(build.CheckpointError, match=r"a\.jsonl:2: not a JSON line, column 2"):
+        build.build(config, tmp_path / "a.npz", checkpoint, progress=lambda m: None)
 
 
 @pytest.mark.parametrize("option, value, message", [("--budget", "5", "--budget must be at least"),

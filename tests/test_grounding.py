@@ -9,6 +9,7 @@ import sys
 import numpy as np
 import pytest
 from sklearn.base import clone
+from sklearn.neighbors import KNeighborsRegressor
 
 from adverbs import load_grammar
 from adverbs.grounding import (REGRESSORS, AdverbGrounding, GroundingError, load_grounding,
@@ -130,3 +131,53 @@ def test_the_language_package_does_not_import_skills():
     code = ("import sys, adverbs.grounding; "
             "sys.exit(any(m == 'skills' or m.startswith('skills.') for m in sys.modules))")
     assert subprocess.run([sys.executable, "-c", code]).returncode == 0
+
+
+def test_fit_refuses_fewer_tuples_than_the_nearest_neighbour_regressor_averages(setting):
+    task, grammar, pairs = setting
+    X, y = training_arrays(pairs, grammar)
+    grounding = AdverbGrounding("knn", axes=grammar.axes)
+    with pytest.raises(GroundingError, match="knn regressor .* needs at least 3 tuples; got 2"):
+        grounding.fit(X[:2], y[:2])
+    assert not hasattr(grounding, "model_")
+    assert grounding.fit(X[:3], y[:3]).predict(X).shape == y.shape
+
+
+
+class _FitsButCannotPredict(KNeighborsRegressor):
+    """A regressor whose fit accepts data its predict then refuses."""
+
+    def predict(self, X):
+        raise ValueError("no prediction from this data")
+
+
+class _CannotFit(KNeighborsRegressor):
+    def fit(self, X, y):
+        raise ValueError("cannot fit this data")
+
+
+def test_fit_turns_a_regressor_failure_into_a_grounding_error(setting):
+    task, grammar, pairs = setting
+    X, y = training_arrays(pairs, grammar)
+    grounding = AdverbGrounding(_FitsButCannotPredict(n_neighbors=1), axes=grammar.axes)
+    with pytest.raises(GroundingError,
+                       match="_FitsButCannotPredict regressor cannot predict after fitting on 30 "
+                             "tuples .*no prediction from this data"):
+        grounding.fit(X, y)
+    assert not hasattr(grounding, "model_")
+    with pytest.raises(GroundingError, match="_CannotFit regressor cannot be fitted on 30 tuples"):
+        AdverbGrounding(_CannotFit(n_neighbors=1)).fit(X, y)
+
+
+def test_predict_turns_a_regressor_failure_into_a_grounding_error(tmp_path, setting):
+    """A grounding saved before fit checked its regressor (here: a nearest-neighbour model
+    asked for more neighbours than it holds tuples) fails with a GroundingError, not deep
+    inside scikit-learn."""
+    task, grammar, pairs = setting
+    X, y = training_arrays(pairs, grammar)
+    grounding = AdverbGrounding("knn", axes=grammar.axes).fit(X[:5], y[:5])
+    grounding.model_.regressor_[-1].n_neighbors = 6
+    loaded = load_grounding(grounding.save(tmp_path / "old.grounding"), grammar=grammar)
+    with pytest.raises(GroundingError,
+                       match="knn regressor fitted on 5 tuples cannot predict .*n_neighbors"):
+        loaded.step([2.0, 0.0], grammar.embed("higher"))

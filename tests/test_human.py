@@ -17,7 +17,7 @@ import numpy as np
 import pytest
 
 from adverbs import load_grammar
-from skills.human.journal import JournalError, JsonLinesJournal
+from skills.journal import JournalError, JsonLinesJournal
 from skills.human.label import pair_sequence
 from skills.labels import generate_pairs, load_labels
 from skills.tasks import get_task
@@ -370,3 +370,135 @@ def test_repl_apply_shows_the_step_a_saved_grounding_gives(tmp_path, cli):
     assert "fitted for the axes speed, height" in answers[-1]
     wrong = cli("repl", "-g", "fetch-slide", "--model", str(model))
     assert wrong.returncode == 2 and "fitted for the grammar 'ball-throw'" in wrong.stderr
+
+
+def test_a_note_added_to_a_label_file_decides_nothing_on_a_rerun(tmp_path, cli):
+    labels = tmp_path / "labels.jsonl"
+    assert cli("label", "ball-throw", "--pairs", "3", "--out", str(labels), "--seed", "5",
+               "--no-pictures", input="higher\nsame\n").returncode == 1
+    with open(labels, "a") as handle:
+        handle.write('# {"pair": 40, "note": "skip this one"}\n')
+        handle.write('# {"pair": 2, "note": "looked odd"}\n')
+        handle.write('# {"pair": 3, "same": "maybe"}\n')
+    rerun = cli("label", "ball-throw", "--pairs", "3", "--out", str(labels), "--seed", "5",
+                "--no-pictures", input="lower\nmuch faster\n")
+    assert rerun.returncode == 0, rerun.stderr
+    assert "resuming" in rerun.stdout and "holds 3 labels" in rerun.stdout
+    records = label_lines(labels)
+    assert [(r["pair"], r["phrase"]) for r in records] == [
+        (0, "higher"), (2, "lower"), (3, "much faster")]
+    assert '# {"pair": 40, "note": "skip this one"}' in labels.read_text()
+
+
+def test_a_failing_describe_is_reported_once_and_the_numbers_stand_in(tmp_path, monkeypatch):
+    import skills.ball_throw.render as render
+    from skills.core import Outcome
+    from skills.human.pictures import Pictures, format_point
+
+    def refuses(values):
+        raise ValueError(f"cannot describe {len(values)} values")
+
+    monkeypatch.setattr(render, "describe", refuses)
+    monkeypatch.setattr(render, "describe_target", refuses)
+    space = get_task("ball-throw").task_space
+    stderr = io.StringIO()
+    drawer = Pictures("ball-throw", space, tmp_path, enabled=False, stderr=stderr)
+    outcome = Outcome(np.array([2.0, 3.0]), np.array([2.0, 3.0]))
+    assert drawer.describe(outcome) == format_point([2.0, 3.0], space)
+    assert drawer.describe(outcome) == format_point([2.0, 3.0], space)
+    assert drawer.describe_target(np.array([3.0, 1.0])) == format_point([3.0, 1.0], space)
+    notes = stderr.getvalue().splitlines()
+    assert notes == [
+        "note: skills.ball_throw.render.describe failed (ValueError: cannot describe 2 values); "
+        "going on with the task-space numbers",
+        "note: skills.ball_throw.render.describe_target failed (ValueError: cannot describe 2 "
+        "values); going on with the task-space numbers",
+    ]
+
+
+def test_the_help_leaves_out_an_example_the_grammar_cannot_say():
+    from adverbs import RealiseError
+    from skills.human.answers import example_phrases
+
+    class NoSmallDegree:
+        axes = ("speed", "height")
+
+        def realise(self, raw):
+            if 1 in [abs(v) for v in raw]:
+                raise RealiseError("the grammar has no degree word of scale 1/2")
+            return "slower"
+
+    assert example_phrases(NoSmallDegree()) == ["slower"]
+    grammar = load_grammar("ball-throw")
+    assert [grammar.parse(e).raw for e in example_phrases(grammar)] == [(1, 3), (-2, 0)]
+
+
+@pytest.fixture(scope="module")
+def ball_throw_grounding():
+    from skills.labels import fit_grounding
+
+    task = get_task("ball-throw")
+    grammar = load_grammar("ball-throw")
+    pairs = generate_pairs(task, 30, rng=np.random.default_rng(0))
+    return task, grammar, fit_grounding(pairs, grammar, task.task_space, "svr", random_state=0)
+
+
+def _taught(tmp_path, task, grammar, grounding, lines, update):
+    from skills.human.prompt import LineReader
+    from skills.human.teach import teach
+
+    reader = LineReader(stdin=io.StringIO("".join(line + "\n" for line in lines)),
+                        stdout=io.StringIO())
+    return teach(task, grammar, grounding, tmp_path / update, None, np.array([2.5, 0.0]),
+                 reader, pictures=False, stdout=io.StringIO(), stderr=io.StringIO(),
+                 update=update)
+
+
+def test_teach_steps_as_the_adverb_search_it_is_given(tmp_path, ball_throw_grounding):
+    """The paper's update moves by Λ(l, τ); the halving update, after "much higher" then
+    "a little lower" (the height's sign flipped), moves by half of Λ along the height."""
+    task, grammar, grounding = ball_throw_grounding
+    lines = ["much higher", "a little lower", "good"]
+    for update in ("asg", "halving"):
+        status, transcript = _taught(tmp_path, task, grammar, grounding, lines, update)
+        assert status == "good" and transcript.document["update"] == update
+        steps = transcript.steps
+        for step in steps[:2]:
+            phrase = step["phrases"][-1]
+            plain = grounding.step(step["tau"], grammar.embed(phrase["text"]))
+            assert phrase["delta_tau"] == pytest.approx(
+                plain if update == "asg" or phrase["text"] == "much higher" else 0.5 * plain,
+                abs=1e-9)
+        assert steps[0]["phrases"][-1]["delta_tau"][1] > 0 > steps[1]["phrases"][-1]["delta_tau"][1]
+
+
+def test_fit_refuses_too_few_labels_for_the_regressor_and_saves_nothing(tmp_path, cli):
+    labels, model = tmp_path / "two.jsonl", tmp_path / "model.pkl"
+    assert cli("label", "ball-throw", "--simulated", "--pairs", "2",
+               "--out", str(labels)).returncode == 0
+    fit = cli("fit", "ball-throw", "--labels", str(labels), "--regressor", "knn",
+              "--out", str(model))
+    assert fit.returncode == 2 and "Traceback" not in fit.stderr
+    assert "knn regressor" in fit.stderr and "at least 3 tuples; got 2" in fit.stderr
+    assert not model.exists() and "fitted a" not in fit.stdout
+
+
+def test_teach_with_a_model_that_cannot_predict_fails_cleanly_and_closes_the_transcript(
+        tmp_path, cli, ball_throw_grounding):
+    from adverbs.grounding import AdverbGrounding
+    from skills.labels import training_arrays
+
+    task, grammar, _ = ball_throw_grounding
+    X, y = training_arrays(generate_pairs(task, 5, rng=np.random.default_rng(1)), grammar)
+    broken = AdverbGrounding("knn", low=task.task_space.low, high=task.task_space.high,
+                             axes=grammar.axes, grammar=grammar.name).fit(X, y)
+    broken.model_.regressor_[-1].n_neighbors = 6  # as saved before fit checked its regressor
+    model = broken.save(tmp_path / "old.pkl")
+    out = tmp_path / "session"
+    run = cli("teach", "ball-throw", "--model", str(model), "--no-pictures", "--no-target",
+              "--out", str(out), input="much higher\n")
+    assert run.returncode == 2 and "Traceback" not in run.stderr
+    assert "knn regressor fitted on 5 tuples cannot predict" in run.stderr
+    transcript = json.loads((out / "transcript.json").read_text())
+    assert transcript["status"] == "failed"
+    assert transcript["steps"][0]["verdict"] == "failed"

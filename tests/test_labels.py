@@ -35,6 +35,13 @@ def test_generates_the_task_default_number_of_labelled_pairs(task, grammar):
     assert again == pairs
 
 
+def test_generating_pairs_needs_a_seeded_generator(task):
+    with pytest.raises(TypeError, match="rng"):
+        generate_pairs(task, n=2)
+    with pytest.raises(TypeError, match="numpy.random.Generator"):
+        generate_pairs(task, n=2, rng=None)
+
+
 def test_save_and_load_round_trip(tmp_path, task, grammar):
     pairs = generate_pairs(task, n=5, rng=np.random.default_rng(1))
     path = save_labels(tmp_path / "labels.jsonl", pairs, grammar)

@@ -187,3 +187,69 @@ def test_on_a_terminal_the_prompt_completes_words_and_recalls_history():
         if process.poll() is None:
             process.kill()
         os.close(leader)
+
+
+class ScriptedReadline:
+    """The part of the readline module a history file is written and read through."""
+
+    def __init__(self, lines=(), fail=False):
+        self.lines, self.fail, self.length = list(lines), fail, -1
+
+    def set_history_length(self, length):
+        self.length = length
+
+    def write_history_file(self, name):
+        if self.fail:
+            raise OSError(28, "No space left on device", name)
+        kept = self.lines[-self.length:] if self.length >= 0 else self.lines
+        Path(name).write_text("".join(line + "\n" for line in kept))
+
+    def read_history_file(self, name):
+        self.lines = Path(name).read_text().splitlines()
+
+
+def test_the_history_is_replaced_whole_and_a_failure_leaves_no_debris(tmp_path, monkeypatch):
+    import tempfile
+
+    from adverbs.history import load_history, save_history
+
+    scratch = tmp_path / "scratch"
+    scratch.mkdir()
+    monkeypatch.setattr(tempfile, "tempdir", str(scratch))
+    home = tmp_path / "home"
+    path = home / ".adverbs_history"
+    assert save_history(ScriptedReadline(["higher", "much lower", "faster"]), path, length=2)
+    assert path.read_text() == "much lower\nfaster\n"
+    again = ScriptedReadline()
+    load_history(again, path)
+    assert again.lines == ["much lower", "faster"]
+    load_history(again, home / "missing")  # no history yet: nothing happens
+    assert again.lines == ["much lower", "faster"]
+
+    assert not save_history(ScriptedReadline(["lost"], fail=True), path)
+    assert path.read_text() == "much lower\nfaster\n"
+    blocked = tmp_path / "a file" / ".adverbs_history"
+    blocked.parent.write_text("not a folder")
+    assert not save_history(ScriptedReadline(["lost"]), blocked)
+    assert sorted(p.name for p in home.iterdir()) == [".adverbs_history"]
+    assert list(scratch.iterdir()) == []
+    assert not save_history(ScriptedReadline(["kept nowhere"]), None)
+
+
+def test_the_repl_and_the_teaching_prompt_share_one_history_file(tmp_path, monkeypatch):
+    from skills.human.prompt import LineReader
+
+    path = tmp_path / "history"
+    monkeypatch.setenv("ADVERBS_HISTORY", str(path))
+    PhraseShell(load_grammar("fetch-slide"))._save_history(ScriptedReadline(["to the left"]))
+    assert path.read_text() == "to the left\n"
+    reader = LineReader(stdin=io.StringIO(""), stdout=io.StringIO())
+    assert reader.history_file == path
+    reader._readline = ScriptedReadline(["to the left", "a little higher"])
+    reader._save_history()
+    assert path.read_text() == "to the left\na little higher\n"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["history"]
+    monkeypatch.setenv("ADVERBS_HISTORY", " ")
+    assert reader.history_file is None
+    reader._save_history()
+    assert path.read_text() == "to the left\na little higher\n"

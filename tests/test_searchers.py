@@ -181,7 +181,27 @@ def test_reward_search_that_runs_out_of_budget_is_not_converged(ball_throw):
     result = run_search(searcher, task.make_skill(), np.array([4.0, 15.0]), task.error,
                         task.converged, max_episodes=25)
     assert not result.converged and not result.paper_converged
-    assert result.episodes == len(result.errors) == 34  # 1 + 3 rounds of (10 + 1)
+    # 1 + 2 rounds of (10 rollouts + 1 mean): a third round would need 34 > 25 executions
+    assert result.episodes == len(result.errors) == 23
+    assert result.paper_episodes == 20 and len(result.means) == 3
+
+
+@pytest.mark.parametrize("budget, executions", [(1, 1), (11, 1), (12, 12), (22, 12), (23, 23), (24, 23)])
+def test_reward_search_never_runs_past_its_budget(ball_throw, budget, executions):
+    task, _ = ball_throw
+    searcher = PI2CMA([1.0, -15.0], std=1e-3, seed=0, bounds=(task.task_space.lower, task.task_space.upper))
+    result = run_search(searcher, task.make_skill(), np.array([4.0, 15.0]), task.error,
+                        task.converged, max_episodes=budget)
+    assert len(result.errors) == len(result.taus) == result.episodes == executions <= budget
+    assert result.trace[-1][0] == executions
+
+
+def test_reward_search_rejects_a_budget_below_one_execution(ball_throw):
+    task, _ = ball_throw
+    searcher = PI2CMA([1.0, -15.0], std=1e-3, seed=0)
+    with pytest.raises(ValueError, match="max_episodes"):
+        run_search(searcher, task.make_skill(), np.array([4.0, 15.0]), task.error,
+                   task.converged, max_episodes=0)
 
 
 def test_adverb_search_with_a_step_that_overshoots_halves_it(ball_throw):

@@ -11,7 +11,6 @@ radius, per goal) and ``accuracy_map.png`` (each goal coloured by its error over
 from __future__ import annotations
 
 import argparse
-import os
 import sys
 import time
 from pathlib import Path
@@ -55,11 +54,12 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--skill", type=Path, default=None, help="skill file (default: shipped)")
     parser.add_argument("--neighbors", type=int, default=None, help="K of the regression")
     args = parser.parse_args(argv)
-    os.environ.setdefault("OMP_NUM_THREADS", "1")
 
+    from skills.fetch_slide.env import pin_threads
     from skills.fetch_slide.render import accuracy_map
     from skills.fetch_slide.skill import FetchSlideSkill
 
+    pin_threads()
     skill = FetchSlideSkill.load(args.skill, n_neighbors=args.neighbors)
     started = time.perf_counter()
     report = held_out_accuracy(skill, args.goals, args.seed)

@@ -15,7 +15,6 @@ as goals finish, so a build cut short still leaves a usable skill.
 from __future__ import annotations
 
 import json
-import os
 import platform
 import sys
 import time
@@ -25,6 +24,7 @@ from typing import Any, Callable, Iterable, Sequence
 
 import numpy as np
 
+from adverbs.atomic import write_text
 from skills.fetch_slide.env import PUCK_START, SUCCESS_RADIUS
 from skills.fetch_slide.skill import (
     GOAL_HIGH,
@@ -34,6 +34,7 @@ from skills.fetch_slide.skill import (
     FetchSlideSkill,
     StrikePolicy,
 )
+from skills.journal import JournalError, JsonLinesJournal
 
 CHECKPOINT_VERSION = 1
 DEMONSTRATIONS = tuple(
@@ -58,6 +59,9 @@ KEPT_MARGIN = 0.03
 """Training pairs resting farther than this (metres) outside the goal region are dropped: no
 goal of the region has them as its nearest neighbour."""
 
+TOLERANCE = 0.005
+"""A goal's search stops once a rollout rests this close to it (metres)."""
+
 
 @dataclass(frozen=True)
 class BuildConfig:
@@ -80,7 +84,7 @@ class BuildConfig:
     seed: int = 0
     budget: int = 120
     rollouts: int = 8
-    tolerance: float = 0.005
+    tolerance: float = TOLERANCE
 
     def to_json(self) -> dict[str, Any]:
         return {
@@ -111,7 +115,7 @@ def search_goal(
     seed: int | np.random.SeedSequence,
     budget: int = 120,
     rollouts: int = 8,
-    tolerance: float = 0.01,
+    tolerance: float = TOLERANCE,
     policy: StrikePolicy | None = None,
 ) -> dict[str, Any]:
     """PI²-CMA over the 13 strike parameters for one puck goal, from the demonstration.
@@ -187,44 +191,60 @@ class CheckpointError(ValueError):
     """A checkpoint file is malformed or belongs to another build."""
 
 
-def read_checkpoint(path: Path, config: BuildConfig) -> dict[int, dict[str, Any]]:
-    """The goals a checkpoint already holds, by grid index; refuses another build's file.
+def open_checkpoint(
+    path: Path, config: BuildConfig, say: Callable[[str], None] | None = None
+) -> tuple[JsonLinesJournal, dict[int, dict[str, Any]]]:
+    """Make ``path`` ready for this build's goals; return it and the goals it already holds.
 
-    A last line cut short by an interruption is dropped (its goal is searched again).
+    The first line is the build's header (its config), the others one finished goal each. A
+    last line cut short by an interruption is dropped (its goal is searched again, or, when it
+    was the header, the header is written again), each repair reported through ``say``. Another
+    build's file, or one whose first line is no header, is refused.
+
+    Returns
+    -------
+    journal : JsonLinesJournal
+        The checkpoint, to append finished goals to.
+    done : dict
+        The goal records it holds, by grid index.
+
+    Raises
+    ------
+    CheckpointError
+        A line is not a JSON object, the header is missing or another build's, or a goal
+        record lacks its index or samples (file and line in the message).
     """
-    if not path.exists():
-        return {}
+    journal = JsonLinesJournal(path)
+    try:
+        entries, repairs = journal.recover()
+    except JournalError as error:
+        raise CheckpointError(str(error)) from None
+    for message in repairs:
+        if say is not None:
+            say(message)
+    entries = [entry for entry in entries if not entry.comment]
+    if not entries:
+        write_text(path, json.dumps({"config": config.to_json()}) + "\n")
+        return journal, {}
+    header, *goals = entries
+    if "config" not in header.record:
+        raise CheckpointError(
+            f"{path}:{header.line}: the first line of a checkpoint must be its build's header "
+            f"{{\"config\": ...}}, found a line with {sorted(header.record)}; pass another "
+            "--checkpoint"
+        )
+    if header.record["config"] != config.to_json():
+        raise CheckpointError(
+            f"{path}:{header.line}: the checkpoint belongs to a build with "
+            f"{header.record['config']}, not {config.to_json()}; pass another --checkpoint or "
+            "the same settings"
+        )
     done: dict[int, dict[str, Any]] = {}
-    lines = path.read_text().splitlines()
-    for number, line in enumerate(lines, start=1):
-        if not line.strip():
-            continue
-        try:
-            record = json.loads(line)
-        except json.JSONDecodeError as error:
-            if number == len(lines):
-                break
-            raise CheckpointError(
-                f"{path}:{number}:{error.colno}: malformed checkpoint line ({error.msg})"
-            ) from None
-        if number == 1:
-            if record.get("config") != config.to_json():
-                raise CheckpointError(
-                    f"{path}:1: the checkpoint belongs to a build with {record.get('config')}, "
-                    f"not {config.to_json()}; pass another --checkpoint or the same settings"
-                )
-            continue
-        if "index" not in record or "samples" not in record:
-            raise CheckpointError(f"{path}:{number}: a goal record needs 'index' and 'samples'")
-        done[int(record["index"])] = record
-    return done
-
-
-def _append_line(path: Path, record: dict[str, Any]) -> None:
-    with path.open("a") as handle:
-        handle.write(json.dumps(record) + "\n")
-        handle.flush()
-        os.fsync(handle.fileno())
+    for entry in goals:
+        if "index" not in entry.record or "samples" not in entry.record:
+            raise CheckpointError(f"{path}:{entry.line}: a goal record needs 'index' and 'samples'")
+        done[int(entry.record["index"])] = entry.record
+    return journal, done
 
 
 # ------------------------------------------------------------------------------ assembly
@@ -374,19 +394,14 @@ def build(
 
     say = progress or (lambda message: print(message, file=sys.stderr, flush=True))
     grid = goal_grid(config.goals)
-    checkpoint.parent.mkdir(parents=True, exist_ok=True)
-    records = read_checkpoint(checkpoint, config)
-    if not checkpoint.exists() or checkpoint.stat().st_size == 0:
-        checkpoint.write_text(json.dumps({"config": config.to_json()}) + "\n")
-    else:
-        _repair_tail(checkpoint)
+    journal, records = open_checkpoint(checkpoint, config, say)
     todo = [i for i in range(len(grid)) if i not in records]
     say(f"fetch-slide build: {len(grid)} goals, {len(records)} done, {len(todo)} to search")
     started = time.perf_counter()
     tasks = (delayed(_search_task)(i, grid[i].tolist(), config) for i in todo)
     finished = 0
     for record in Parallel(n_jobs=jobs, return_as="generator_unordered")(tasks):
-        _append_line(checkpoint, record)
+        journal.append(record)
         records[record["index"]] = record
         finished += 1
         elapsed = time.perf_counter() - started
@@ -402,13 +417,3 @@ def build(
     say(f"wrote {out} ({'no pairs' if skill is None else len(skill.outcomes)} training pairs)")
     return skill
 
-
-def _repair_tail(path: Path) -> None:
-    """Drop a last line left half-written by an interruption, so appends start on a new line."""
-    text = path.read_text()
-    if text.endswith("\n"):
-        return
-    cut = text.rfind("\n")
-    tmp = path.with_name(path.name + ".tmp")
-    tmp.write_text(text[: cut + 1])
-    tmp.replace(path)

@@ -7,23 +7,14 @@ import shlex
 import sys
 from pathlib import Path
 
-EXIT_OK, EXIT_REJECTED, EXIT_USAGE = 0, 1, 2
+from adverbs.cli import (EXIT_OK, EXIT_REJECTED, EXIT_USAGE, check_output_file,
+                         describe_os_error, positive_int, seed)
 
 
 def _default_out() -> Path:
     from skills.fetch_slide.skill import SHIPPED_SKILL, _shipped_path
 
     return _shipped_path(SHIPPED_SKILL)
-
-
-def _positive(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"expected a positive number, got {value}")
-    return value
 
 
 def register_build_skill(subparsers) -> None:
@@ -38,11 +29,13 @@ def register_build_skill(subparsers) -> None:
         ),
     )
     parser.add_argument("skill", choices=["fetch-slide"], help="the skill to build")
-    parser.add_argument("--goals", type=_positive, default=144, help="goals in the grid (144)")
-    parser.add_argument("--jobs", type=int, default=1, help="parallel workers (joblib, 1)")
-    parser.add_argument("--seed", type=int, default=0, help="random seed (0)")
+    parser.add_argument("--goals", type=positive_int, default=144,
+                        help="goals in the grid, at least 4 (144)")
+    parser.add_argument("--jobs", type=positive_int, default=1,
+                        help="parallel workers (joblib, 1)")
+    parser.add_argument("--seed", type=seed, default=0, help="random seed (0)")
     parser.add_argument(
-        "--budget", type=_positive, default=120, help="episodes at most per goal (120)"
+        "--budget", type=positive_int, default=120, help="episodes at most per goal (120)"
     )
     parser.add_argument(
         "--out", type=Path, default=None,
@@ -57,7 +50,8 @@ def register_build_skill(subparsers) -> None:
 
 
 def run_build_skill(args: argparse.Namespace) -> int:
-    from skills.fetch_slide.build import DEMONSTRATIONS, BuildConfig, CheckpointError, build
+    from skills.commands import error_message, input_errors
+    from skills.fetch_slide.build import DEMONSTRATIONS, BuildConfig, build
 
     out = args.out or _default_out()
     checkpoint = args.checkpoint or out.with_suffix(".checkpoint.jsonl")
@@ -72,9 +66,16 @@ def run_build_skill(args: argparse.Namespace) -> int:
         return EXIT_USAGE
     command = "adverbs " + " ".join(shlex.quote(a) for a in sys.argv[1:])
     try:
+        check_output_file(out, "--out")
+        check_output_file(checkpoint, "--checkpoint")
         skill = build(config, out, checkpoint, jobs=args.jobs, command=command)
-    except CheckpointError as error:
-        print(f"adverbs build-skill: {error}", file=sys.stderr)
+    except input_errors() as error:
+        print(f"adverbs build-skill: {error_message(error)}", file=sys.stderr)
+        return EXIT_USAGE
+    except OSError as error:
+        if isinstance(error, BrokenPipeError) or error.filename is None:
+            raise
+        print(f"adverbs build-skill: {describe_os_error(error)}", file=sys.stderr)
         return EXIT_USAGE
     if skill is None:
         print("adverbs build-skill: no rollout moved the puck; no skill written", file=sys.stderr)

@@ -8,8 +8,8 @@ reset after each step), so positions are bit-identical to stepping the wrapped e
 wrapper's observation, reward and checker overhead is skipped. ``tests/test_fetch_slide_env.py``
 checks the identity.
 
-One env per process: MuJoCo data are not shared between processes, and workers should pin
-their BLAS threads with ``OMP_NUM_THREADS=1`` (:func:`pin_threads`) before numpy starts.
+One env per process: MuJoCo data are not shared between processes, and each process keeps its
+numerical libraries to one thread (:func:`pin_threads`, called by :func:`process_env`).
 """
 
 from __future__ import annotations
@@ -36,10 +36,22 @@ _FINGER_JOINTS = ("robot0:l_gripper_finger_joint", "robot0:r_gripper_finger_join
 _GRIPPER_ROTATION = np.array([1.0, 0.0, 1.0, 0.0])
 
 
+THREAD_VARIABLES = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")
+
+
 def pin_threads() -> None:
-    """Keep numerical libraries to one thread in this process (two envs per core slow 2-3x)."""
-    for name in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
-        os.environ.setdefault(name, "1")
+    """Keep the BLAS and OpenMP thread pools of this process to one thread.
+
+    Two envs on one core run 2-3x slower when their linear algebra spreads over threads. The
+    pools already loaded (numpy's BLAS at least) are limited through ``threadpoolctl``, since
+    they read the environment only once, when they load; the environment variables are set
+    as well, for libraries loaded later in this process and for its child processes.
+    """
+    from threadpoolctl import threadpool_limits
+
+    for name in THREAD_VARIABLES:
+        os.environ[name] = "1"
+    threadpool_limits(1)
 
 
 @dataclass

@@ -4,6 +4,6 @@
 - :mod:`skills.human.label`: ``adverbs label``, labelled pairs from a person, resumable;
 - :mod:`skills.human.fit`: groundings from any label file;
 - :mod:`skills.human.agreement`: ``adverbs agreement``, label files compared pair by pair;
-- :mod:`skills.human.prompt`, :mod:`skills.human.answers`, :mod:`skills.human.pictures`,
-  :mod:`skills.human.journal`: reading lines, what they mean, what is shown, what is kept.
+- :mod:`skills.human.prompt`, :mod:`skills.human.answers`, :mod:`skills.human.pictures`:
+  reading lines, what they mean, what is shown (what is kept: :mod:`skills.journal`).
 """

@@ -24,7 +24,7 @@ from pathlib import Path
 import numpy as np
 
 from skills.core import Task
-from skills.human.journal import JsonLinesJournal
+from skills.journal import JsonLinesJournal
 from skills.human.label import answered_pairs
 from skills.labels import LabelFileError, load_labels
 

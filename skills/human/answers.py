@@ -17,7 +17,7 @@ from dataclasses import dataclass
 from fractions import Fraction
 from typing import Any
 
-from adverbs import AdverbError, PhraseError
+from adverbs import AdverbError, PhraseError, RealiseError
 
 SESSION_WORDS = {
     "good": "good", "done": "good",
@@ -93,8 +93,10 @@ def example_phrases(grammar) -> list[str]:
     for raw in ([1] + [3] * (n - 1), [-2] + [0] * (n - 1)):
         try:
             examples.append(grammar.realise(raw))
-        except Exception:  # an example is a nicety; a grammar without realise still works
-            pass
+        except RealiseError:
+            # A grammar without a word for that degree (no "a little", say) has no such
+            # example; the help goes on without it.
+            continue
     return examples
 
 

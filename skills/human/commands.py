@@ -23,18 +23,15 @@ from __future__ import annotations
 import argparse
 import sys
 from datetime import datetime, timezone
-from pathlib import Path
 
 import numpy as np
 
-from adverbs import AdverbError, load_grammar
+from adverbs import load_grammar
+from adverbs.cli import (EXIT_INTERRUPTED, EXIT_OK, EXIT_REJECTED, EXIT_USAGE,
+                         check_output_directory, check_output_file, describe_os_error,
+                         non_negative_float, positive_int, seed)
+from skills.commands import error_message, input_errors
 from skills.core import TaskParameterError
-from skills.human.journal import JournalError
-from skills.labels import LabelFileError
-
-EXIT_OK, EXIT_REJECTED, EXIT_USAGE, EXIT_INTERRUPTED = 0, 1, 2, 130
-FILE_ERRORS = (AdverbError, LabelFileError, JournalError, TaskParameterError, OSError,
-               LookupError)
 
 
 def task_names() -> list[str]:
@@ -44,18 +41,23 @@ def task_names() -> list[str]:
 
 
 def make_task(name: str):
-    """The registered task ``name``; an unknown or unloadable one raises ``LookupError``."""
+    """The registered task ``name``; an unknown or unloadable one raises
+    :class:`skills.tasks.UnknownTaskError`."""
     from skills.tasks import get_task
 
     return get_task(name)
 
 
 def _fail(command: str, error: BaseException) -> int:
-    if isinstance(error, OSError) and error.filename:
-        message = f"{error.filename}: {error.strerror or error}"
-    else:
-        message = str(error)
-    print(f"adverbs {command}: error: {message}", file=sys.stderr)
+    print(f"adverbs {command}: error: {error_message(error)}", file=sys.stderr)
+    return EXIT_USAGE
+
+
+def _fail_on_file(command: str, error: OSError) -> int:
+    """Report a failed read or write of a named file; any other ``OSError`` is a bug."""
+    if isinstance(error, BrokenPipeError) or error.filename is None:
+        raise error
+    print(f"adverbs {command}: error: {describe_os_error(error)}", file=sys.stderr)
     return EXIT_USAGE
 
 
@@ -102,10 +104,10 @@ def register_teach(subparsers) -> None:
                        help="no target known to the program: only you know it, and 'good' ends")
     teach.add_argument("--start", nargs="+", metavar="V",
                        help="the first task parameter (default: drawn from --seed)")
-    teach.add_argument("--seed", type=int, default=0, help="draws the target and start (0)")
+    teach.add_argument("--seed", type=seed, default=0, help="draws the target and start (0)")
     teach.add_argument("--out", metavar="DIR",
                        help="session folder (default: teach-TASK-<UTC time>)")
-    teach.add_argument("--max-steps", type=int, default=30, metavar="N",
+    teach.add_argument("--max-steps", type=positive_int, default=30, metavar="N",
                        help="stop after N executions (30)")
     teach.add_argument("--no-pictures", dest="pictures", action="store_false",
                        help="text summaries only, no PNG")
@@ -135,8 +137,6 @@ def run_teach(args) -> int:
     from skills.human.prompt import LineReader
     from skills.human.teach import ENDED_WELL, teach
 
-    if args.max_steps < 1:
-        args.parser.error("--max-steps must be at least 1")
     if args.no_target and args.target:
         args.parser.error("--target and --no-target exclude each other")
     try:
@@ -154,19 +154,19 @@ def run_teach(args) -> int:
         elif target is None:
             target = drawn_target
         start = drawn_start if start is None else start
-        grounding, model = load_model(args, task, grammar, "teach")
         stamp = datetime.now(timezone.utc).strftime("%Y%m%d-%H%M%S")
-        out = Path(args.out) if args.out else Path(f"teach-{task.name}-{stamp}")
+        out = check_output_directory(args.out or f"teach-{task.name}-{stamp}", "--out")
+        grounding, model = load_model(args, task, grammar, "teach")
         reader = LineReader(words=vocabulary(grammar))
         status, _ = teach(
             task, grammar, grounding, out, target, start, reader,
             header={"seed": args.seed, "target_source": target_source, "grounding": model},
             pictures=args.pictures, max_steps=args.max_steps,
         )
-    except BrokenPipeError:
-        raise
-    except FILE_ERRORS as error:
+    except input_errors() as error:
         return _fail("teach", error)
+    except OSError as error:
+        return _fail_on_file("teach", error)
     if status == "interrupted":
         return EXIT_INTERRUPTED
     return EXIT_OK if status in ENDED_WELL else EXIT_REJECTED
@@ -184,16 +184,16 @@ def register_label(subparsers) -> None:
         "1 stopped before, 2 usage or file error, 130 interrupted.",
     )
     _add_task(label)
-    label.add_argument("--pairs", type=int, required=True, metavar="N",
+    label.add_argument("--pairs", type=positive_int, required=True, metavar="N",
                        help="how many labels FILE should hold")
     label.add_argument("--out", required=True, metavar="FILE", help="the label file (JSON Lines)")
-    label.add_argument("--seed", type=int, default=0,
+    label.add_argument("--seed", type=seed, default=0,
                        help="draws the pairs; the same seed shows everyone the same pairs (0)")
     label.add_argument("--who", default="person", metavar="NAME",
                        help="recorded in each label's 'labeller' field (person)")
     label.add_argument("--simulated", action="store_true",
                        help="let the task's simulated person label the same pairs")
-    label.add_argument("--noise", type=float, default=0.0,
+    label.add_argument("--noise", type=non_negative_float, default=0.0,
                        help="the simulated person's noise level (0)")
     label.add_argument("--no-pictures", dest="pictures", action="store_false",
                        help="text summaries only, no PNG")
@@ -205,13 +205,10 @@ def run_label(args) -> int:
     from skills.human.label import label
     from skills.human.prompt import LineReader
 
-    if args.pairs < 1:
-        args.parser.error("--pairs must be at least 1")
-    if args.noise < 0:
-        args.parser.error("--noise must not be negative")
     if args.noise and not args.simulated:
         args.parser.error("--noise applies to --simulated only")
     try:
+        check_output_file(args.out, "--out")
         task = make_task(args.task)
         grammar = load_grammar(task.grammar)
         labeller = reader = None
@@ -223,10 +220,10 @@ def run_label(args) -> int:
             reader = LineReader(words=vocabulary(grammar))
         status, _ = label(task, grammar, args.pairs, args.out, args.seed, reader,
                           labeller=labeller, who=who, pictures=args.pictures)
-    except BrokenPipeError:
-        raise
-    except FILE_ERRORS as error:
+    except input_errors() as error:
         return _fail("label", error)
+    except OSError as error:
+        return _fail_on_file("label", error)
     if status == "interrupted":
         return EXIT_INTERRUPTED
     return EXIT_OK if status == "complete" else EXIT_REJECTED
@@ -244,7 +241,7 @@ def register_fit(subparsers) -> None:
     fit.add_argument("--labels", required=True, metavar="FILE", help="a label file (JSON Lines)")
     fit.add_argument("--regressor", metavar="NAME",
                      help="mlp, svr, knn, gp or linear (default: the task's)")
-    fit.add_argument("--seed", type=int, default=0, help="seeds the regressor (0)")
+    fit.add_argument("--seed", type=seed, default=0, help="seeds the regressor (0)")
     fit.add_argument("--out", required=True, metavar="MODEL", help="where to save the grounding")
     fit.set_defaults(func=run_fit, parser=fit)
 
@@ -253,6 +250,7 @@ def run_fit(args) -> int:
     from skills.human.fit import fit_label_file, holdout_report
 
     try:
+        check_output_file(args.out, "--out")
         task = make_task(args.task)
         grammar = load_grammar(task.grammar)
         grounding, pairs = fit_label_file(task, grammar, args.labels, args.regressor,
@@ -267,10 +265,10 @@ def run_fit(args) -> int:
         if len(pairs) < task.training_pairs:
             print(f"note: {len(pairs)} pairs; the experiments train on {task.training_pairs}",
                   file=sys.stderr)
-    except BrokenPipeError:
-        raise
-    except FILE_ERRORS as error:
+    except input_errors() as error:
         return _fail("fit", error)
+    except OSError as error:
+        return _fail_on_file("fit", error)
     return EXIT_OK
 
 
@@ -304,10 +302,10 @@ def run_agreement(args) -> int:
         task = make_task(args.task)
         grammar = load_grammar(task.grammar)
         report = agreement_report(task, grammar, args.files, args.reference)
-    except BrokenPipeError:
-        raise
-    except FILE_ERRORS as error:
+    except input_errors() as error:
         return _fail("agreement", error)
+    except OSError as error:
+        return _fail_on_file("agreement", error)
     if not report["files"]:
         args.parser.error("every FILE is the reference itself: nothing to compare")
     if args.json:

@@ -15,7 +15,8 @@ is appended and fsynced the moment it is given, so Ctrl-C or the end of input lo
 like the simulated labeller's ``None``, the pair gets no phrase and the next pair of the
 sequence takes its place, so N labels are N phrases. The decision is kept in the file as a
 comment line (``# {"pair": 7, "same": true, ...}``), which label readers skip, so a rerun does
-not ask about that pair again.
+not ask about that pair again. Any other comment line (a note a person adds, such as
+``# {"pair": 40, "note": "skip this one"}``) is kept and decides nothing.
 
 *Resuming.* A rerun with the same file reads it, drops a partially written last line (with a
 warning), checks that the file was labelled for the same grammar and seed, and goes on with the
@@ -32,7 +33,7 @@ import numpy as np
 
 from skills.core import Task, TaskSpace
 from skills.human.answers import explain, interpret
-from skills.human.journal import Entry, JsonLinesJournal
+from skills.journal import Entry, JsonLinesJournal
 from skills.human.pictures import Pictures
 from skills.human.prompt import LineReader
 from skills.human.teach import now
@@ -76,11 +77,13 @@ def answered_pairs(entries: list[Entry], path: Path, grammar, seed: int, space: 
         not a label this command wrote.
     """
     answered: dict[int, bool] = {}
+    decisions: list[Entry] = []
     labels = 0
     axes = list(grammar.axes)
     for entry in entries:
         record = entry.record
-        if entry.comment and not record.get("same"):
+        if entry.comment and record.get("same") is not True:
+            # A note a person added, even one naming a pair, is no decision about that pair.
             continue
         if "axes" in record and record["axes"] != axes:
             raise LabelFileError(
@@ -106,17 +109,16 @@ def answered_pairs(entries: list[Entry], path: Path, grammar, seed: int, space: 
             )
         answered[record["pair"]] = not entry.comment
         labels += 0 if entry.comment else 1
+        decisions.append(entry)
     if answered:
-        check = {i: None for i in answered}
+        drawn_pairs = {}
         for index, tau, tau_prime in pair_sequence(space, seed):
             if index > max(answered):
                 break
-            check[index] = (tau, tau_prime)
-        for entry in entries:
+            drawn_pairs[index] = (tau, tau_prime)
+        for entry in decisions:
             record = entry.record
-            if "pair" not in record:
-                continue
-            drawn = check[record["pair"]]
+            drawn = drawn_pairs[record["pair"]]
             if not (_same_pair(record.get("tau"), drawn[0])
                     and _same_pair(record.get("tau_prime"), drawn[1])):
                 raise LabelFileError(

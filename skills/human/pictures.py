@@ -15,7 +15,8 @@ A renderer of the table seen from above (Fetch Slide) offers instead
 
 ``result`` is an execution's outcome in task-space coordinates. A picture that cannot be drawn
 costs the person the picture, never the session: the failure is reported once on stderr and the
-text summary carries on.
+text summary carries on. Likewise a ``describe`` that fails on a result is reported once and the
+summary falls back to the task-space numbers.
 """
 
 from __future__ import annotations
@@ -29,6 +30,10 @@ import numpy as np
 
 from adverbs.atomic import write_bytes
 from skills.core import Outcome, TaskSpace
+
+DESCRIBE_FAILURES = (ValueError, TypeError, LookupError, ArithmeticError)
+"""What a renderer's ``describe`` raises for a result it cannot put into words (a result of
+another length or of non-numbers)."""
 
 
 def format_point(values: Sequence[float], space: TaskSpace) -> str:
@@ -65,28 +70,39 @@ class Pictures:
         self.enabled = enabled
         self.stderr = stderr if stderr is not None else sys.stderr
         self._module: Any = None
-        self._failed = False
+        self._reported: set[str] = set()
         module_name = f"skills.{task_name.replace('-', '_')}.render"
         try:
             self._module = importlib.import_module(module_name)
         except ImportError as error:
             if enabled:
-                self._report(f"no pictures for {task_name}: {module_name} cannot be imported "
-                             f"({error})")
+                self._report("pictures", f"no pictures for {task_name}: {module_name} cannot "
+                             f"be imported ({error})", "going on with text only")
 
-    def _report(self, message: str) -> None:
-        if not self._failed:
-            print(f"note: {message}; going on with text only", file=self.stderr)
-        self._failed = True
+    def _report(self, kind: str, message: str, going_on: str) -> None:
+        """Say once per ``kind`` of failure what failed and how the session goes on."""
+        if kind not in self._reported:
+            print(f"note: {message}; {going_on}", file=self.stderr)
+        self._reported.add(kind)
+
+    def _in_words(self, function: str, values) -> str | None:
+        """The renderer's ``function(values)``, or ``None`` when it has none or it fails."""
+        describe = getattr(self._module, function, None)
+        if describe is None:
+            return None
+        try:
+            return str(describe(values))
+        except DESCRIBE_FAILURES as error:
+            self._report(function, f"{self._module.__name__}.{function} failed "
+                         f"({type(error).__name__}: {error})",
+                         "going on with the task-space numbers")
+            return None
 
     def describe(self, outcome: Outcome) -> str:
         """One line about what ``outcome`` achieved."""
-        describe = getattr(self._module, "describe", None)
-        if describe is not None:
-            try:
-                return str(describe(outcome.result))
-            except Exception:  # a summary in the skill's words is a nicety; the numbers are not
-                pass
+        words = self._in_words("describe", outcome.result)
+        if words is not None:
+            return words
         text = format_point(outcome.result, self.space)
         if outcome.info.get("off_table"):
             text += " (pushed off the table)"
@@ -94,12 +110,9 @@ class Pictures:
 
     def describe_target(self, target: np.ndarray) -> str:
         """One line about what ``target`` asks for."""
-        describe = getattr(self._module, "describe_target", None)
-        if describe is not None:
-            try:
-                return str(describe(target))
-            except Exception:
-                pass
+        words = self._in_words("describe_target", target)
+        if words is not None:
+            return words
         return format_point(target, self.space)
 
     def execution(self, outcome: Outcome, target: np.ndarray | None, name: str,
@@ -135,10 +148,13 @@ class Pictures:
         try:
             render(path)
         except Exception as error:  # any failure inside a plotting library
-            self._report(f"drawing {path} failed ({type(error).__name__}: {error})")
+            self._report("pictures", f"drawing {path} failed ({type(error).__name__}: {error})",
+                         "going on with text only")
             return None
+        current = self.folder / "current.png"
         try:
-            write_bytes(self.folder / "current.png", path.read_bytes())
-        except OSError:
-            pass
+            write_bytes(current, path.read_bytes())
+        except OSError as error:
+            self._report("current", f"cannot update {current} ({error.strerror or error})",
+                         f"each picture is still written as its own file, such as {path.name}")
         return path

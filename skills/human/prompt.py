@@ -15,15 +15,7 @@ import sys
 from pathlib import Path
 from typing import IO, Iterable
 
-HISTORY_LENGTH = 1000
-
-
-def default_history_path() -> Path | None:
-    """Where the line history lives between sessions, or ``None`` to keep none."""
-    configured = os.environ.get("ADVERBS_HISTORY")
-    if configured is not None:
-        return Path(configured) if configured.strip() else None
-    return Path.home() / ".adverbs_history"
+from adverbs.history import HISTORY_LENGTH, history_path, load_history, save_history
 
 
 def _isatty(stream: IO[str]) -> bool:
@@ -43,7 +35,7 @@ class LineReader:
     words : iterable of str
         Words offered by Tab completion in a terminal (the grammar's words and the commands).
     history_path : path, optional
-        The history file in a terminal; ``None`` uses :func:`default_history_path`.
+        The history file in a terminal; ``None`` uses :func:`adverbs.history.history_path`.
 
     Notes
     -----
@@ -74,7 +66,7 @@ class LineReader:
 
     @property
     def history_file(self) -> Path | None:
-        return self.history_path if self.history_path is not None else default_history_path()
+        return self.history_path if self.history_path is not None else history_path()
 
     def read(self, prompt: str = "> ") -> str | None:
         """Return the next line without its line ending, or ``None`` at the end of input.
@@ -96,14 +88,8 @@ class LineReader:
         return line.rstrip("\r\n")
 
     def _save_history(self) -> None:
-        if self._readline is None or self.history_file is None:
-            return
-        try:
-            self.history_file.parent.mkdir(parents=True, exist_ok=True)
-            self._readline.write_history_file(str(self.history_file))
-        except OSError:
-            # An unwritable history file costs the person only their history, never the session.
-            pass
+        if self._readline is not None:
+            save_history(self._readline, self.history_file)
 
 
 def _setup_readline(words: list[str], history_file: Path | None):
@@ -112,11 +98,7 @@ def _setup_readline(words: list[str], history_file: Path | None):
     except ImportError:
         return None
     readline.set_history_length(HISTORY_LENGTH)
-    if history_file is not None:
-        try:
-            readline.read_history_file(str(history_file))
-        except OSError:
-            pass
+    load_history(readline, history_file)
 
     def complete(text: str, state: int) -> str | None:
         matches = [w + " " for w in words if w.startswith(text.lower())]

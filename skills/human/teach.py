@@ -2,8 +2,9 @@
 
 The skill executes ``τ_0``; the person sees the outcome beside the target and says how the next
 execution should differ ("a little faster and much higher"); the phrase goes through the
-grammar, the grounding turns it into a step, ``τ_{t+1} = τ_t + Λ(l, τ_t)`` (clipped into the
-task space), and the skill executes again, until the person says ``good`` or, when the
+grammar, the adverb search (:class:`skills.searchers.adverb.AdverbSearch`, the experiments'
+searcher) turns it into a step, by default the paper's ``τ_{t+1} = τ_t + Λ(l, τ_t)`` (clipped
+into the task space), and the skill executes again, until the person says ``good`` or, when the
 program knows the target, the task's own convergence test holds.
 
 Every step is written to the transcript at once (``transcript.json`` in the session folder,
@@ -16,9 +17,10 @@ Transcript (JSON)::
      "task_space": {"names": [...], "low": [...], "high": [...], "units": [...]},
      "seed": 0, "target": [3.1, -5.0] or null, "target_source": "drawn" | "given" | "unknown",
      "start": [2.0, 3.0], "grounding": {"source": "file" | "simulated labels", ...},
+     "update": "asg" | "halving" | "projected",
      "started_at": "...", "updated_at": "...",
      "status": "in progress" | "good" | "reached" | "quit" | "end of input"
-               | "interrupted" | "step limit",
+               | "interrupted" | "step limit" | "failed",
      "corrections": 2,
      "steps": [
        {"execution": 0, "tau": [...], "result": [...], "summary": "...",
@@ -32,7 +34,9 @@ Transcript (JSON)::
        ...]}
 
 ``steps[i].phrases`` lists every line the person typed about execution ``i`` in order, the
-rejected ones included; the accepted phrase is the last one of a corrected step.
+rejected ones included; the accepted phrase is the last one of a corrected step. ``"failed"``
+is the status of a session ended by an error (a grounding that cannot predict, a skill that
+cannot execute); the error itself goes to the caller.
 """
 
 from __future__ import annotations
@@ -45,13 +49,14 @@ from typing import IO, Any
 
 import numpy as np
 
+from adverbs.atomic import write_json
 from skills.core import Task
 from skills.human.answers import (
     error_record, example_phrases, explain, interpret, reading_record,
 )
-from skills.human.journal import write_json_atomic
 from skills.human.pictures import Pictures
 from skills.human.prompt import LineReader
+from skills.searchers.adverb import AdverbSearch
 
 TRANSCRIPT_FORMAT = "adverbs-teach-transcript"
 TRANSCRIPT_VERSION = 1
@@ -102,7 +107,7 @@ class Transcript:
 
     def save(self) -> None:
         self.document["updated_at"] = now()
-        write_json_atomic(self.path, self.document)
+        write_json(self.path, self.document, indent=2, ensure_ascii=False)
 
     def execution(self, record: dict[str, Any]) -> None:
         self.steps.append({**record, "phrases": [], "verdict": None})
@@ -147,6 +152,7 @@ def teach(
     max_steps: int = 30,
     stdout: IO[str] | None = None,
     stderr: IO[str] | None = None,
+    update: str = "asg",
 ) -> tuple[str, Transcript]:
     """Run one teaching session and return its final status and transcript.
 
@@ -169,6 +175,9 @@ def teach(
         Where the person's lines come from.
     max_steps : int
         Executions after which the session stops (status ``"step limit"``).
+    update : {"asg", "halving", "projected"}
+        How a phrase becomes a step (see :mod:`skills.searchers.adverb`); ``"asg"`` is the
+        paper's ``τ + Λ(l, τ)``.
 
     Returns
     -------
@@ -181,6 +190,8 @@ def teach(
     stderr = stderr if stderr is not None else sys.stderr
     out = Path(out)
     space = task.task_space
+    tau = space.check(start)
+    search = AdverbSearch(grounding, grammar, tau, update=update)
     skill = task.make_skill()
     drawer = Pictures(task.name, space, out, enabled=pictures, stderr=stderr)
     transcript = Transcript(out / "transcript.json", {
@@ -191,6 +202,7 @@ def teach(
                        "high": _floats(space.high), "units": list(space.units)},
         "target": None if target is None else _floats(target),
         "start": _floats(start),
+        "update": update,
         **(header or {}),
     })
 
@@ -201,7 +213,6 @@ def teach(
     say(f"transcript: {transcript.path}")
     if pictures:
         say(f"pictures: {out / 'current.png'} always shows the latest execution")
-    tau = space.check(start)
     status = "step limit"
     try:
         for index in range(max_steps):
@@ -228,7 +239,7 @@ def teach(
                 say(f"target reached after {transcript.document['corrections']} correction(s).")
                 status = "reached"
                 break
-            verdict = _ask(grammar, reader, transcript, grounding, space, tau, target, say)
+            verdict = _ask(grammar, reader, transcript, search, space, tau, target, say)
             if isinstance(verdict, str):
                 status = verdict
                 break
@@ -238,6 +249,9 @@ def teach(
     except KeyboardInterrupt:
         status = "interrupted"
         say()
+    except Exception:
+        transcript.finish("failed")
+        raise
     transcript.finish(status)
     if status == "good":
         say(f"good: taught in {transcript.document['corrections']} correction(s).")
@@ -245,7 +259,7 @@ def teach(
     return status, transcript
 
 
-def _ask(grammar, reader, transcript, grounding, space, tau, target, say):
+def _ask(grammar, reader, transcript, search, space, tau, target, say):
     """Read lines until one is a phrase (return the next τ) or ends the session (return why)."""
     while True:
         text = reader.read("phrase> ")
@@ -266,8 +280,8 @@ def _ask(grammar, reader, transcript, grounding, space, tau, target, say):
             transcript.phrase({"text": text, "accepted": False,
                                "error": error_record(answer.error)})
             continue
-        delta = np.asarray(grounding.step(tau, answer.reading.vector), dtype=float)
-        next_tau = space.clip(tau + delta)
+        search.tell(tau[None, :], [text])
+        next_tau = space.clip(search.mean)
         transcript.phrase({"text": text, "accepted": True, **reading_record(answer.reading),
                            "delta_tau": _floats(next_tau - tau), "next_tau": _floats(next_tau)})
         say(f"  {answer.reading.meaning}: δτ = [{', '.join(f'{d:+.3g}' for d in next_tau - tau)}]")

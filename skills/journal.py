@@ -1,9 +1,8 @@
-"""Files that survive an interrupted session.
+"""Append-only JSON Lines files that survive an interruption (label files, build checkpoints).
 
-Two kinds: a JSON document rewritten whole after every step (a teaching transcript), always
-through :mod:`adverbs.atomic` so a reader sees the old or the new version and never half of
-one; and a JSON Lines journal that only ever grows (a label file), one record per
-line, flushed and fsynced the moment it is given. A crash can at worst cut the last line short;
+A document rewritten whole (a teaching transcript, results) goes through
+:mod:`adverbs.atomic`; a file that only ever grows is a journal: one record per line, flushed
+and fsynced the moment it is given. A crash can at worst cut the last line short;
 :meth:`JsonLinesJournal.recover` finds such a line, drops it with a warning and leaves the file
 ready for the next append.
 
@@ -25,8 +24,6 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Iterable
 
-from adverbs.atomic import write_text
-
 COMMENT = b"# "
 
 
@@ -36,12 +33,6 @@ class JournalError(ValueError):
     def __init__(self, path: Path, line: int, message: str) -> None:
         self.path, self.line, self.message = path, line, message
         super().__init__(f"{path}:{line}: {message}")
-
-
-def write_json_atomic(path: str | os.PathLike[str], document: Any) -> None:
-    """Write ``document`` as indented JSON to ``path``, atomically."""
-    text = json.dumps(document, indent=2, ensure_ascii=False) + "\n"
-    write_text(path, text)
 
 
 @dataclass(frozen=True)
