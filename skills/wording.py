@@ -34,6 +34,38 @@ def level(magnitude: float, thresholds: Sequence[float]) -> int:
     return 1
 
 
+def levels_of(magnitudes, thresholds) -> "np.ndarray":
+    """:func:`level` of every entry of ``magnitudes`` (an array), against thresholds that
+    broadcast against it (``thresholds[k]`` is the k-th of none, bare, much)."""
+    import numpy as np
+
+    magnitudes = np.asarray(magnitudes, dtype=float)
+    none, bare, much = (np.asarray(t, dtype=float) for t in thresholds)
+    out = np.where(magnitudes > bare, 2, 1)
+    out = np.where(magnitudes > much, 3, out)
+    return np.where(magnitudes <= none, 0, out)
+
+
+def omit_one_of_many(levels, probability: float, rng) -> "np.ndarray":
+    """:func:`omit_one` for an array of level pairs (last axis of length 2), each drawn apart."""
+    import numpy as np
+
+    levels = np.array(levels)
+    if not probability:
+        return levels
+    both = (levels[..., 0] != 0) & (levels[..., 1] != 0)
+    omit = both & (rng.random(both.shape) < probability)
+    first = rng.random(both.shape) < 0.5
+    levels[..., 0] = np.where(omit & first, 0, levels[..., 0])
+    levels[..., 1] = np.where(omit & ~first, 0, levels[..., 1])
+    return levels
+
+
+def grammar_order(grammar, axes: Sequence[str]) -> list[int]:
+    """Where each of ``axes`` sits in the grammar's axis order."""
+    return [grammar.axes.index(axis) for axis in axes]
+
+
 def degree_words(grammar, candidates: Sequence[str], scale: Fraction) -> tuple[str, ...]:
     """The ``candidates`` that ``grammar``'s lexicon has as degree words of ``scale``, in order.
 

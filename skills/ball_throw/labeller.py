@@ -57,7 +57,8 @@ from typing import Sequence
 import numpy as np
 
 from skills.wording import (
-    LARGE, SMALL, checked, degree_words, in_grammar_order, level, omit_one,
+    LARGE, SMALL, checked, degree_words, grammar_order, in_grammar_order, level, levels_of,
+    omit_one, omit_one_of_many,
 )
 
 T_MAX = 4.0
@@ -150,6 +151,29 @@ class BallThrowLabeller:
     def levels(self, first: Sequence[float], second: Sequence[float]) -> tuple[int, int]:
         """The signed (speed, height) levels the person will put into words."""
         return omit_one(algorithm1(first, self.perceive(first, second)), self.skip, self.rng)
+
+    def sample_levels(self, first: Sequence[float], seconds: np.ndarray, copies: int,
+                      rng: np.random.Generator) -> np.ndarray:
+        """What ``copies`` independent draws of this person's noise make of each of
+        ``seconds`` seen after ``first``: signed levels of shape ``(copies, m, axes)`` in the
+        grammar's axis order. The noise model of :meth:`levels`, vectorised (``rng`` is the
+        caller's; this person's own stream is left alone)."""
+        first = np.asarray(first, dtype=float)
+        delta = np.atleast_2d(np.asarray(seconds, dtype=float)) - first
+        perceived = np.broadcast_to(delta, (copies,) + delta.shape)
+        if self.misjudge:
+            widths = np.array([time_thresholds(first[0])[0], height_thresholds(first[1])[0]])
+            sigma = self.misjudge
+            perceived = (perceived * np.exp(sigma * rng.standard_normal(perceived.shape))
+                         + sigma * widths * rng.standard_normal(perceived.shape))
+        t_adv = levels_of(np.abs(perceived[..., 0]), time_thresholds(first[0]))
+        y_adv = levels_of(np.abs(perceived[..., 1]), height_thresholds(first[1]))
+        t_adv = np.where(perceived[..., 0] >= 0.0, -t_adv, t_adv)
+        y_adv = np.where(perceived[..., 1] <= 0.0, -y_adv, y_adv)
+        said = omit_one_of_many(np.stack([t_adv, y_adv], axis=-1), self.skip, rng)
+        out = np.zeros(said.shape[:-1] + (len(self.grammar.axes),), dtype=int)
+        out[..., grammar_order(self.grammar, ("speed", "height"))] = said
+        return out
 
     def words(self, levels: tuple[int, int]) -> str | None:
         """Put signed (speed, height) levels into a phrase, or None when both are 0."""

@@ -38,7 +38,8 @@ import numpy as np
 
 from skills.fetch_slide.render import picture_axes
 from skills.wording import (
-    LARGE, SMALL, checked, degree_words, in_grammar_order, level, omit_one,
+    LARGE, SMALL, checked, degree_words, grammar_order, in_grammar_order, level, levels_of,
+    omit_one, omit_one_of_many,
 )
 
 THRESHOLDS = (0.02, 0.07, 0.20)
@@ -112,6 +113,8 @@ class CrowdWorker:
         self.omission = float(omission)
         self.synonyms = float(synonyms)
         self.rng = rng if rng is not None else np.random.default_rng(0)
+        self.threshold_spread = float(threshold_spread)
+        self.base_thresholds = thresholds
         spread = np.exp(threshold_spread * self.rng.standard_normal()) if threshold_spread else 1.0
         self.thresholds = tuple(t * spread for t in thresholds)
         self._small = degree_words(grammar, SMALL_DEGREES, SMALL)
@@ -134,6 +137,28 @@ class CrowdWorker:
         vertical = int(np.sign(up)) * level(abs(up), self.thresholds)
         horizontal = int(np.sign(right)) * level(abs(right), self.thresholds)
         return omit_one((vertical, horizontal), self.omission, self.rng)
+
+    def sample_levels(self, first: Sequence[float], seconds: np.ndarray, copies: int,
+                      rng: np.random.Generator) -> np.ndarray:
+        """What ``copies`` workers drawn from this worker's noise model (each with thresholds
+        of their own) make of each of ``seconds`` seen after ``first``: signed levels of shape
+        ``(copies, m, axes)`` in the grammar's axis order. :meth:`levels` vectorised (``rng``
+        is the caller's; this worker's own stream is left alone)."""
+        delta = np.atleast_2d(np.asarray(seconds, dtype=float)) - np.asarray(first, dtype=float)
+        seen = np.broadcast_to(picture_axes(delta[:, :2]), (copies, len(delta), 2))
+        if self.perception:
+            relative = self.perception / 0.1
+            seen = (seen * np.exp(relative * rng.standard_normal(seen.shape))
+                    + self.perception * rng.standard_normal(seen.shape))
+        spread = np.ones(copies)
+        if self.threshold_spread:
+            spread = np.exp(self.threshold_spread * rng.standard_normal(copies))
+        thresholds = [t * spread[:, None] for t in self.base_thresholds]
+        said = np.sign(seen).astype(int) * levels_of(np.abs(seen), [t[..., None] for t in thresholds])
+        said = omit_one_of_many(said, self.omission, rng)
+        out = np.zeros(said.shape[:-1] + (len(self.grammar.axes),), dtype=int)
+        out[..., grammar_order(self.grammar, AXES)] = said
+        return out
 
     def _vary(self) -> bool:
         return bool(self.synonyms) and self.rng.random() < self.synonyms

@@ -1,0 +1,249 @@
+"""What a person says for a displacement: per axis, a probability for each signed level.
+
+A labelled pair ``(τ, τ', l)`` is a sample of what a person says at ``τ`` about ``τ'``: on
+every adverb axis ``a`` the phrase's vector gives a signed level ``s_a`` in ``-3..3`` (0:
+nothing said, 1: "a little", 2: the bare adverb, 3: "much"; Spiegel & Konidaris 2022,
+Algorithm 1's scale, read back from the grammar's vector). :class:`PhraseLevelModel` learns
+``P(s_a | τ, δ)`` with ``δ = τ' − τ`` from the pairs alone, per axis in three parts:
+
+direction
+    a logistic regression without intercept of the sign of ``s_a`` on ``δ`` (range-scaled)
+    gives the axis's direction ``w_a`` in task space; ``u_a = w_a · δ`` is the displacement
+    along the axis (for Ball-Throw's speed axis, ``−δt``; for a task whose axes mix the
+    coordinates, their mix);
+magnitude
+    ``|s_a|`` from ``log |u_a|`` and ``τ``: the thresholds between levels grow with
+    ``τ`` in both shipped tasks' people, and on a log scale they are offsets. Either an
+    ordinal (cumulative-logit) model, ``P(|s| ≥ j) = σ(α log|u| − c_j − v_j · τ)`` with
+    ``c_1 < c_2 < c_3``, or a multinomial logistic regression on the same features;
+sign
+    the sign of ``s_a`` is that of ``u_a`` but for a rate ``ε_a`` of flips counted on the
+    pairs (a misjudged small displacement), never below ``1 / (2 (n + 1))``.
+
+Inputs are range-scaled (``τ`` on the unit box, ``δ`` divided by the range), so one setting
+of the penalties serves any task's units.
+"""
+
+from __future__ import annotations
+
+import warnings
+from typing import Sequence
+
+import numpy as np
+from scipy.optimize import minimize
+from scipy.special import expit
+from sklearn.base import BaseEstimator
+from sklearn.exceptions import ConvergenceWarning
+from sklearn.linear_model import LogisticRegression
+
+from adverbs.semantics import SCALE_OF_MAXIMUM
+
+__all__ = ["PhraseLevelModel", "phrase_levels", "pair_arrays", "MAGNITUDES", "LEVELS"]
+
+MAGNITUDES = ("ordinal", "multinomial")
+TOP = int(SCALE_OF_MAXIMUM)
+LEVELS = np.arange(-TOP, TOP + 1)
+"""The signed levels, in the order of the last axis of :meth:`PhraseLevelModel.log_proba`."""
+_TINY = 1e-6
+
+
+def phrase_levels(vector: Sequence[float]) -> np.ndarray:
+    """The signed level on each axis of a phrase's (normalised) vector: ``-3..3``.
+
+    A non-zero entry is never read as 0: "a little more higher" (a raw 1/2) is level 1.
+    """
+    v = np.asarray(vector, dtype=float) * SCALE_OF_MAXIMUM
+    magnitude = np.clip(np.rint(np.abs(v)), 1, TOP)
+    return np.where(np.abs(v) > 1e-9, np.sign(v) * magnitude, 0).astype(int)
+
+
+def pair_arrays(pairs, grammar, space) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``(τ, δ, levels)`` of labelled pairs: τ on the unit box, δ range-scaled, every phrase
+    through ``grammar.parse``."""
+    taus = np.array([space.to_unit(p.tau) for p in pairs], dtype=float)
+    deltas = np.array([np.asarray(p.delta, dtype=float) / space.span for p in pairs])
+    levels = np.array([phrase_levels(grammar.parse(p.phrase).vector) for p in pairs])
+    return taus, deltas, levels
+
+
+def _log_magnitude(u: np.ndarray) -> np.ndarray:
+    return np.log(np.abs(u) + 1e-4)
+
+
+def _ordinal_cumulative(params: np.ndarray, x: np.ndarray, tau: np.ndarray) -> np.ndarray:
+    """``P(|s| ≥ j)`` for ``j = 1..TOP`` (shape ``(m, TOP)``), non-increasing in ``j``."""
+    n = tau.shape[1]
+    alpha = params[0]
+    offsets = np.cumsum(np.concatenate([params[1:2], np.exp(params[2:TOP + 1])]))
+    slopes = params[TOP + 1:].reshape(TOP, n)
+    eta = alpha * x[:, None] - offsets[None, :] - tau @ slopes.T
+    return np.minimum.accumulate(expit(eta), axis=1)
+
+
+def _class_probabilities(cumulative: np.ndarray) -> np.ndarray:
+    upper = np.hstack([np.ones((len(cumulative), 1)), cumulative])
+    lower = np.hstack([cumulative, np.zeros((len(cumulative), 1))])
+    return np.clip(upper - lower, _TINY, 1.0)
+
+
+def fit_ordinal(x: np.ndarray, tau: np.ndarray, magnitude: np.ndarray, penalty: float) -> np.ndarray:
+    """Maximum penalised likelihood of the cumulative-logit model (see the module docstring).
+
+    ``penalty`` is an L2 weight on ``α`` and the τ slopes (and, lightly, the first offset), so
+    that separable labels from a noiseless person give sharp but finite thresholds.
+    """
+    n = tau.shape[1]
+    spread = np.quantile(x, [0.25, 0.5, 0.75])
+    start = np.concatenate([[2.0, 2.0 * spread[0]], np.log(np.maximum(np.diff(2.0 * spread), 0.1)),
+                            np.zeros(TOP * n)])
+
+    def loss(params):
+        probabilities = _class_probabilities(_ordinal_cumulative(params, x, tau))
+        nll = -np.log(probabilities[np.arange(len(x)), magnitude]).sum()
+        return nll + penalty * (params[0] ** 2 / 100.0 + 1e-2 * params[1] ** 2
+                                + np.sum(params[TOP + 1:] ** 2))
+
+    result = minimize(loss, start, method="L-BFGS-B")
+    return result.x
+
+
+class PhraseLevelModel(BaseEstimator):
+    """``P(s_a | τ, δ)`` for every axis ``a`` and signed level ``s_a`` (see the module docstring).
+
+    Parameters
+    ----------
+    magnitude : {"ordinal", "multinomial"}
+        How the level's size is learned from ``log |u|`` and ``τ``.
+    penalty : float
+        L2 weight of the ordinal model's slopes; the multinomial model's ``C`` is its inverse.
+
+    Attributes
+    ----------
+    directions_ : ndarray, shape (axes, n)
+        Each axis's direction in range-scaled task space.
+    flip_rate_ : ndarray, shape (axes,)
+        Each axis's rate of signs against its direction.
+    """
+
+    def __init__(self, magnitude: str = "ordinal", penalty: float = 1.0,
+                 magnitude_floor: float = 0.05, min_flip_rate: float = 1e-3) -> None:
+        self.magnitude = magnitude
+        self.penalty = penalty
+        self.magnitude_floor = magnitude_floor
+        self.min_flip_rate = min_flip_rate
+
+    def fit(self, taus: np.ndarray, deltas: np.ndarray, levels: np.ndarray) -> "PhraseLevelModel":
+        """Fit on unit-box ``taus``, range-scaled ``deltas`` (both ``(m, n)``) and signed
+        ``levels`` (``(m, axes)``)."""
+        if self.magnitude not in MAGNITUDES:
+            raise ValueError(f"unknown magnitude model {self.magnitude!r}; known: {', '.join(MAGNITUDES)}")
+        taus, deltas = np.atleast_2d(taus).astype(float), np.atleast_2d(deltas).astype(float)
+        levels = np.atleast_2d(np.asarray(levels, dtype=int))
+        if not (len(taus) == len(deltas) == len(levels)) or taus.shape != deltas.shape:
+            raise ValueError(f"taus, deltas and levels need one row per pair, got shapes "
+                             f"{taus.shape}, {deltas.shape}, {levels.shape}")
+        if len(taus) < 2:
+            raise ValueError(f"a level model needs at least 2 labelled pairs, got {len(taus)}")
+        self.n_tau_, self.n_axes_ = taus.shape[1], levels.shape[1]
+        self.directions_ = np.zeros((self.n_axes_, self.n_tau_))
+        self.flip_rate_ = np.zeros(self.n_axes_)
+        self.magnitude_models_ = []
+        for axis in range(self.n_axes_):
+            s = levels[:, axis]
+            said = s != 0
+            self.directions_[axis] = _direction(deltas[said], np.sign(s[said]))
+            u = deltas @ self.directions_[axis]
+            flips = int(np.sum(said & (np.sign(u) != np.sign(s))))
+            self.flip_rate_[axis] = max(flips / (said.sum() + 1.0), float(self.min_flip_rate))
+            x = _log_magnitude(u)
+            self.magnitude_models_.append(self._fit_magnitude(x, taus, np.abs(s)))
+        return self
+
+    def _fit_magnitude(self, x, taus, magnitude):
+        if self.magnitude == "ordinal":
+            return ("ordinal", fit_ordinal(x, taus, magnitude, float(self.penalty)))
+        present = np.unique(magnitude)
+        if len(present) == 1:
+            return ("constant", int(present[0]))
+        features = np.column_stack([x, taus])
+        classifier = LogisticRegression(C=1.0 / float(self.penalty), max_iter=2000)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", ConvergenceWarning)
+            classifier.fit(features, magnitude)
+        return ("multinomial", classifier)
+
+    def magnitude_proba(self, axis: int, taus: np.ndarray, deltas: np.ndarray) -> np.ndarray:
+        """``P(|s_a| = j)`` for ``j = 0..TOP``: shape ``(m, TOP + 1)``."""
+        taus, deltas = np.broadcast_arrays(np.atleast_2d(taus), np.atleast_2d(deltas))
+        kind, model = self.magnitude_models_[axis]
+        x = _log_magnitude(deltas @ self.directions_[axis])
+        if kind == "ordinal":
+            out = _class_probabilities(_ordinal_cumulative(model, x, taus))
+        else:
+            out = np.zeros((len(x), TOP + 1))
+            if kind == "constant":
+                out[:, model] = 1.0
+            else:
+                out[:, model.classes_] = model.predict_proba(np.column_stack([x, taus]))
+        floor = float(self.magnitude_floor)
+        return (1.0 - floor) * out + floor / (TOP + 1)
+
+    def log_proba(self, taus: np.ndarray, deltas: np.ndarray) -> np.ndarray:
+        """``log P(s_a = level | τ, δ)``: shape ``(m, axes, 2 TOP + 1)``, levels as :data:`LEVELS`.
+
+        ``taus`` on the unit box and ``deltas`` range-scaled, broadcast against each other.
+        """
+        taus, deltas = np.broadcast_arrays(np.atleast_2d(taus), np.atleast_2d(deltas))
+        out = np.empty((len(taus), self.n_axes_, len(LEVELS)))
+        for axis in range(self.n_axes_):
+            size = self.magnitude_proba(axis, taus, deltas)
+            u = deltas @ self.directions_[axis]
+            agree = np.where(u > 0, 1.0, np.where(u < 0, 0.0, 0.5))[:, None]
+            eps = self.flip_rate_[axis]
+            positive = agree * (1 - eps) + (1 - agree) * eps
+            out[:, axis, TOP] = size[:, 0]
+            out[:, axis, TOP + 1:] = size[:, 1:] * positive
+            out[:, axis, :TOP] = (size[:, 1:] * (1 - positive))[:, ::-1]
+        return np.log(np.clip(out, _TINY, 1.0))
+
+
+def _sign_fit(projections: np.ndarray, positive: np.ndarray) -> tuple[np.ndarray, float]:
+    """A logistic regression without intercept of ``positive`` on ``projections``: its
+    coefficients and its negative log-likelihood."""
+    classifier = LogisticRegression(fit_intercept=False, C=10.0, max_iter=2000)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", ConvergenceWarning)
+        classifier.fit(projections, positive)
+    p = np.clip(classifier.predict_proba(projections)[:, 1], 1e-12, 1 - 1e-12)
+    nll = -np.sum(np.where(positive, np.log(p), np.log(1 - p)))
+    return classifier.coef_[0], float(nll)
+
+
+def _direction(deltas: np.ndarray, signs: np.ndarray) -> np.ndarray:
+    """The unit direction ``w`` along which ``sign(w · δ)`` best explains ``signs``.
+
+    Candidates are each coordinate alone and the logistic regression on all of them; the
+    Bayesian information criterion picks one, so an axis that follows one coordinate (both
+    shipped tasks) gets that coordinate exactly rather than a direction tilted by the chance
+    of thirty samples, and an axis that mixes coordinates gets the mix.
+    """
+    n = deltas.shape[1]
+    if len(signs) == 0:
+        return np.zeros(n)
+    positive = signs > 0
+    if positive.all() or not positive.any():
+        w = np.where(positive[0], 1.0, -1.0) * deltas.mean(axis=0)
+        norm = np.linalg.norm(w)
+        return w / norm if norm > 0 else w
+    best, best_score = None, np.inf
+    for coordinate in range(n):
+        coefficient, nll = _sign_fit(deltas[:, [coordinate]], positive)
+        score = 2 * nll + np.log(len(signs))
+        if score < best_score:
+            best = np.eye(n)[coordinate] * np.sign(coefficient[0] or 1.0)
+            best_score = score
+    if n > 1:
+        coefficients, nll = _sign_fit(deltas, positive)
+        if 2 * nll + n * np.log(len(signs)) < best_score and np.linalg.norm(coefficients) > 0:
+            best = coefficients / np.linalg.norm(coefficients)
+    return best

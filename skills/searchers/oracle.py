@@ -1,0 +1,134 @@
+"""The floor: an adverb search that knows the simulated person (the ``oracle`` row).
+
+It is no method a user could run: it asks the task's own simulated labeller what it would say
+about the execution just seen for every candidate target on a grid of the task space, and keeps
+the targets that would have produced every phrase heard so far (no execution of a candidate is
+needed: a target is a point of task space and an execution's outcome lies in the same
+coordinates). The next execution is the centre (the mean) of those targets. The number of
+phrases it needs is what these phrases allow at best, and every method is read as a ratio to it.
+
+With a noisy person the oracle is given several independent copies of the labeller, drawn from
+the task's own noise model (for Fetch Slide each copy is a worker with its own thresholds), and
+the likelihood of a phrase at a candidate is the fraction of copies that say it (plus half a
+copy, so no candidate reaches zero); the next execution is the posterior mean.
+
+The labeller is asked through ``levels`` and ``raw`` when it has them (both shipped labellers
+do: no words are built), else through ``describe``, whose phrases go through the grammar.
+Only candidates still within ``exp(-12)`` of the heaviest are asked again; the others keep the
+smallest likelihood, so the cost after the first phrase is that of the targets still alive.
+"""
+
+from __future__ import annotations
+
+from typing import Any, Callable, Sequence
+
+import numpy as np
+
+from skills.core import TaskSpace
+from skills.searchers.grid import GridBelief
+from skills.searchers.levels import phrase_levels
+
+__all__ = ["OracleSearch"]
+
+ALIVE = -12.0
+"""Log weight (relative to the heaviest candidate) below which a candidate is not asked again."""
+
+
+class OracleSearch:
+    """Ask/tell search that knows the person (``feedback = "phrase"``).
+
+    Parameters
+    ----------
+    make_labeller : callable (rng) -> Labeller
+        Builds a copy of the simulated person (the task's ``make_labeller`` at the search's
+        noise level); never the search's own labeller, whose random stream would be disturbed.
+    grammar : grammar
+        Reads the phrases heard (and ``describe``'s phrases for a labeller without ``levels``).
+    space : TaskSpace
+    start : array_like
+        ``τ_0``.
+    outcome_of : callable (τ) -> result
+        What the execution of ``τ`` achieved (the person compares it with the target).
+    copies : int
+        Draws of the person's noise per candidate: 1 for a noiseless person.
+    rng : numpy.random.Generator
+        The source of the copies' noise.
+    points_per_axis : int, optional
+        The grid's resolution (default: at most 25,000 cells).
+    """
+
+    feedback = "phrase"
+
+    def __init__(self, make_labeller: Callable[[np.random.Generator], Any], grammar,
+                 space: TaskSpace, start: Sequence[float],
+                 outcome_of: Callable[[np.ndarray], np.ndarray], copies: int = 1,
+                 rng: np.random.Generator | None = None,
+                 points_per_axis: int | None = None) -> None:
+        if int(copies) != copies or copies < 1:
+            raise ValueError(f"copies must be a positive integer, got {copies!r}")
+        self.copies = int(copies)
+        self.rng = rng if rng is not None else np.random.default_rng(0)
+        first = make_labeller(self.rng)
+        self._vectorised = hasattr(first, "sample_levels")
+        self.labellers = [first] + ([] if self._vectorised else
+                                    [make_labeller(self.rng) for _ in range(self.copies - 1)])
+        self.grammar = grammar
+        self.space = space
+        self.outcome_of = outcome_of
+        self.belief = GridBelief(space, points_per_axis)
+        self._tau = space.check(start)
+        self._readings: dict[str, tuple[int, ...]] = {}
+        # A noiseless person rules a target out (a millionth of its weight is kept, so the
+        # belief never empties on a grid too coarse for a thin region); a noisy one makes it
+        # less likely by the share of copies that say the phrase, plus half a copy.
+        self.smallest = 1e-6 if self.copies == 1 else 0.5 / (self.copies + 1)
+        self.history: list[tuple[np.ndarray, str | None]] = []
+
+    @property
+    def mean(self) -> np.ndarray:
+        return self._tau.copy()
+
+    def ask(self) -> np.ndarray:
+        return self._tau[None, :].copy()
+
+    def tell(self, taus: np.ndarray, feedback: Sequence[Any]) -> None:
+        if len(feedback) != 1:
+            raise ValueError(f"an adverb search asks one execution at a time, told {len(feedback)}")
+        phrase = feedback[0]
+        tau = np.asarray(taus, dtype=float).reshape(-1)
+        self.history.append((tau.copy(), phrase))
+        heard = np.array(self._read(phrase))
+        result = np.asarray(self.outcome_of(tau), dtype=float)
+        alive = np.flatnonzero(self.belief.log_weights > ALIVE)
+        hits = np.zeros(len(alive))
+        for chunk in np.array_split(np.arange(len(alive)), max(1, len(alive) * self.copies // 200_000)):
+            hits[chunk] = self._hits(result, self.belief.points[alive[chunk]], heard)
+        likelihood = np.full(len(self.belief.points), self.smallest)
+        if self.copies == 1:
+            likelihood[alive] = np.where(hits > 0, 1.0, self.smallest)
+        else:
+            likelihood[alive] = (hits + 0.5) / (self.copies + 1)
+        self.belief.update(np.log(likelihood))
+        self._tau = self.space.clip(self.belief.mean)
+
+    def _hits(self, result: np.ndarray, candidates: np.ndarray, heard: np.ndarray) -> np.ndarray:
+        """How many copies of the person say ``heard`` about each candidate target."""
+        if self._vectorised:
+            said = self.labellers[0].sample_levels(result, candidates, self.copies, self.rng)
+            return np.all(said == heard, axis=-1).sum(axis=0)
+        return np.array([sum(self._levels(labeller, result, c) == tuple(heard)
+                             for labeller in self.labellers) for c in candidates], dtype=float)
+
+    def _read(self, phrase: str | None) -> tuple[int, ...]:
+        if phrase is None:
+            return (0,) * len(self.grammar.axes)
+        if phrase not in self._readings:
+            self._readings[phrase] = tuple(int(v) for v in phrase_levels(self.grammar.parse(phrase).vector))
+        return self._readings[phrase]
+
+    def _levels(self, labeller, result: np.ndarray, candidate: np.ndarray) -> tuple[int, ...]:
+        """The signed levels ``labeller`` gives for ``candidate`` seen from ``result``."""
+        if hasattr(labeller, "levels") and hasattr(labeller, "raw"):
+            # The raw levels of a labeller that speaks on the paper's scale are its signed levels.
+            return tuple(int(v) for v in labeller.raw(labeller.levels(result, candidate)))
+        return self._read(labeller.describe(result, candidate))
