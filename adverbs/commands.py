@@ -21,9 +21,9 @@ import json
 import sys
 from typing import Iterable, TextIO
 
-from adverbs import AdverbError, AmbiguousPhraseError, load_grammar
+from adverbs import load_grammar
 from adverbs import printing
-from adverbs.cli import EXIT_OK, EXIT_REJECTED, EXIT_USAGE
+from adverbs.options import EXIT_OK, EXIT_REJECTED
 
 
 def register(subparsers) -> None:
@@ -71,48 +71,12 @@ def _add_grammar_argument(parser: argparse.ArgumentParser) -> None:
 
 
 def load_for_command(args: argparse.Namespace):
-    """Load the grammar named by ``--grammar`` (and ``--extra``), or report why not.
+    """The grammar named by ``--grammar`` (and ``--extra``).
 
-    Returns the grammar, or ``None`` after printing the error on standard error.
+    A missing, unreadable or malformed file raises (:class:`~adverbs.errors.GrammarFileError`,
+    ``OSError``), which :func:`adverbs.cli.main` reports with exit status 2.
     """
-    try:
-        return printing.load_with_extras(load_grammar, args.grammar, args.extra)
-    except AdverbError as error:
-        print(f"adverbs: {error}", file=sys.stderr)
-    except OSError as error:
-        print(f"adverbs: cannot read grammar {args.grammar!r}: {error.strerror or error}",
-              file=sys.stderr)
-    return None
-
-
-def answer_phrase(grammar, phrase: str, *, as_json: bool, show_derivation: bool = True
-                  ) -> tuple[str, bool]:
-    """Parse one phrase; return the text to print and whether it was accepted.
-
-    A phrase with several readings of different meaning is shown with all its readings and
-    counts as rejected, since no single vector can be handed on.
-    """
-    try:
-        readings = grammar.parse_all(phrase)
-        if len(readings) > 1:
-            raise AmbiguousPhraseError(
-                f"{len(readings)} readings with different meanings", phrase, 1, readings)
-        reading = readings[0] if readings else grammar.parse(phrase)
-    except AmbiguousPhraseError as error:
-        if as_json:
-            return json.dumps(printing.ambiguity_to_json(grammar, phrase, error),
-                              ensure_ascii=False), False
-        return printing.format_ambiguity(grammar, phrase, error,
-                                         show_derivation=show_derivation), False
-    except AdverbError as error:
-        if as_json:
-            return json.dumps(printing.error_to_json(phrase, error), ensure_ascii=False), False
-        return printing.format_error(phrase, error), False
-    if as_json:
-        return json.dumps(printing.reading_to_json(grammar, phrase, reading),
-                          ensure_ascii=False), True
-    return printing.format_reading(grammar, phrase, reading,
-                                   show_derivation=show_derivation), True
+    return printing.load_with_extras(load_grammar, args.grammar, args.extra)
 
 
 def _phrases_from(stream: TextIO) -> Iterable[str]:
@@ -122,8 +86,6 @@ def _phrases_from(stream: TextIO) -> Iterable[str]:
 
 def run_parse(args: argparse.Namespace) -> int:
     grammar = load_for_command(args)
-    if grammar is None:
-        return EXIT_USAGE
     if not args.phrase and sys.stdin.isatty():
         print("adverbs: reading phrases from standard input, one a line (end with Ctrl-D)",
               file=sys.stderr)
@@ -131,8 +93,8 @@ def run_parse(args: argparse.Namespace) -> int:
     status = EXIT_OK
     first = True
     for phrase in phrases:
-        text, accepted = answer_phrase(grammar, phrase, as_json=args.json,
-                                       show_derivation=args.derivation)
+        text, accepted = printing.answer_phrase(grammar, phrase, as_json=args.json,
+                                                show_derivation=args.derivation)
         if not accepted:
             status = EXIT_REJECTED
         if not args.json and not first:
@@ -145,13 +107,7 @@ def run_parse(args: argparse.Namespace) -> int:
 def run_grammars(args: argparse.Namespace) -> int:
     from adverbs import list_grammars
 
-    grammars = []
-    for name in list_grammars():
-        try:
-            grammars.append(load_grammar(name))
-        except AdverbError as error:
-            print(f"adverbs: shipped grammar {name!r} does not load: {error}", file=sys.stderr)
-            return EXIT_USAGE
+    grammars = [load_grammar(name) for name in list_grammars()]
     if args.json:
         print(json.dumps([printing.grammar_to_json(g) for g in grammars], ensure_ascii=False,
                          indent=2))
@@ -163,14 +119,8 @@ def run_grammars(args: argparse.Namespace) -> int:
 def run_repl(args: argparse.Namespace) -> int:
     from adverbs.repl import PhraseShell
 
-    grammar = load_for_command(args)
-    if grammar is None:
-        return EXIT_USAGE
-    shell = PhraseShell(grammar, grammar_spec=args.grammar, extras=list(args.extra))
+    shell = PhraseShell(load_for_command(args), grammar_spec=args.grammar,
+                        extras=list(args.extra))
     if args.model:
-        try:
-            shell.use_grounding(args.model)
-        except AdverbError as error:
-            print(f"adverbs: {error}", file=sys.stderr)
-            return EXIT_USAGE
+        shell.use_grounding(args.model)
     return shell.run()

@@ -6,48 +6,13 @@ import argparse
 import sys
 import time
 
-from adverbs.cli import (EXIT_OK, EXIT_USAGE, check_output_directory, describe_os_error,
-                         non_negative_float, positive_int, seed)
-
-# Error classes of modules imported only with the task that raises them.
-_LAZY_INPUT_ERRORS = (
-    ("skills.fetch_slide.skill", "SkillFileError"),
-    ("skills.fetch_slide.build", "CheckpointError"),
-)
-
-
-def input_errors() -> tuple[type[Exception], ...]:
-    """The errors that report bad input (a name, a value, a file's contents), not a bug.
-
-    A command catches these and prints their message; anything else surfaces as a traceback.
-    An error class whose module was never imported cannot have been raised, so those are
-    left out rather than imported for nothing.
-    """
-    from adverbs import AdverbError
-
-    from skills.core import TaskParameterError
-    from skills.journal import JournalError
-    from skills.labels import LabelFileError
-    from skills.tasks import UnknownTaskError
-
-    errors: list[type[Exception]] = [AdverbError, TaskParameterError, JournalError,
-                                     LabelFileError, UnknownTaskError]
-    for module, name in _LAZY_INPUT_ERRORS:
-        loaded = sys.modules.get(module)
-        if loaded is not None and hasattr(loaded, name):
-            errors.append(getattr(loaded, name))
-    return tuple(errors)
-
-
-def error_message(error: BaseException) -> str:
-    """The one-line message of an input error (``UnknownTaskError`` is a ``LookupError``,
-    whose ``str`` would quote it)."""
-    return str(error.args[0]) if isinstance(error, LookupError) and error.args else str(error)
+from adverbs.options import (EXIT_OK, EXIT_USAGE, check_output_directory, describe_os_error,
+                             non_negative_float, positive_int, seed)
 
 
 def register_experiment(subparsers) -> None:
     """Add ``adverbs experiment TASK [...]``."""
-    from skills.tasks import TASKS
+    from adverbs.skills.tasks import TASKS
 
     parser = subparsers.add_parser(
         "experiment",
@@ -85,27 +50,19 @@ def register_experiment(subparsers) -> None:
     parser.set_defaults(func=run_experiment_command)
 
 
-def _fail(error: BaseException) -> int:
-    print(f"adverbs experiment: {error_message(error)}", file=sys.stderr)
-    return EXIT_USAGE
-
-
 def run_experiment_command(args: argparse.Namespace) -> int:
-    from skills.experiment import (DEFAULT_NOISE, METHODS, ExperimentConfig, format_table,
+    from adverbs.skills.experiment import (DEFAULT_NOISE, METHODS, ExperimentConfig, format_table,
                                    plot_results, run_experiment, write_results)
-    from skills.tasks import get_task
+    from adverbs.skills.tasks import get_task
 
     unknown = [m for m in args.methods or () if m not in METHODS]
     if unknown:
         print(f"adverbs experiment: --methods: unknown method(s) {', '.join(unknown)}; "
               f"known: {', '.join(METHODS)}", file=sys.stderr)
         return EXIT_USAGE
-    try:
-        task = get_task(args.task)
-        # Checked before the run, so hours of trials never end on a folder nobody can write.
-        out = check_output_directory(args.out or f"results/{task.name}", "--out")
-    except input_errors() as error:
-        return _fail(error)
+    task = get_task(args.task)
+    # Checked before the run, so hours of trials never end on a folder nobody can write.
+    out = check_output_directory(args.out or f"results/{task.name}", "--out")
     config = ExperimentConfig(
         task=args.task,
         trials=args.trials,
@@ -118,10 +75,7 @@ def run_experiment_command(args: argparse.Namespace) -> int:
         model=args.model,
     )
     started = time.perf_counter()
-    try:
-        results = run_experiment(config)
-    except input_errors() as error:
-        return _fail(error)
+    results = run_experiment(config)
     print(format_table(results))
     try:
         path = write_results(out, results)

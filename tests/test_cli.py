@@ -5,8 +5,10 @@ from __future__ import annotations
 import contextlib
 import io
 import json
+import shutil
 import subprocess
 import sys
+import sysconfig
 from fractions import Fraction
 from pathlib import Path
 
@@ -14,16 +16,20 @@ import pytest
 
 from adverbs import load_grammar
 from adverbs.cli import main
-from adverbs.commands import answer_phrase
+from adverbs.printing import answer_phrase
 
 CHECKOUT = Path(__file__).resolve().parents[1]
+# The installed command, as a user runs it: ``python -m adverbs`` started in the repository would
+# import the checkout's adverbs/ folder instead of the installed package.
+ADVERBS = shutil.which("adverbs", path=sysconfig.get_path("scripts"))
+assert ADVERBS, f"no adverbs command in {sysconfig.get_path('scripts')}"
 GRIPPER = CHECKOUT / "examples" / "gripper.ccg"
 PAPER = "A little higher and much more to the left"
 
 
 def adverbs_process(*arguments: str, stdin: str | None = None) -> subprocess.CompletedProcess:
     """The command run as its own process, the way other tools call it."""
-    return subprocess.run([sys.executable, "-m", "adverbs", *arguments], input=stdin,
+    return subprocess.run([ADVERBS, *arguments], input=stdin,
                           capture_output=True, text=True, timeout=60, cwd=CHECKOUT)
 
 
@@ -246,7 +252,8 @@ def test_a_bad_number_is_refused_by_the_real_process(arguments, message):
 def test_the_argument_types_say_what_was_expected():
     import argparse
 
-    from adverbs.cli import MAX_SEED, non_negative_float, non_negative_int, positive_int, seed
+    from adverbs.options import (MAX_SEED, non_negative_float, non_negative_int, positive_int,
+                                 seed)
 
     assert positive_int("3") == 3 and non_negative_int("0") == 0 and seed(str(MAX_SEED)) == MAX_SEED
     assert non_negative_float("0.25") == 0.25

@@ -1,4 +1,10 @@
-"""The ``adverbs build-skill fetch-slide`` command."""
+"""The ``adverbs build-skill fetch-slide`` command.
+
+A build writes into a folder of the user's (by default ``fetch-slide-skill/`` in the working
+folder), never into the installed package: the skill that ships with the package is read from
+its data folder, and replacing it is a change to the checkout
+(``skills/fetch_slide/data/``), not something a command does behind the user's back.
+"""
 
 from __future__ import annotations
 
@@ -7,14 +13,18 @@ import shlex
 import sys
 from pathlib import Path
 
-from adverbs.cli import (EXIT_OK, EXIT_REJECTED, EXIT_USAGE, check_output_file,
-                         describe_os_error, positive_int, seed)
+from adverbs.options import (EXIT_OK, EXIT_REJECTED, EXIT_USAGE, check_output_file,
+                             positive_int, seed)
+
+
+DEFAULT_FOLDER = Path("fetch-slide-skill")
+"""Where a build goes without ``--out``, relative to the working folder."""
 
 
 def _default_out() -> Path:
-    from skills.fetch_slide.skill import SHIPPED_SKILL, _shipped_path
+    from adverbs.skills.fetch_slide.skill import SHIPPED_SKILL
 
-    return _shipped_path(SHIPPED_SKILL)
+    return DEFAULT_FOLDER / SHIPPED_SKILL
 
 
 def register_build_skill(subparsers) -> None:
@@ -39,7 +49,8 @@ def register_build_skill(subparsers) -> None:
     )
     parser.add_argument(
         "--out", type=Path, default=None,
-        help="the skill file to write (default: the shipped skill in skills/fetch_slide/data)",
+        help="the skill file to write (default: fetch-slide-skill/fetch_slide_skill.npz in the "
+        "working folder; its provenance goes beside it as .json)",
     )
     parser.add_argument(
         "--checkpoint", type=Path, default=None,
@@ -50,8 +61,8 @@ def register_build_skill(subparsers) -> None:
 
 
 def run_build_skill(args: argparse.Namespace) -> int:
-    from skills.commands import error_message, input_errors
-    from skills.fetch_slide.build import DEMONSTRATIONS, BuildConfig, build
+    from adverbs.skills.fetch_slide.build import BuildConfig, build
+    from adverbs.skills.fetch_slide.goal_search import DEMONSTRATIONS
 
     out = args.out or _default_out()
     checkpoint = args.checkpoint or out.with_suffix(".checkpoint.jsonl")
@@ -65,18 +76,12 @@ def run_build_skill(args: argparse.Namespace) -> int:
         print(f"adverbs build-skill: --budget must be at least {least}", file=sys.stderr)
         return EXIT_USAGE
     command = "adverbs " + " ".join(shlex.quote(a) for a in sys.argv[1:])
-    try:
-        check_output_file(out, "--out")
-        check_output_file(checkpoint, "--checkpoint")
-        skill = build(config, out, checkpoint, jobs=args.jobs, command=command)
-    except input_errors() as error:
-        print(f"adverbs build-skill: {error_message(error)}", file=sys.stderr)
-        return EXIT_USAGE
-    except OSError as error:
-        if isinstance(error, BrokenPipeError) or error.filename is None:
-            raise
-        print(f"adverbs build-skill: {describe_os_error(error)}", file=sys.stderr)
-        return EXIT_USAGE
+    check_output_file(out, "--out")
+    check_output_file(checkpoint, "--checkpoint")
+    if args.out is None:
+        print(f"adverbs build-skill: no --out given: building into {out} (checkpoint "
+              f"{checkpoint})", file=sys.stderr, flush=True)
+    skill = build(config, out, checkpoint, jobs=args.jobs, command=command)
     if skill is None:
         print("adverbs build-skill: no rollout moved the puck; no skill written", file=sys.stderr)
         return EXIT_REJECTED

@@ -24,9 +24,9 @@ from typing import Any, Callable, Sequence
 
 import numpy as np
 
-from skills.core import TaskSpace
-from skills.searchers.grid import GridBelief
-from skills.searchers.levels import phrase_levels
+from adverbs.skills.core import TaskSpace
+from adverbs.skills.searchers.grid import GridBelief
+from adverbs.skills.searchers.levels import phrase_levels
 
 __all__ = ["OracleSearch"]
 

@@ -27,9 +27,9 @@ from typing import Any, Sequence
 
 import numpy as np
 
-from skills.core import TaskSpace
-from skills.searchers.grid import GridBelief
-from skills.searchers.levels import LEVELS, TOP, phrase_levels
+from adverbs.skills.core import TaskSpace
+from adverbs.skills.searchers.grid import GridBelief
+from adverbs.skills.searchers.levels import LEVELS, TOP, phrase_levels
 
 __all__ = ["PosteriorSearch", "CHOICES"]
 
