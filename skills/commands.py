@@ -37,7 +37,8 @@ def register_experiment(subparsers) -> None:
                              "(default: 0 0.1 0.2 0.3). With --labels or --model the noise "
                              "reaches only the corrections, not the grounding's labels")
     parser.add_argument("--methods", nargs="+", default=None, metavar="METHOD",
-                        help="methods to run (default: asg asg-halving asg-projected pi2cma cmaes cem)")
+                        help="methods to run (default: all of "
+                             "asg asg-halving asg-projected asg-posterior oracle pi2cma cmaes cem bo)")
     parser.add_argument("--jobs", type=positive_int, default=1,
                         help="trials run in parallel (joblib, default 1)")
     parser.add_argument("--out", default=None, metavar="DIR",
@@ -46,6 +47,10 @@ def register_experiment(subparsers) -> None:
                         help="a JSON Lines label file: one grounding fitted on it serves every trial")
     parser.add_argument("--model", default=None, metavar="FILE",
                         help="a saved grounding that serves every trial")
+    parser.add_argument("--pairs", type=positive_int, nargs="+", default=None, metavar="N",
+                        help="labelled pairs each trial draws to train the adverb methods: the "
+                             "first for the table, several for the labels-needed figure "
+                             "(default: the task's, 30 for ball-throw)")
     parser.add_argument("--no-plots", action="store_true", help="write results.json only")
     parser.set_defaults(func=run_experiment_command)
 
@@ -73,6 +78,7 @@ def run_experiment_command(args: argparse.Namespace) -> int:
         jobs=args.jobs,
         labels=args.labels,
         model=args.model,
+        pairs=tuple(args.pairs or ()),
     )
     started = time.perf_counter()
     results = run_experiment(config)

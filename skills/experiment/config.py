@@ -4,27 +4,39 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-__all__ = ["ADVERB_METHODS", "REWARD_METHODS", "METHODS", "DEFAULT_NOISE", "LABELS",
-           "ExperimentConfig"]
+__all__ = ["ADVERB_METHODS", "REWARD_METHODS", "METHODS", "FLOOR", "STREAMS", "DEFAULT_NOISE",
+           "LABELS", "ExperimentConfig"]
 
-# Each adverb method by name, and the AdverbSearch update it runs.
-ADVERB_METHODS = {"asg": "asg", "asg-halving": "halving", "asg-projected": "projected"}
-REWARD_METHODS = ("pi2cma", "cmaes", "cem")
+# Each method told phrases, by name, and the search it runs: an AdverbSearch update, the
+# posterior search, or the oracle (the floor, which knows the simulated person).
+ADVERB_METHODS = {"asg": "asg", "asg-halving": "halving", "asg-projected": "projected",
+                  "asg-posterior": "posterior", "oracle": "oracle"}
+FLOOR = "oracle"
+REWARD_METHODS = ("pi2cma", "cmaes", "cem", "bo")
 METHODS = tuple(ADVERB_METHODS) + REWARD_METHODS
+# The spawn key of each method's random streams, fixed so that adding a method changes no
+# other method's numbers.
+STREAMS = {"asg": 0, "asg-halving": 1, "asg-projected": 2, "pi2cma": 3, "cmaes": 4, "cem": 5,
+           "asg-posterior": 6, "bo": 7, "oracle": 8}
 DEFAULT_NOISE = (0.0, 0.1, 0.2, 0.3)
 LABELS = {
     "asg": "ASG (paper's update)",
     "asg-halving": "ASG, halving on sign flips",
     "asg-projected": "ASG, halving + projection",
+    "asg-posterior": "ASG, posterior over τ*",
+    "oracle": "oracle (knows the person)",
     "pi2cma": "PI²-CMA",
     "cmaes": "CMA-ES",
     "cem": "CEM",
+    "bo": "Bayesian optimisation",
 }
 
 
 @dataclass(frozen=True)
 class ExperimentConfig:
-    """What to run. ``trials`` and ``regressor`` None mean the Task's defaults."""
+    """What to run. ``trials`` and ``regressor`` None mean the Task's defaults; ``pairs`` the
+    numbers of labelled pairs each trial's adverb methods are trained on (the first for the
+    table, every one for the labels-needed figure; empty means the Task's own number)."""
 
     task: str
     trials: int | None = None
@@ -36,4 +48,5 @@ class ExperimentConfig:
     labels: str | None = None
     model: str | None = None
     keep_traces: bool = True
+    pairs: tuple[int, ...] = ()
 

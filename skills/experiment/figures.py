@@ -8,11 +8,11 @@ from pathlib import Path
 import numpy as np
 
 from adverbs.skills.core import Task
-from adverbs.skills.experiment.config import ADVERB_METHODS, LABELS, REWARD_METHODS
+from adverbs.skills.experiment.config import ADVERB_METHODS, FLOOR, LABELS, REWARD_METHODS
 from adverbs.skills.plotting import new_figure, save_png
 from adverbs.skills.tasks import get_task
 
-__all__ = ["plot_results", "plot_error_curves", "plot_search", "plot_noise"]
+__all__ = ["plot_results", "plot_error_curves", "plot_search", "plot_noise", "plot_pairs"]
 
 DPI = 120
 
@@ -29,7 +29,8 @@ def _error_curves(runs: list[dict], horizon: int) -> np.ndarray:
 
 
 COLOURS = {"asg": "tab:blue", "asg-halving": "tab:purple", "asg-projected": "tab:cyan",
-           "pi2cma": "tab:green", "cmaes": "tab:orange", "cem": "tab:brown"}
+           "asg-posterior": "tab:red", "oracle": "black",
+           "pi2cma": "tab:green", "cmaes": "tab:orange", "cem": "tab:brown", "bo": "tab:olive"}
 
 
 def _runs_of(results: dict, name: str) -> list[dict]:
@@ -40,7 +41,8 @@ def _runs_of(results: dict, name: str) -> list[dict]:
 
 
 def plot_results(results: dict, out_dir: str | Path, task: Task | None = None) -> list[Path]:
-    """Draw the error curves (Fig. 1c), one trial's search (Fig. 1b) and episodes by noise.
+    """Draw the error curves (Fig. 1c), one trial's search (Fig. 1b), episodes by noise and,
+    with several numbers of labelled pairs, episodes by pairs.
 
     A task may add its own plots as ``task.extra["plots"]``, a callable
     ``(results, out_dir) -> list of paths``.
@@ -56,6 +58,8 @@ def plot_results(results: dict, out_dir: str | Path, task: Task | None = None) -
         written.append(plot_search(results, task, out_dir / "search_trial0.png"))
     if any(m in ADVERB_METHODS for m in methods):
         written.append(plot_noise(results, out_dir / "episodes_vs_noise.png"))
+    if len(results.get("by_pairs", {})) > 1:
+        written.append(plot_pairs(results, out_dir / "labels_needed.png"))
     task_plots = task.extra.get("plots")
     if callable(task_plots):
         written.extend(task_plots(results, out_dir) or [])
@@ -158,6 +162,31 @@ def plot_noise(results: dict, path: Path) -> Path:
     ax.set_xlabel("label noise level")
     ax.set_ylabel("paper_episodes to converge (mean ± s.e.)")
     ax.set_title(f"{results['task']}: episodes against label noise")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    return save_png(fig, path, DPI)
+
+
+def plot_pairs(results: dict, path: Path) -> Path:
+    """How few labels a person must give: each adverb method's episodes to converge against
+    the number of labelled pairs it was trained on, the oracle (which needs none) as a line."""
+    by_pairs = results["by_pairs"]
+    counts = sorted(by_pairs, key=int)
+    xs = [int(n) for n in counts]
+    fig = new_figure((6.4, 4.2))
+    ax = fig.subplots()
+    for name in by_pairs[counts[0]]:
+        means = [by_pairs[n][name]["paper_episodes_mean"] for n in counts]
+        sds = [by_pairs[n][name]["paper_episodes_std"] for n in counts]
+        ax.errorbar(xs, means, yerr=np.asarray(sds) / math.sqrt(results["trials"]), marker="o",
+                    capsize=3, color=COLOURS.get(name), label=LABELS.get(name, name))
+    if results.get("floor"):
+        floor = results["floor"][f"{results['noise'][0]:g}"]["paper_episodes_mean"]
+        ax.axhline(floor, color=COLOURS[FLOOR], linestyle="--", label=LABELS[FLOOR])
+    ax.set_xticks(xs)
+    ax.set_xlabel("labelled pairs the method was trained on")
+    ax.set_ylabel("paper_episodes to converge (mean ± s.e.)")
+    ax.set_title(f"{results['task']}: labels needed, noise {results['noise'][0]:g}")
     ax.legend(fontsize=8)
     fig.tight_layout()
     return save_png(fig, path, DPI)

@@ -10,7 +10,7 @@ import numpy as np
 
 from adverbs.atomic import write_json
 from adverbs.skills.core import Task
-from adverbs.skills.experiment.config import (ADVERB_METHODS, LABELS, REWARD_METHODS,
+from adverbs.skills.experiment.config import (ADVERB_METHODS, FLOOR, LABELS, REWARD_METHODS,
                                               ExperimentConfig)
 
 __all__ = ["summarise", "format_table", "write_results"]
@@ -39,10 +39,12 @@ def _stats(runs: list[dict]) -> dict:
 
 
 def summarise(task: Task, config: ExperimentConfig, trials: int, regressor: str,
-              methods: Sequence[str], noise: Sequence[float], per_trial: list[dict]) -> dict:
+              methods: Sequence[str], noise: Sequence[float], per_trial: list[dict],
+              pairs: Sequence[int] = ()) -> dict:
     """The results of an experiment (``results.json`` but for its ``run`` timings): every
-    method's figures at every noise level, what one adverb is worth in reward samples, the
-    task's settings and each trial's counts."""
+    method's figures at every noise level, each adverb method's mean as a ratio to the
+    oracle's (the floor), what one adverb is worth in reward samples, the figures by number of
+    labelled pairs, the task's settings and each trial's counts."""
     by_noise = {}
     for level_index, level in enumerate(noise):
         level_stats = {}
@@ -54,8 +56,21 @@ def summarise(task: Task, config: ExperimentConfig, trials: int, regressor: str,
             level_stats[name] = _stats(runs)
         by_noise[f"{level:g}"] = level_stats
     methods_stats = by_noise[f"{noise[0]:g}"]
+    ratio = {}
+    if FLOOR in methods:
+        for level, stats in by_noise.items():
+            floor = stats[FLOOR]["paper_episodes_mean"]
+            ratio[level] = {m: (stats[m]["paper_episodes_mean"] / floor if floor else None)
+                            for m in methods if m in ADVERB_METHODS and m != FLOOR}
+    by_pairs = {}
+    if len(pairs) > 1:
+        learners = [m for m in methods if m in ADVERB_METHODS and m != FLOOR]
+        by_pairs[str(pairs[0])] = {m: methods_stats[m] for m in learners}
+        for n in pairs[1:]:
+            by_pairs[str(n)] = {m: _stats([t["by_pairs"][str(n)][m] for t in per_trial])
+                                for m in learners}
     worth = {}
-    for adverb in (m for m in methods if m in ADVERB_METHODS):
+    for adverb in (m for m in methods if m in ADVERB_METHODS and m != FLOOR):
         for reward in (m for m in methods if m in REWARD_METHODS):
             denominator = methods_stats[adverb]["paper_episodes_mean"]
             worth[f"{reward}/{adverb}"] = (
@@ -69,8 +84,12 @@ def summarise(task: Task, config: ExperimentConfig, trials: int, regressor: str,
         "labels": config.labels,
         "model": config.model,
         "noise": list(noise),
+        "pairs": list(pairs),
         "methods": methods_stats,
         "by_noise": by_noise,
+        "floor": {level: stats[FLOOR] for level, stats in by_noise.items()} if FLOOR in methods else {},
+        "ratio_to_floor": ratio,
+        "by_pairs": by_pairs,
         "adverb_worth": worth,
         "paper": dict(task.paper),
         "convergence": inspect.getdoc(task.converged) or "",
@@ -89,21 +108,27 @@ def _fmt(mean: float, sd: float) -> str:
 
 
 def format_table(results: dict) -> str:
-    """The results table: one row per method at the first noise level, the paper beside."""
+    """The results table: one row per method at the first noise level, the paper beside, each
+    adverb method's mean as a ratio to the oracle's (the floor the phrases allow)."""
     paper = results.get("paper", {})
+    first = f"{results['noise'][0]:g}"
+    ratio = results.get("ratio_to_floor", {}).get(first, {})
     lines = [
         f"{results['task']}: {results['trials']} trials, seed {results['seed']}, "
-        f"regressor {results['regressor']}, noise {results['noise'][0]:g}",
+        f"regressor {results['regressor']}, noise {results['noise'][0]:g}"
+        + (f", {results['pairs'][0]} labelled pairs" if results.get("pairs") else ""),
         f"{'method':<28} {'episodes (mean ± sd)':>20} {'median':>6}  "
-        f"{'paper_episodes':>16} {'median':>6}  {'converged':>9}  {'paper':>5}",
+        f"{'paper_episodes':>16} {'median':>6}  {'converged':>9}  {'paper':>5}  {'÷ oracle':>8}",
     ]
     for name, s in results["methods"].items():
         figure = paper.get(name)
+        times = ratio.get(name)
         lines.append(
             f"{LABELS.get(name, name):<28} {_fmt(s['episodes_mean'], s['episodes_std']):>20} "
             f"{s['episodes_median']:6.1f}  {_fmt(s['paper_episodes_mean'], s['paper_episodes_std']):>16} "
             f"{s['paper_episodes_median']:6.1f}  {s['converged_fraction']:9.2f}  "
-            f"{'' if figure is None else f'{figure:5.1f}':>5}"
+            f"{'' if figure is None else f'{figure:5.1f}':>5}  "
+            f"{'' if times is None else f'{times:8.2f}':>8}"
         )
     for key, value in results.get("adverb_worth", {}).items():
         reward, adverb = key.split("/")
@@ -114,15 +139,23 @@ def format_table(results: dict) -> str:
         if reward == "pi2cma" and adverb == "asg" and "adverb_worth" in paper:
             line += f" (paper: {paper['adverb_worth']:.1f})"
         lines.append(line)
-    if len(results["noise"]) > 1:
-        adverb = [m for m in results["methods"] if m in ADVERB_METHODS]
-        if adverb:
-            lines.append("paper_episodes (converged fraction) by label noise:")
-            lines.append(f"{'noise':>7} " + " ".join(f"{LABELS.get(m, m):>28}" for m in adverb))
-            for level, stats in results["by_noise"].items():
-                lines.append(f"{level:>7} " + " ".join(
-                    f"{stats[m]['paper_episodes_mean']:20.2f} ({stats[m]['converged_fraction']:.2f})"
-                    for m in adverb))
+    adverb = [m for m in results["methods"] if m in ADVERB_METHODS]
+    if len(results["noise"]) > 1 and adverb:
+        lines.append("paper_episodes (converged fraction) by label noise:")
+        lines.append(_grid_table("noise", adverb, results["by_noise"]))
+    if len(results.get("by_pairs", {})) > 1:
+        lines.append(f"paper_episodes (converged fraction) by labelled pairs, noise {first}:")
+        lines.append(_grid_table("pairs", list(next(iter(results["by_pairs"].values()))),
+                                 results["by_pairs"]))
+    return "\n".join(lines)
+
+
+def _grid_table(key: str, methods: list[str], rows: dict) -> str:
+    lines = [f"{key:>7} " + " ".join(f"{LABELS.get(m, m):>28}" for m in methods)]
+    for value, stats in rows.items():
+        lines.append(f"{value:>7} " + " ".join(
+            f"{stats[m]['paper_episodes_mean']:20.2f} ({stats[m]['converged_fraction']:.2f})"
+            for m in methods))
     return "\n".join(lines)
 
 

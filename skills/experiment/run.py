@@ -24,8 +24,9 @@ from typing import Sequence
 import numpy as np
 
 from adverbs.skills.core import Task
-from adverbs.skills.experiment.config import (ADVERB_METHODS, METHODS, REWARD_METHODS,
-                                              ExperimentConfig)
+from adverbs.skills.experiment.config import (ADVERB_METHODS, FLOOR, METHODS, REWARD_METHODS,
+                                              STREAMS, ExperimentConfig)
+from adverbs.skills.experiment.methods import adverb_searcher, reward_searcher
 from adverbs.skills.experiment.report import summarise
 from adverbs.skills.search import run_search
 from adverbs.skills.tasks import get_task
@@ -55,26 +56,6 @@ def _grammar(name: str):
     return load_grammar(get_task(name).grammar)
 
 
-def reward_searcher(name: str, task: Task, start: np.ndarray, rng: np.random.Generator):
-    """A reward-based searcher by name, set up from the task (range-scaled exploration)."""
-    from adverbs.skills.searchers import CEM, CMAES, PI2CMA
-
-    space = task.task_space
-    initial, smallest, largest = task.exploration
-    bounds = (space.lower, space.upper)
-    k = task.rollouts_per_update
-    if name == "pi2cma":
-        return PI2CMA(start, std=initial * space.span, rollouts=k, eliteness=10.0,
-                      min_std=smallest * space.span, max_std=largest * space.span,
-                      bounds=bounds, seed=rng)
-    if name == "cmaes":
-        return CMAES(start, std=initial * space.span, popsize=k, bounds=bounds, seed=rng)
-    if name == "cem":
-        return CEM(start, std=initial * space.span, rollouts=k,
-                   min_std=smallest * space.span, bounds=bounds, seed=rng)
-    raise ValueError(f"unknown reward-based method {name!r}; known: {', '.join(REWARD_METHODS)}")
-
-
 def _summary(result, keep_trace: bool, keep_path: bool) -> dict:
     out = {
         "episodes": result.episodes,
@@ -92,11 +73,15 @@ def _summary(result, keep_trace: bool, keep_path: bool) -> dict:
 
 
 def run_trial(task_name: str, index: int, seed: int, noise: Sequence[float], regressor: str,
-              methods: Sequence[str], grounding=None, keep_trace: bool = True) -> dict:
-    """One trial: the same start and target for every method, every noise level."""
-    from adverbs.skills.labels import fit_grounding, generate_pairs
-    from adverbs.skills.searchers.adverb import AdverbSearch
+              methods: Sequence[str], grounding=None, keep_trace: bool = True,
+              pairs: Sequence[int] = ()) -> dict:
+    """One trial: the same start and target for every method, every noise level.
 
+    ``pairs`` are the numbers of labelled pairs the adverb methods are trained on: the first
+    at every noise level (``out["adverb"]``), the others at the first noise level only
+    (``out["by_pairs"]``). Empty means the task's own number. A level's pairs come from one
+    stream, so fewer pairs are the first ones of more.
+    """
     cpu_started = time.process_time()
     task = get_task(task_name)
     skill = _skill(task_name)
@@ -109,37 +94,58 @@ def run_trial(task_name: str, index: int, seed: int, noise: Sequence[float], reg
            "reward": {}, "adverb": []}
     for name in methods:
         if name in REWARD_METHODS:
-            rng = np.random.default_rng(_child(trial_seq, 1, METHODS.index(name)))
+            rng = np.random.default_rng(_child(trial_seq, 1, STREAMS[name]))
             searcher = reward_searcher(name, task, start, rng)
             result = run_search(searcher, skill, target, task.error, task.converged,
                                 max_episodes=task.max_episodes)
             out["reward"][name] = _summary(result, keep_trace, keep_path)
     adverb = [m for m in methods if m in ADVERB_METHODS]
-    if adverb:
-        grammar = _grammar(task_name)
+    counts = tuple(pairs) or (task.training_pairs,)
     for level_index, level in enumerate(noise):
-        level_out = {}
-        if adverb:
-            level_key = _noise_key(level)
-            label_rng = np.random.default_rng(_child(trial_seq, 2, level_key, 0))
-            trial_grounding = grounding
-            if trial_grounding is None:
-                pairs = generate_pairs(task, noise=level, rng=label_rng, skill=skill)
-                trial_grounding = fit_grounding(
-                    pairs, grammar, task.task_space, regressor,
-                    random_state=int(label_rng.integers(2**31 - 1)),
-                )
-            for name in adverb:
-                rng = np.random.default_rng(_child(trial_seq, 2, level_key, 1 + METHODS.index(name)))
-                labeller = task.make_labeller(level, rng)
-                searcher = AdverbSearch(trial_grounding, grammar, start, update=ADVERB_METHODS[name])
-                result = run_search(searcher, skill, target, task.error, task.converged,
-                                    labeller=labeller, max_corrections=task.max_corrections)
-                level_out[name] = _summary(result, keep_trace and level_index == 0,
-                                           keep_path and level_index == 0)
-        out["adverb"].append(level_out)
+        first = level_index == 0
+        out["adverb"].append(_adverb_runs(task, skill, trial_seq, level, start, target, adverb,
+                                          regressor, grounding, counts[0],
+                                          keep_trace and first, keep_path and first))
+        if first and len(counts) > 1:
+            learners = [m for m in adverb if m != FLOOR]
+            out["by_pairs"] = {
+                str(n): _adverb_runs(task, skill, trial_seq, level, start, target, learners,
+                                     regressor, grounding, n, False, False)
+                for n in counts[1:]}
     out["cpu_s"] = time.process_time() - cpu_started
     return out
+
+
+def _adverb_runs(task, skill, trial_seq, level, start, target, names, regressor, grounding,
+                 n_pairs, keep_trace, keep_path) -> dict:
+    """Every adverb method of ``names`` at one noise level, trained on ``n_pairs`` pairs."""
+    from adverbs.skills.labels import fit_grounding, generate_pairs
+    from adverbs.skills.searchers.levels import fit_level_model
+
+    runs = {}
+    if not names:
+        return runs
+    grammar = _grammar(task.name)
+    level_key = _noise_key(level)
+    label_rng = np.random.default_rng(_child(trial_seq, 2, level_key, 0))
+    if grounding is None and any(m != FLOOR for m in names):
+        labelled = generate_pairs(task, n=n_pairs, noise=level, rng=label_rng, skill=skill)
+        grounding = fit_grounding(labelled, grammar, task.task_space, regressor,
+                                  random_state=int(label_rng.integers(2**31 - 1)))
+    level_model = None
+    if "asg-posterior" in names:
+        level_model = fit_level_model(grounding, task.task_space)
+    for name in names:
+        stream = STREAMS[name]
+        labeller = task.make_labeller(level, np.random.default_rng(
+            _child(trial_seq, 2, level_key, 1 + stream)))
+        own = np.random.default_rng(_child(trial_seq, 3, level_key, stream))
+        searcher = adverb_searcher(name, task, grammar, start, grounding, skill, level, own,
+                                   level_model=level_model)
+        result = run_search(searcher, skill, target, task.error, task.converged,
+                            labeller=labeller, max_corrections=task.max_corrections)
+        runs[name] = _summary(result, keep_trace, keep_path)
+    return runs
 
 
 def _fixed_grounding(config: ExperimentConfig, task: Task, regressor: str,
@@ -149,7 +155,7 @@ def _fixed_grounding(config: ExperimentConfig, task: Task, regressor: str,
     None when no adverb method runs: only adverb searches use a grounding, so the label or
     model file is then neither read nor fitted.
     """
-    if not any(m in ADVERB_METHODS for m in methods):
+    if not any(m in ADVERB_METHODS and m != FLOOR for m in methods):
         return None
     if config.model:
         from adverbs.grounding import load_grounding
@@ -204,6 +210,12 @@ def run_experiment(config: ExperimentConfig, progress="stderr") -> dict:
         from adverbs.grounding import make_regressor
 
         make_regressor(regressor)
+    pairs = tuple(dict.fromkeys(int(n) for n in config.pairs))
+    if any(n < 2 for n in pairs):
+        raise ValueError(f"--pairs: a grounding needs at least 2 labelled pairs, got {list(pairs)}")
+    if pairs and (config.labels or config.model):
+        raise ValueError("--pairs sets how many pairs each trial draws; --labels and --model give "
+                         "every trial the same ones")
     grounding = _fixed_grounding(config, task, regressor, methods)
 
     started = time.perf_counter()
@@ -212,7 +224,7 @@ def run_experiment(config: ExperimentConfig, progress="stderr") -> dict:
                        f"noise {list(noise)}, {config.jobs} job(s)\n")
     jobs = Parallel(n_jobs=config.jobs, return_as="generator")(
         delayed(run_trial)(config.task, i, config.seed, noise, regressor, methods, grounding,
-                           config.keep_traces)
+                           config.keep_traces, pairs)
         for i in range(trials)
     )
     per_trial = []
@@ -223,7 +235,8 @@ def run_experiment(config: ExperimentConfig, progress="stderr") -> dict:
         _progress(done, trials, started, progress)
     wall = time.perf_counter() - started
 
-    results = summarise(task, config, trials, regressor, methods, noise, per_trial)
+    results = summarise(task, config, trials, regressor, methods, noise, per_trial,
+                        pairs or (task.training_pairs,))
     # Timings differ from run to run; everything else is the same for the same seed.
     results["run"] = {"wall_time_s": wall, "trial_cpu_time_s": cpu, "jobs": config.jobs,
                       "load_average": list(os.getloadavg()) if hasattr(os, "getloadavg") else None}

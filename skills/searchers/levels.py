@@ -38,7 +38,8 @@ from sklearn.linear_model import LogisticRegression
 
 from adverbs.semantics import SCALE_OF_MAXIMUM
 
-__all__ = ["PhraseLevelModel", "phrase_levels", "pair_arrays", "MAGNITUDES", "LEVELS"]
+__all__ = ["PhraseLevelModel", "phrase_levels", "pair_arrays", "grounding_arrays",
+           "fit_level_model", "MAGNITUDES", "LEVELS"]
 
 MAGNITUDES = ("ordinal", "multinomial")
 TOP = int(SCALE_OF_MAXIMUM)
@@ -64,6 +65,25 @@ def pair_arrays(pairs, grammar, space) -> tuple[np.ndarray, np.ndarray, np.ndarr
     deltas = np.array([np.asarray(p.delta, dtype=float) / space.span for p in pairs])
     levels = np.array([phrase_levels(grammar.parse(p.phrase).vector) for p in pairs])
     return taus, deltas, levels
+
+
+def grounding_arrays(grounding, space) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``(τ, δ, levels)`` of the pairs a fitted grounding was trained on (its ``X_train_ =
+    [τ, l]`` and ``y_train_ = δτ``), scaled as :func:`pair_arrays` scales them."""
+    X = np.asarray(grounding.X_train_, dtype=float)
+    deltas = np.asarray(grounding.y_train_, dtype=float).reshape(len(X), -1)
+    n = space.dim
+    if X.shape[1] <= n or deltas.shape[1] != n:
+        raise ValueError(f"the grounding was trained on {X.shape[1]} inputs and {deltas.shape[1]} "
+                         f"outputs, not on a {n}-coordinate task space and its axes")
+    levels = np.array([phrase_levels(vector) for vector in X[:, n:]])
+    return space.to_unit(X[:, :n]), deltas / space.span, levels
+
+
+def fit_level_model(grounding, space, **params) -> "PhraseLevelModel":
+    """A :class:`PhraseLevelModel` fitted on the pairs ``grounding`` was trained on: the
+    posterior search learns from exactly the labels the paper's update learns from."""
+    return PhraseLevelModel(**params).fit(*grounding_arrays(grounding, space))
 
 
 def _log_magnitude(u: np.ndarray) -> np.ndarray:
@@ -126,7 +146,7 @@ class PhraseLevelModel(BaseEstimator):
     """
 
     def __init__(self, magnitude: str = "ordinal", penalty: float = 1.0,
-                 magnitude_floor: float = 0.05, min_flip_rate: float = 1e-3) -> None:
+                 magnitude_floor: float = 0.1, min_flip_rate: float = 1e-3) -> None:
         self.magnitude = magnitude
         self.penalty = penalty
         self.magnitude_floor = magnitude_floor

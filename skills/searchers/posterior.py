@@ -4,12 +4,12 @@ The paper's update ``τ ← τ + Λ(l, τ)`` (Spiegel & Konidaris 2022, §3) for
 it has moved. Here every phrase ``l_k`` said about the execution of ``τ_k`` is a sample of
 what a person says at ``τ_k`` about the target ``τ*``, exactly as a labelled pair
 ``(τ, τ', l)`` is one about ``τ'``. With the per-axis level model learned from the pairs
-(:class:`skills.searchers.levels.PhraseLevelModel`), the belief over ``τ*`` after ``k``
+(:class:`adverbs.skills.searchers.levels.PhraseLevelModel`), the belief over ``τ*`` after ``k``
 phrases is
 
     p(τ* | l_1..l_k) ∝ Π_k Π_a [(1 − η) P(s_{k,a} | τ_k, τ* − τ_k) + η / 7]
 
-on a grid of the task space (:mod:`skills.searchers.grid`), where ``s_{k,a}`` is the signed
+on a grid of the task space (:mod:`adverbs.skills.searchers.grid`), where ``s_{k,a}`` is the signed
 level of axis ``a`` in the phrase's vector (every phrase goes through ``grammar.parse``). The
 floor ``η`` is what makes label noise harmless: a misjudged phrase lowers a region's weight by
 at most ``η / 7`` per axis and never zeroes it, so phrases that contradict one another leave
@@ -60,7 +60,7 @@ class PosteriorSearch:
 
     feedback = "phrase"
 
-    def __init__(self, model, grammar, space: TaskSpace, start: Sequence[float], floor: float = 0.02,
+    def __init__(self, model, grammar, space: TaskSpace, start: Sequence[float], floor: float = 1e-3,
                  choose: str = "mean", points_per_axis: int | None = None, candidates: int = 48) -> None:
         if choose not in CHOICES:
             raise ValueError(f"unknown choice {choose!r}; known: {', '.join(CHOICES)}")
