@@ -47,12 +47,20 @@ def register_experiment(subparsers) -> None:
                         help="a JSON Lines label file: one grounding fitted on it serves every trial")
     parser.add_argument("--model", default=None, metavar="FILE",
                         help="a saved grounding that serves every trial")
-    parser.add_argument("--pairs", type=positive_int, nargs="+", default=None, metavar="N",
+    parser.add_argument("--pairs", type=_pair_count, nargs="+", default=None, metavar="N",
                         help="labelled pairs each trial draws to train the adverb methods: the "
                              "first for the table, several for the labels-needed figure "
                              "(default: the task's, 30 for ball-throw)")
     parser.add_argument("--no-plots", action="store_true", help="write results.json only")
     parser.set_defaults(func=run_experiment_command)
+
+
+def _pair_count(text: str) -> int:
+    """An argparse type: a number of labelled pairs, at least the 2 a grounding needs."""
+    value = positive_int(text)
+    if value < 2:
+        raise argparse.ArgumentTypeError(f"a grounding needs at least 2 labelled pairs, got {value}")
+    return value
 
 
 def run_experiment_command(args: argparse.Namespace) -> int:

@@ -4,8 +4,14 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from adverbs.skills.errors import SkillError
+
 __all__ = ["ADVERB_METHODS", "REWARD_METHODS", "METHODS", "FLOOR", "STREAMS", "DEFAULT_NOISE",
-           "LABELS", "ExperimentConfig"]
+           "LABELS", "ExperimentConfig", "ExperimentConfigError"]
+
+
+class ExperimentConfigError(SkillError, ValueError):
+    """Settings that cannot be run together (the message says which)."""
 
 # Each method told phrases, by name, and the search it runs: an AdverbSearch update, the
 # posterior search, or the oracle (the floor, which knows the simulated person).

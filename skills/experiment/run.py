@@ -25,7 +25,7 @@ import numpy as np
 
 from adverbs.skills.core import Task
 from adverbs.skills.experiment.config import (ADVERB_METHODS, FLOOR, METHODS, REWARD_METHODS,
-                                              STREAMS, ExperimentConfig)
+                                              STREAMS, ExperimentConfig, ExperimentConfigError)
 from adverbs.skills.experiment.methods import adverb_searcher, reward_searcher
 from adverbs.skills.experiment.report import summarise
 from adverbs.skills.search import run_search
@@ -212,10 +212,11 @@ def run_experiment(config: ExperimentConfig, progress="stderr") -> dict:
         make_regressor(regressor)
     pairs = tuple(dict.fromkeys(int(n) for n in config.pairs))
     if any(n < 2 for n in pairs):
-        raise ValueError(f"--pairs: a grounding needs at least 2 labelled pairs, got {list(pairs)}")
+        raise ExperimentConfigError(f"--pairs: a grounding needs at least 2 labelled pairs, "
+                                    f"got {list(pairs)}")
     if pairs and (config.labels or config.model):
-        raise ValueError("--pairs sets how many pairs each trial draws; --labels and --model give "
-                         "every trial the same ones")
+        raise ExperimentConfigError("--pairs sets how many pairs each trial draws; --labels and "
+                                    "--model give every trial the same ones")
     grounding = _fixed_grounding(config, task, regressor, methods)
 
     started = time.perf_counter()

@@ -4,7 +4,8 @@ It is no method a user could run: it asks the task's own simulated labeller what
 about the execution just seen for every candidate target on a grid of the task space, and keeps
 the targets that would have produced every phrase heard so far (no execution of a candidate is
 needed: a target is a point of task space and an execution's outcome lies in the same
-coordinates). The next execution is the centre (the mean) of those targets. The number of
+coordinates). The next execution is the centre (the mean) of those targets, less the skill's
+miss at the execution just seen (its outcome minus what was asked). The number of
 phrases it needs is what these phrases allow at best, and every method is read as a ratio to it.
 
 With a noisy person the oracle is given several independent copies of the labeller, drawn from
@@ -109,7 +110,9 @@ class OracleSearch:
         else:
             likelihood[alive] = (hits + 0.5) / (self.copies + 1)
         self.belief.update(np.log(likelihood))
-        self._tau = self.space.clip(self.belief.mean)
+        # The skill may miss what it is asked for: its miss at the execution just seen is taken
+        # as its miss at the next (no error for an exact skill such as Ball-Throw's).
+        self._tau = self.space.clip(self.belief.mean - (result - tau))
 
     def _hits(self, result: np.ndarray, candidates: np.ndarray, heard: np.ndarray) -> np.ndarray:
         """How many copies of the person say ``heard`` about each candidate target."""

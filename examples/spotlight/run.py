@@ -1,0 +1,35 @@
+"""Run the experiment's adverb methods on the spotlight, a task from outside the project.
+
+    python examples/spotlight/run.py [--trials 100] [--seed 0] [--methods ...]
+
+The task is registered the way another package would register its own (by module and factory
+name) and run in this process; the table is the experiment's.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).parent))
+
+from adverbs.skills import tasks  # noqa: E402
+from adverbs.skills.experiment import ExperimentConfig, format_table, run_experiment  # noqa: E402
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--trials", type=int, default=100)
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--methods", nargs="+",
+                        default=["asg", "asg-projected", "asg-posterior", "oracle"])
+    args = parser.parse_args()
+    tasks.TASKS.setdefault("spotlight", "spotlight_task:make_task")
+    config = ExperimentConfig(task="spotlight", trials=args.trials, seed=args.seed,
+                              noise=(0.0,), methods=tuple(args.methods))
+    print(format_table(run_experiment(config)))
+
+
+if __name__ == "__main__":
+    main()
