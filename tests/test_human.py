@@ -479,6 +479,18 @@ def test_teach_steps_as_the_adverb_search_it_is_given(tmp_path, ball_throw_groun
         assert steps[0]["phrases"][-1]["delta_tau"][1] > 0 > steps[1]["phrases"][-1]["delta_tau"][1]
 
 
+def test_teach_by_default_reads_every_phrase_as_evidence_about_the_target(
+        tmp_path, ball_throw_grounding):
+    """The default update keeps a belief over the target: "much higher" then "a little lower"
+    lands between the two executions, never back below the first."""
+    task, grammar, grounding = ball_throw_grounding
+    status, transcript = _taught(tmp_path, task, grammar, grounding,
+                                 ["much higher", "a little lower", "good"], "posterior")
+    assert status == "good" and transcript.document["update"] == "posterior"
+    first, second, third = (step["tau"][1] for step in transcript.steps)
+    assert first < third < second
+
+
 def test_fit_refuses_too_few_labels_for_the_regressor_and_saves_nothing(tmp_path, cli):
     labels, model = tmp_path / "two.jsonl", tmp_path / "model.json"
     assert cli("label", "ball-throw", "--simulated", "--pairs", "2",
@@ -505,8 +517,9 @@ def test_teach_with_a_model_that_cannot_predict_fails_cleanly_and_closes_the_tra
     model = tmp_path / "broken.model"
     monkeypatch.setattr("adverbs.grounding.load_grounding", lambda path, grammar=None: broken)
     out = tmp_path / "session"
+    # The paper's update asks the grounding for every step (the default update reads only its pairs).
     run = cli("teach", "ball-throw", "--model", str(model), "--no-pictures", "--no-target",
-              "--out", str(out), input="much higher\n")
+              "--update", "asg", "--out", str(out), input="much higher\n")
     assert run.returncode == 2 and "Traceback" not in run.stderr
     assert "knn regressor fitted on 5 tuples cannot predict" in run.stderr
     transcript = json.loads((out / "transcript.json").read_text())

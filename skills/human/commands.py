@@ -1,7 +1,7 @@
 """The person-in-the-loop sub-commands: ``teach``, ``label`` and ``fit``.
 
 ``adverbs teach TASK [--model FILE] [--target V ...|--no-target] [--start V ...] [--seed S]
-[--out DIR] [--max-steps N] [--no-pictures]``
+[--out DIR] [--update posterior|asg|halving|projected] [--max-steps N] [--no-pictures]``
     Teach a skill in words (see :mod:`adverbs.skills.human.teach`). Exit status 0 when the person
     said ``good`` or the target was reached, 1 when the session ended otherwise (``quit``, end of
     input, the step limit), 2 on a usage or file error, 130 on Ctrl-C.
@@ -93,6 +93,11 @@ def register_teach(subparsers) -> None:
     teach.add_argument("--seed", type=seed, default=0, help="draws the target and start (0)")
     teach.add_argument("--out", metavar="DIR",
                        help="session folder (default: teach-TASK-<UTC time>)")
+    teach.add_argument("--update", default="posterior",
+                       choices=("posterior", "asg", "halving", "projected"),
+                       help="how a phrase becomes the next execution: posterior (default, the "
+                       "experiments' best: a belief over the target learned from the model's "
+                       "labelled pairs), asg (the paper's update), halving or projected")
     teach.add_argument("--max-steps", type=positive_int, default=30, metavar="N",
                        help="stop after N executions (30)")
     teach.add_argument("--no-pictures", dest="pictures", action="store_false",
@@ -146,7 +151,7 @@ def run_teach(args) -> int:
     status, _ = teach(
         task, grammar, grounding, out, target, start, reader,
         header={"seed": args.seed, "target_source": target_source, "grounding": model},
-        pictures=args.pictures, max_steps=args.max_steps,
+        pictures=args.pictures, max_steps=args.max_steps, update=args.update,
     )
     if status == "interrupted":
         return EXIT_INTERRUPTED

@@ -17,7 +17,7 @@ Transcript (JSON)::
      "task_space": {"names": [...], "low": [...], "high": [...], "units": [...]},
      "seed": 0, "target": [3.1, -5.0] or null, "target_source": "drawn" | "given" | "unknown",
      "start": [2.0, 3.0], "grounding": {"source": "file" | "simulated labels", ...},
-     "update": "asg" | "halving" | "projected",
+     "update": "posterior" | "asg" | "halving" | "projected",
      "started_at": "...", "updated_at": "...",
      "status": "in progress" | "good" | "reached" | "quit" | "end of input"
                | "interrupted" | "step limit" | "failed",
@@ -56,7 +56,12 @@ from adverbs.skills.human.answers import (
     error_record, example_phrases, explain, interpret, reading_record,
 )
 from adverbs.skills.human.pictures import Pictures
-from adverbs.skills.searchers.adverb import AdverbSearch
+from adverbs.skills.searchers.adverb import UPDATES, AdverbSearch
+
+TEACH_UPDATES = ("posterior",) + UPDATES
+"""How a phrase becomes the next execution: ``"posterior"`` (the default, the experiments'
+best: :mod:`adverbs.skills.searchers.posterior`, learned from the grounding's own pairs) or one
+of :data:`adverbs.skills.searchers.adverb.UPDATES` (``"asg"`` is the paper's)."""
 
 TRANSCRIPT_FORMAT = "adverbs-teach-transcript"
 TRANSCRIPT_VERSION = 1
@@ -127,6 +132,18 @@ class Transcript:
         self.save()
 
 
+def make_search(update: str, grounding, grammar, space, start):
+    """The search that turns each phrase into the next execution (see :data:`TEACH_UPDATES`)."""
+    if update not in TEACH_UPDATES:
+        raise ValueError(f"unknown update {update!r}; known updates: {', '.join(TEACH_UPDATES)}")
+    if update == "posterior":
+        from adverbs.skills.searchers.levels import fit_level_model
+        from adverbs.skills.searchers.posterior import PosteriorSearch
+
+        return PosteriorSearch(fit_level_model(grounding, space), grammar, space, start)
+    return AdverbSearch(grounding, grammar, start, update=update)
+
+
 def help_text(grammar, knows_target: bool) -> str:
     """What the person can say, in two lines."""
     poles = "; ".join(f"{positive}/{negative}" for positive, negative in grammar.poles.values())
@@ -152,7 +169,7 @@ def teach(
     max_steps: int = 30,
     stdout: IO[str] | None = None,
     stderr: IO[str] | None = None,
-    update: str = "asg",
+    update: str = "posterior",
 ) -> tuple[str, Transcript]:
     """Run one teaching session and return its final status and transcript.
 
@@ -175,9 +192,10 @@ def teach(
         Where the person's lines come from.
     max_steps : int
         Executions after which the session stops (status ``"step limit"``).
-    update : {"asg", "halving", "projected"}
-        How a phrase becomes a step (see :mod:`adverbs.skills.searchers.adverb`); ``"asg"`` is the
-        paper's ``τ + Λ(l, τ)``.
+    update : {"posterior", "asg", "halving", "projected"}
+        How a phrase becomes the next execution (:data:`TEACH_UPDATES`); ``"asg"`` is the
+        paper's ``τ + Λ(l, τ)``, ``"posterior"`` the belief over the target learned from the
+        pairs the grounding was fitted on.
 
     Returns
     -------
@@ -191,7 +209,7 @@ def teach(
     out = Path(out)
     space = task.task_space
     tau = space.check(start)
-    search = AdverbSearch(grounding, grammar, tau, update=update)
+    search = make_search(update, grounding, grammar, space, tau)
     skill = task.make_skill()
     drawer = Pictures(task.name, space, out, enabled=pictures, stderr=stderr)
     transcript = Transcript(out / "transcript.json", {

@@ -145,7 +145,7 @@ class PhraseLevelModel(BaseEstimator):
         Each axis's rate of signs against its direction.
     """
 
-    def __init__(self, magnitude: str = "ordinal", penalty: float = 1.0,
+    def __init__(self, magnitude: str = "ordinal", penalty: float = 0.3,
                  magnitude_floor: float = 0.1, min_flip_rate: float = 1e-3) -> None:
         self.magnitude = magnitude
         self.penalty = penalty
