@@ -35,6 +35,7 @@ from scipy.special import expit
 from sklearn.base import BaseEstimator
 from sklearn.exceptions import ConvergenceWarning
 from sklearn.linear_model import LogisticRegression
+from threadpoolctl import threadpool_limits
 
 from adverbs.semantics import SCALE_OF_MAXIMUM
 
@@ -136,6 +137,13 @@ class PhraseLevelModel(BaseEstimator):
         How the level's size is learned from ``log |u|`` and ``τ``.
     penalty : float
         L2 weight of the ordinal model's slopes; the multinomial model's ``C`` is its inverse.
+    magnitude_floor : float
+        The weight of a uniform level in every magnitude probability: a size the pairs never
+        showed (a skipped axis, a misjudged difference) stays possible. Signs get no such
+        floor beyond ``min_flip_rate``: a person rarely says the wrong way, and when phrases
+        disagree the belief should keep the region their signs allow.
+    min_flip_rate : float
+        The smallest rate of signs against the axis's direction.
 
     Attributes
     ----------
@@ -165,6 +173,13 @@ class PhraseLevelModel(BaseEstimator):
         if len(taus) < 2:
             raise ValueError(f"a level model needs at least 2 labelled pairs, got {len(taus)}")
         self.n_tau_, self.n_axes_ = taus.shape[1], levels.shape[1]
+        # Problems of a few dozen rows and parameters: a second BLAS thread only waits on the
+        # first, and on a busy machine that waiting costs ten times the fit.
+        with threadpool_limits(limits=1):
+            self._fit_axes(taus, deltas, levels)
+        return self
+
+    def _fit_axes(self, taus: np.ndarray, deltas: np.ndarray, levels: np.ndarray) -> None:
         self.directions_ = np.zeros((self.n_axes_, self.n_tau_))
         self.flip_rate_ = np.zeros(self.n_axes_)
         self.magnitude_models_ = []
@@ -177,7 +192,6 @@ class PhraseLevelModel(BaseEstimator):
             self.flip_rate_[axis] = max(flips / (said.sum() + 1.0), float(self.min_flip_rate))
             x = _log_magnitude(u)
             self.magnitude_models_.append(self._fit_magnitude(x, taus, np.abs(s)))
-        return self
 
     def _fit_magnitude(self, x, taus, magnitude):
         if self.magnitude == "ordinal":
