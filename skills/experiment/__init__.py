@@ -12,10 +12,19 @@ runs every method from the same start towards the same target:
 ``asg-projected``
     halving, and each step projected onto the directions of the axes the phrase names, so
     an axis the person leaves out stays put;
-``pi2cma``, ``cmaes``, ``cem``
+``asg-posterior``
+    the same pairs and phrases read as evidence about the target: a belief over ``τ*`` on a
+    grid, each phrase's likelihood learned from the pairs, the next execution its mean
+    (:mod:`adverbs.skills.searchers.posterior`);
+``oracle``
+    the floor, not a method: a search that knows the simulated person and executes the centre
+    of the targets consistent with every phrase so far (:mod:`adverbs.skills.searchers.oracle`);
+    every adverb row is read as a ratio to it;
+``pi2cma``, ``cmaes``, ``cem``, ``bo``
     reward-based searchers told the task's error of each execution, ``K =
-    task.rollouts_per_update`` samples per update, the same initial exploration (a fraction
-    ``task.exploration`` of each range) and the same budget (``task.max_episodes``).
+    task.rollouts_per_update`` samples per update (one for Bayesian optimisation, ``bo``), the
+    same initial exploration (a fraction ``task.exploration`` of each range) and the same
+    budget (``task.max_episodes``).
 
 The task's ``converged`` test ends every search. Label noise changes the simulated person who
 labels the training pairs and answers the adverb searches; the reward-based searchers hear no
@@ -27,6 +36,7 @@ value (its float64 bit pattern), not its place in the list, so a level's numbers
 whatever other levels are asked for.
 
 The parts: :mod:`~adverbs.skills.experiment.config` (the methods and an experiment's settings),
+:mod:`~adverbs.skills.experiment.methods` (each method's searcher for a trial),
 :mod:`~adverbs.skills.experiment.run` (trials and their seeds),
 :mod:`~adverbs.skills.experiment.report` (the table and ``results.json``) and
 :mod:`~adverbs.skills.experiment.figures` (the plots).
