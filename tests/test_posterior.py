@@ -144,6 +144,16 @@ def test_the_oracle_converges_within_five_phrases_on_a_grid_of_targets():
     assert max(counts) <= 5
 
 
+def test_the_oracle_finds_targets_in_a_region_thinner_than_a_grid_cell():
+    # "lower" from 1.85 m puts the target above -13.016 m, and "a little lower" from -12.04 m
+    # below -12.98 m: 4 cm of height, a fifth of a grid cell.
+    start, target = np.array([3.8177, 1.8483]), np.array([2.97806, -13.00777])
+    person = TASK.make_labeller(0.0, np.random.default_rng(0))
+    result = run_search(_oracle(start), TASK.make_skill(), target, TASK.error, TASK.converged,
+                        labeller=person, max_corrections=20)
+    assert result.converged and result.paper_episodes <= 5
+
+
 def test_the_oracle_with_a_noisy_person_keeps_every_target_possible():
     search = _oracle([2.0, 0.0], noise=0.3, seed=105)
     for phrase in ["much faster", "much slower", "much faster", "much slower"]:

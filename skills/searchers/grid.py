@@ -80,6 +80,16 @@ class GridBelief:
         combined = self.log_weights + log_likelihood
         self.log_weights = combined - combined.max()
 
+    def extend(self, points: np.ndarray, log_weights: np.ndarray) -> None:
+        """Add points (inside the box) with their log weights, relative to the current ones."""
+        points = np.atleast_2d(np.asarray(points, dtype=float))
+        log_weights = np.asarray(log_weights, dtype=float).reshape(len(points))
+        if points.shape[1] != self.points.shape[1] or not np.all(np.isfinite(log_weights)):
+            raise ValueError("new points need the grid's coordinates and finite log weights")
+        self.points = np.vstack([self.points, points])
+        combined = np.concatenate([self.log_weights, log_weights])
+        self.log_weights = combined - combined.max()
+
     @property
     def weights(self) -> np.ndarray:
         """Normalised weights, summing to 1."""

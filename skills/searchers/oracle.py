@@ -84,6 +84,7 @@ class OracleSearch:
         # less likely by the share of copies that say the phrase, plus half a copy.
         self.smallest = 1e-6 if self.copies == 1 else 0.5 / (self.copies + 1)
         self.history: list[tuple[np.ndarray, str | None]] = []
+        self._heard: list[tuple[np.ndarray, np.ndarray]] = []
 
     @property
     def mean(self) -> np.ndarray:
@@ -104,15 +105,34 @@ class OracleSearch:
         hits = np.zeros(len(alive))
         for chunk in np.array_split(np.arange(len(alive)), max(1, len(alive) * self.copies // 200_000)):
             hits[chunk] = self._hits(result, self.belief.points[alive[chunk]], heard)
+        self._heard.append((result, heard))
         likelihood = np.full(len(self.belief.points), self.smallest)
         if self.copies == 1:
             likelihood[alive] = np.where(hits > 0, 1.0, self.smallest)
         else:
             likelihood[alive] = (hits + 0.5) / (self.copies + 1)
         self.belief.update(np.log(likelihood))
+        if self.copies == 1 and not np.any(hits > 0):
+            self._between_grid_points(self.belief.points[alive])
         # The skill may miss what it is asked for: its miss at the execution just seen is taken
         # as its miss at the next (no error for an exact skill such as Ball-Throw's).
         self._tau = self.space.clip(self.belief.mean - (result - tau))
+
+    def _between_grid_points(self, last_alive: np.ndarray, draws: int = 4000) -> None:
+        """When no grid point is consistent with every phrase, the consistent targets lie
+        between grid points (a region thinner than a cell): look for them among points drawn
+        around the last consistent ones, and add those that every phrase so far allows."""
+        spacing = self.space.span / (self.belief.points_per_axis - 1)
+        low = np.maximum(last_alive.min(axis=0) - spacing, self.space.lower)
+        high = np.minimum(last_alive.max(axis=0) + spacing, self.space.upper)
+        candidates = self.rng.uniform(low, high, size=(draws, self.space.dim))
+        consistent = np.ones(draws, dtype=bool)
+        for result, heard in self._heard:
+            consistent &= self._hits(result, candidates, heard) > 0
+        if consistent.any():
+            # The grid points were all just told they are inconsistent (weight `smallest`).
+            self.belief.extend(candidates[consistent],
+                               np.full(int(consistent.sum()), -np.log(self.smallest)))
 
     def _hits(self, result: np.ndarray, candidates: np.ndarray, heard: np.ndarray) -> np.ndarray:
         """How many copies of the person say ``heard`` about each candidate target."""
