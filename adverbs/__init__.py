@@ -15,7 +15,8 @@ The names below are stable.
 ``list_grammars()`` -> list of the shipped grammars' names.
 :class:`Grammar`
     ``name``, ``axes``, ``poles``, ``verbs``, ``lexicon`` (entries with ``words``, ``category``,
-    ``meaning``, ``source`` = (path, line), ``kind`` in adverb/degree/verb/conj),
+    ``meaning``, ``source`` = (path, line), ``kind`` in adverb/degree/verb/conj/contrast/frame; a
+    word list may have entries of several categories), ``fillers``,
     ``start_categories``, ``coordinable``, ``sources``; ``parse(text)`` -> :class:`Reading`,
     ``parse_all(text)`` -> list of readings, ``embed(text)`` -> numpy vector,
     ``realise(raw)`` -> phrase, ``tokenize(text)`` -> tokens (``text``, ``column``,
@@ -27,7 +28,7 @@ The names below are stable.
 Errors: :class:`AdverbError` > :class:`PhraseError` (``phrase``, ``column``, ``message``) >
     EmptyPhraseError, UnknownWordError (``suggestions``), UnexpectedWordError (``expected``),
     IncompletePhraseError (``expected``), ForeignWordError, WrongSkillError,
-    CancelledPhraseError, AmbiguousPhraseError (``readings``), PhraseTooLongError;
+    CancelledPhraseError, ContradictionError, AmbiguousPhraseError (``readings``), PhraseTooLongError;
     :class:`GrammarFileError` (``path``, ``line``, ``column``, ``expected``).
 ``AdverbGrounding`` (imported on first use, as it brings scikit-learn)
     The adverb-skill grounding, a scikit-learn regressor; see :mod:`adverbs.grounding`.
@@ -45,18 +46,19 @@ from importlib.metadata import PackageNotFoundError, version as _version
 from adverbs.categories import Atom, Category, Functor
 from adverbs.derivation import Derivation
 from adverbs.errors import (
-    AdverbError, AmbiguousPhraseError, CancelledPhraseError, EmptyPhraseError, ForeignWordError,
-    GrammarFileError, IncompletePhraseError, PhraseError, PhraseTooLongError, UnexpectedWordError,
+    AdverbError, AmbiguousPhraseError, CancelledPhraseError, ContradictionError, EmptyPhraseError,
+    ForeignWordError, GrammarFileError, IncompletePhraseError, PhraseError, PhraseTooLongError, UnexpectedWordError,
     UnknownWordError, WrongSkillError,
 )
-from adverbs.lexicon import Entry, assemble, resolve, shipped_names
+from adverbs.includes import resolve, shipped_names
+from adverbs.lexicon import Entry, assemble
 from adverbs.parser import Grammar, Reading, RealiseError, Token
 
 __all__ = [
     "load_grammar", "list_grammars", "Grammar", "Reading", "Derivation", "Entry", "Token",
     "Category", "Atom", "Functor",
     "AdverbError", "PhraseError", "EmptyPhraseError", "UnknownWordError", "UnexpectedWordError",
-    "IncompletePhraseError", "ForeignWordError", "WrongSkillError", "CancelledPhraseError",
+    "IncompletePhraseError", "ForeignWordError", "WrongSkillError", "CancelledPhraseError", "ContradictionError",
     "AmbiguousPhraseError", "PhraseTooLongError", "GrammarFileError", "RealiseError",
     "AdverbGrounding",
 ]

@@ -1,6 +1,6 @@
 """The ``adverbs`` command line.
 
-The language commands (``parse``, ``grammars``, ``repl``) live in this package. Commands that
+The language commands (``parse``, ``grammars``, ``repl``, ``coverage``) live in this package. Commands that
 need bodies and searchers (``experiment``, ``build-skill``, ``teach``, ...) are contributed by
 other packages through the ``adverbs.commands`` entry-point group, so the language layer never
 imports them. An entry point names a function ``register(subparsers)`` that adds one sub-command
@@ -12,6 +12,9 @@ Bad input is reported here, once for every command: a command raises an
 naming the file it could not read or write, and :func:`main` prints ``adverbs COMMAND: error:``
 and the message, and returns exit status 2. Any other exception is a bug and keeps its
 traceback.
+
+Everything a command prints goes through :class:`adverbs.console.EscapingStream`, so a control
+character from a file or from typed input reaches the terminal escaped, never obeyed.
 
 Exit status: 0 on success, 1 when a phrase or a run was rejected, 2 on a usage or input error
 (a grammar file, a label file, an option), 130 on Ctrl-C (:mod:`adverbs.options` holds the
@@ -25,6 +28,8 @@ import sys
 from importlib.metadata import entry_points
 
 from adverbs import commands as language_commands
+from adverbs import coverage
+from adverbs.console import EscapingStream
 from adverbs.errors import AdverbError
 from adverbs.options import EXIT_INTERRUPTED, EXIT_OK, EXIT_USAGE, describe_os_error
 
@@ -51,6 +56,7 @@ def build_parser() -> argparse.ArgumentParser:
     subparsers = parser.add_subparsers(dest="command", metavar="COMMAND")
     subparsers.required = True
     language_commands.register(subparsers)
+    coverage.register(subparsers)
     for entry in sorted(entry_points(group="adverbs.commands"), key=lambda e: e.name):
         if entry.name in subparsers.choices:
             continue
@@ -66,6 +72,15 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: list[str] | None = None) -> int:
     """Run one command and return its exit status (argparse's usage errors included, so an
     in-process caller gets the status rather than ``SystemExit``)."""
+    streams = sys.stdout, sys.stderr
+    sys.stdout, sys.stderr = EscapingStream(sys.stdout), EscapingStream(sys.stderr)
+    try:
+        return _run(argv)
+    finally:
+        sys.stdout, sys.stderr = streams
+
+
+def _run(argv: list[str] | None) -> int:
     parser = build_parser()
     command = "adverbs"
     try:

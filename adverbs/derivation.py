@@ -19,9 +19,10 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from adverbs.categories import Category
-from adverbs.semantics import Scale, Shift, Skill
+from adverbs.combinators import COMBINATORS
+from adverbs.semantics import Restatement, Scale, Shift, Skill
 
-RULE_NAMES = {">": "forward application", "<": "backward application", "<Φ>": "coordination"}
+RULE_NAMES = {combinator.symbol: combinator.name for combinator in COMBINATORS}
 
 
 def describe_meaning(meaning, axes, poles) -> str:
@@ -40,7 +41,9 @@ def describe_meaning(meaning, axes, poles) -> str:
         return " + ".join(parts) if parts else "0"
     if isinstance(meaning, Scale):
         return f"×{meaning.value}"
-    return "and"
+    if isinstance(meaning, Restatement):
+        return describe_meaning(meaning.shift, axes, poles)
+    return "and" if getattr(meaning, "word", "and") == "and" else "—"
 
 
 @dataclass(frozen=True)
@@ -101,7 +104,7 @@ class Derivation:
 
     def _label(self, node) -> str:
         if isinstance(node, Leaf):
-            return f"{node.category}  {node.text!r}".replace("'", '"')
+            return f'{node.category}  "{node.text}"'
         return f"{node.category}  {node.rule}  {describe_meaning(node.meaning, self.axes, self.poles)}"
 
     def to_text(self) -> str:

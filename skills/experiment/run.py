@@ -56,7 +56,7 @@ def _grammar(name: str):
     return load_grammar(get_task(name).grammar)
 
 
-def _summary(result, keep_trace: bool, keep_path: bool) -> dict:
+def _summary(result, keep_trace: bool, keep_path: bool, phrases: bool = False) -> dict:
     out = {
         "episodes": result.episodes,
         "paper_episodes": result.paper_episodes,
@@ -69,6 +69,10 @@ def _summary(result, keep_trace: bool, keep_path: bool) -> dict:
     if keep_path:
         out["taus"] = result.taus
         out["means"] = result.means
+        if phrases:
+            # what each execution of an adverb search did, and what was said about it
+            out["results"] = result.results
+            out["phrases"] = result.phrases
     return out
 
 
@@ -89,7 +93,9 @@ def run_trial(task_name: str, index: int, seed: int, noise: Sequence[float], reg
     draw = np.random.default_rng(_child(trial_seq, 0))
     start = task.task_space.sample(draw)
     target = task.task_space.sample(draw)
-    keep_path = index == 0
+    # Every trial keeps the paths the search figure draws (the adverb searches', PI²-CMA's),
+    # so that it can show any trial; trial 0 keeps every method's.
+    kept_paths = set(METHODS) if index == 0 else set(ADVERB_METHODS) | {"pi2cma"}
     out = {"index": index, "start": start.tolist(), "target": target.tolist(),
            "reward": {}, "adverb": []}
     for name in methods:
@@ -98,27 +104,28 @@ def run_trial(task_name: str, index: int, seed: int, noise: Sequence[float], reg
             searcher = reward_searcher(name, task, start, rng)
             result = run_search(searcher, skill, target, task.error, task.converged,
                                 max_episodes=task.max_episodes)
-            out["reward"][name] = _summary(result, keep_trace, keep_path)
+            out["reward"][name] = _summary(result, keep_trace, name in kept_paths)
     adverb = [m for m in methods if m in ADVERB_METHODS]
     counts = tuple(pairs) or (task.training_pairs,)
     for level_index, level in enumerate(noise):
         first = level_index == 0
         out["adverb"].append(_adverb_runs(task, skill, trial_seq, level, start, target, adverb,
                                           regressor, grounding, counts[0],
-                                          keep_trace and first, keep_path and first))
+                                          keep_trace and first, kept_paths if first else set()))
         if first and len(counts) > 1:
             learners = [m for m in adverb if m != FLOOR]
             out["by_pairs"] = {
                 str(n): _adverb_runs(task, skill, trial_seq, level, start, target, learners,
-                                     regressor, grounding, n, False, False)
+                                     regressor, grounding, n, False, set())
                 for n in counts[1:]}
     out["cpu_s"] = time.process_time() - cpu_started
     return out
 
 
 def _adverb_runs(task, skill, trial_seq, level, start, target, names, regressor, grounding,
-                 n_pairs, keep_trace, keep_path) -> dict:
-    """Every adverb method of ``names`` at one noise level, trained on ``n_pairs`` pairs."""
+                 n_pairs, keep_trace, kept_paths) -> dict:
+    """Every adverb method of ``names`` at one noise level, trained on ``n_pairs`` pairs;
+    those in ``kept_paths`` keep their executions and phrases."""
     from adverbs.skills.labels import fit_grounding, generate_pairs
     from adverbs.skills.searchers.levels import fit_level_model
 
@@ -144,7 +151,7 @@ def _adverb_runs(task, skill, trial_seq, level, start, target, names, regressor,
                                    level_model=level_model)
         result = run_search(searcher, skill, target, task.error, task.converged,
                             labeller=labeller, max_corrections=task.max_corrections)
-        runs[name] = _summary(result, keep_trace, keep_path)
+        runs[name] = _summary(result, keep_trace, name in kept_paths, phrases=True)
     return runs
 
 

@@ -7,141 +7,36 @@ searcher) turns it into a step, by default the paper's ``τ_{t+1} = τ_t + Λ(l,
 into the task space), and the skill executes again, until the person says ``good`` or, when the
 program knows the target, the task's own convergence test holds.
 
-Every step is written to the transcript at once (``transcript.json`` in the session folder,
-replaced atomically), so an interrupted session keeps everything said up to the interruption.
+Every line typed and every execution is appended to the session's transcript at once
+(``transcript.jsonl`` in the session folder, :mod:`adverbs.skills.human.transcript`), so an
+interrupted session keeps everything said up to the interruption.
 
-Transcript (JSON)::
+*Continuing a session.* A session folder that holds a session stopped otherwise than by
+``good`` or the target (``quit``, the end of input, Ctrl-C, the step limit, a crash) is
+continued when the command repeats its settings (task, seed, target, start, update, grounding;
+:mod:`adverbs.skills.human.teaching` says how). A folder with a finished session, or one of
+other settings, is refused with what to do instead; nothing in it is changed. ``max_steps``
+counts the executions of one run.
 
-    {"format": "adverbs-teach-transcript", "version": 1,
-     "task": "ball-throw", "grammar": "ball-throw", "axes": ["speed", "height"],
-     "task_space": {"names": [...], "low": [...], "high": [...], "units": [...]},
-     "seed": 0, "target": [3.1, -5.0] or null, "target_source": "drawn" | "given" | "unknown",
-     "start": [2.0, 3.0], "grounding": {"source": "file" | "simulated labels", ...},
-     "update": "posterior" | "asg" | "halving" | "projected",
-     "started_at": "...", "updated_at": "...",
-     "status": "in progress" | "good" | "reached" | "quit" | "end of input"
-               | "interrupted" | "step limit" | "failed",
-     "corrections": 2,
-     "steps": [
-       {"execution": 0, "tau": [...], "result": [...], "summary": "...",
-        "picture": "step-00.png" or null, "error": 0.31 or null, "converged": false or null,
-        "phrases": [
-          {"text": "fastr", "accepted": false,
-           "error": {"kind": "UnknownWordError", "message": "...", "column": 1}},
-          {"text": "a little faster", "accepted": true, "meaning": "1·faster",
-           "raw": ["1", "0"], "vector": [0.333, 0.0], "delta_tau": [...], "next_tau": [...]}],
-        "verdict": "corrected" | "good" | "reached" | "quit" | ...},
-       ...]}
-
-``steps[i].phrases`` lists every line the person typed about execution ``i`` in order, the
-rejected ones included; the accepted phrase is the last one of a corrected step. ``"failed"``
-is the status of a session ended by an error (a grounding that cannot predict, a skill that
-cannot execute); the error itself goes to the caller.
+This module is the terminal's loop over a :class:`~adverbs.skills.human.teaching.TeachingSession`;
+another front end drives the same session object.
 """
 
 from __future__ import annotations
 
 import sys
-from dataclasses import dataclass, field
-from datetime import datetime, timezone
 from pathlib import Path
 from typing import IO, Any
 
 import numpy as np
 
-from adverbs.atomic import write_json
-from adverbs.console import LineReader
+from adverbs.console import LineReader, UndecodableLineError
 from adverbs.skills.core import Task
-from adverbs.skills.human.answers import (
-    error_record, example_phrases, explain, interpret, reading_record,
-)
-from adverbs.skills.human.pictures import Pictures
-from adverbs.skills.searchers.adverb import UPDATES, AdverbSearch
+from adverbs.skills.human.answers import example_phrases, explain
+from adverbs.skills.human.teaching import TeachingSession
+from adverbs.skills.human.transcript import ENDED_WELL, Transcript
 
-TEACH_UPDATES = ("posterior",) + UPDATES
-"""How a phrase becomes the next execution: ``"posterior"`` (the default, the experiments'
-best: :mod:`adverbs.skills.searchers.posterior`, learned from the grounding's own pairs) or one
-of :data:`adverbs.skills.searchers.adverb.UPDATES` (``"asg"`` is the paper's)."""
-
-TRANSCRIPT_FORMAT = "adverbs-teach-transcript"
-TRANSCRIPT_VERSION = 1
-ENDED_WELL = ("good", "reached")
-
-
-def now() -> str:
-    return datetime.now(timezone.utc).isoformat(timespec="seconds")
-
-
-def _floats(values) -> list[float]:
-    return [float(v) for v in np.asarray(values, dtype=float).ravel()]
-
-
-@dataclass
-class Transcript:
-    """A teaching session as it happens, saved after every change.
-
-    Parameters
-    ----------
-    path : path
-        The JSON file, rewritten atomically by :meth:`save`.
-    header : dict
-        What the session is about (task, grammar, target, grounding, ...).
-    """
-
-    path: Path
-    header: dict[str, Any]
-    document: dict[str, Any] = field(init=False)
-
-    def __post_init__(self) -> None:
-        self.path = Path(self.path)
-        self.document = {
-            "format": TRANSCRIPT_FORMAT,
-            "version": TRANSCRIPT_VERSION,
-            **self.header,
-            "started_at": now(),
-            "updated_at": now(),
-            "status": "in progress",
-            "corrections": 0,
-            "steps": [],
-        }
-        self.save()
-
-    @property
-    def steps(self) -> list[dict[str, Any]]:
-        return self.document["steps"]
-
-    def save(self) -> None:
-        self.document["updated_at"] = now()
-        write_json(self.path, self.document, indent=2, ensure_ascii=False)
-
-    def execution(self, record: dict[str, Any]) -> None:
-        self.steps.append({**record, "phrases": [], "verdict": None})
-        self.save()
-
-    def phrase(self, record: dict[str, Any]) -> None:
-        self.steps[-1]["phrases"].append({**record, "at": now()})
-        if record.get("accepted"):
-            self.steps[-1]["verdict"] = "corrected"
-            self.document["corrections"] += 1
-        self.save()
-
-    def finish(self, status: str) -> None:
-        self.document["status"] = status
-        if self.steps and self.steps[-1]["verdict"] is None:
-            self.steps[-1]["verdict"] = status
-        self.save()
-
-
-def make_search(update: str, grounding, grammar, space, start):
-    """The search that turns each phrase into the next execution (see :data:`TEACH_UPDATES`)."""
-    if update not in TEACH_UPDATES:
-        raise ValueError(f"unknown update {update!r}; known updates: {', '.join(TEACH_UPDATES)}")
-    if update == "posterior":
-        from adverbs.skills.searchers.levels import fit_level_model
-        from adverbs.skills.searchers.posterior import PosteriorSearch
-
-        return PosteriorSearch(fit_level_model(grounding, space), grammar, space, start)
-    return AdverbSearch(grounding, grammar, start, update=update)
+__all__ = ["teach", "help_text", "ENDED_WELL"]
 
 
 def help_text(grammar, knows_target: bool) -> str:
@@ -182,7 +77,8 @@ def teach(
     grounding : AdverbGrounding
         Turns a phrase vector at ``τ`` into a step ``δτ``.
     out : path
-        The session folder: ``transcript.json``, ``step-NN.png``, ``current.png``.
+        The session folder: ``transcript.jsonl``, ``step-NN.png``, ``current.png``; a session
+        there is continued (see the module docstring).
     target : array or None
         The task parameter the person aims at, drawn in the pictures; ``None`` when only the
         person knows it (then only ``good`` ends the session).
@@ -191,11 +87,12 @@ def teach(
     reader : LineReader
         Where the person's lines come from.
     max_steps : int
-        Executions after which the session stops (status ``"step limit"``).
+        Executions after which this run stops (status ``"step limit"``).
     update : {"posterior", "asg", "halving", "projected"}
-        How a phrase becomes the next execution (:data:`TEACH_UPDATES`); ``"asg"`` is the
-        paper's ``τ + Λ(l, τ)``, ``"posterior"`` the belief over the target learned from the
-        pairs the grounding was fitted on.
+        How a phrase becomes the next execution
+        (:data:`adverbs.skills.human.teaching.TEACH_UPDATES`); ``"asg"`` is the paper's
+        ``τ + Λ(l, τ)``, ``"posterior"`` the belief over the target learned from the pairs the
+        grounding was fitted on.
 
     Returns
     -------
@@ -206,101 +103,87 @@ def teach(
     """
     stdout = stdout if stdout is not None else sys.stdout
     stderr = stderr if stderr is not None else sys.stderr
-    out = Path(out)
-    space = task.task_space
-    tau = space.check(start)
-    search = make_search(update, grounding, grammar, space, tau)
-    skill = task.make_skill()
-    drawer = Pictures(task.name, space, out, enabled=pictures, stderr=stderr)
-    transcript = Transcript(out / "transcript.json", {
-        "task": task.name,
-        "grammar": grammar.name,
-        "axes": list(grammar.axes),
-        "task_space": {"names": list(space.names), "low": _floats(space.low),
-                       "high": _floats(space.high), "units": list(space.units)},
-        "target": None if target is None else _floats(target),
-        "start": _floats(start),
-        "update": update,
-        **(header or {}),
-    })
 
     def say(text: str = "") -> None:
         print(text, file=stdout, flush=True)
 
-    say(help_text(grammar, target is not None))
+    with TeachingSession(task, grammar, grounding, out, target, start, header=header,
+                         pictures=pictures, update=update, stderr=stderr) as session:
+        status = _loop(session, reader, max_steps, say)
+        return status, session.transcript
+
+
+def _loop(session: TeachingSession, reader: LineReader, max_steps: int, say) -> str:
+    """Execute, show, ask, step, until the session ends; return how it ended."""
+    out, target, transcript = session.out, session.target, session.transcript
+    if transcript.resumed and transcript.steps:
+        say(f"continuing the session in {out}: {len(transcript.steps)} execution(s), "
+            f"{session.corrections} correction(s) so far")
+    say(help_text(session.grammar, target is not None))
     say(f"transcript: {transcript.path}")
-    if pictures:
+    if session.drawer.enabled:
         say(f"pictures: {out / 'current.png'} always shows the latest execution")
     status = "step limit"
+    executed = 0
     try:
-        for index in range(max_steps):
-            outcome = skill.execute(tau)
-            summary = drawer.describe(outcome)
-            error = converged = None
+        while True:
+            if session.pending is None and executed == max_steps:
+                say(f"stopped after {max_steps} executions (--max-steps).")
+                break
+            step, again = session.next_execution()
+            executed += not again
+            line = f"execution {step['execution']}{' (again)' if again else ''}: {step['summary']}"
             if target is not None:
-                error = float(task.error(outcome.result, target))
-                converged = bool(task.converged(outcome.result, target))
-            picture = drawer.execution(outcome, target, f"step-{index:02d}",
-                                       title=f"execution {index}")
-            transcript.execution({
-                "execution": index, "tau": _floats(outcome.tau), "result": _floats(outcome.result),
-                "summary": summary, "picture": None if picture is None else picture.name,
-                "error": error, "converged": converged,
-            })
-            line = f"execution {index}: {summary}"
-            if target is not None:
-                line += f" | target: {drawer.describe_target(target)} | error {error:.3g}"
+                line += (f" | target: {session.drawer.describe_target(target)} | error "
+                         f"{step['error']:.3g}")
             say(line)
-            if picture is not None:
-                say(f"  picture: {picture}")
-            if converged:
-                say(f"target reached after {transcript.document['corrections']} correction(s).")
+            if step["picture"] is not None and session.drawer.enabled:
+                say(f"  picture: {out / step['picture']}")
+            if step["converged"]:
+                say(f"target reached after {session.corrections} correction(s).")
                 status = "reached"
                 break
-            verdict = _ask(grammar, reader, transcript, search, space, tau, target, say)
-            if isinstance(verdict, str):
-                status = verdict
+            ended = _ask(session, reader, say)
+            if ended:
+                status = ended
                 break
-            tau = verdict
-        else:
-            say(f"stopped after {max_steps} executions (--max-steps).")
     except KeyboardInterrupt:
         status = "interrupted"
         say()
     except Exception:
-        transcript.finish("failed")
+        session.finish("failed")
         raise
-    transcript.finish(status)
+    session.finish(status)
     if status == "good":
-        say(f"good: taught in {transcript.document['corrections']} correction(s).")
+        say(f"good: taught in {session.corrections} correction(s).")
     say(f"session {status}; transcript saved to {transcript.path}")
-    return status, transcript
+    return status
 
 
-def _ask(grammar, reader, transcript, search, space, tau, target, say):
-    """Read lines until one is a phrase (return the next τ) or ends the session (return why)."""
+def _ask(session: TeachingSession, reader: LineReader, say) -> str | None:
+    """Read lines until one is a phrase (``None``: the session stepped) or ends the session
+    (return why)."""
     while True:
-        text = reader.read("phrase> ")
+        try:
+            text = reader.read("phrase> ")
+        except UndecodableLineError as error:
+            say(f"  error: {error.message}; say it again in UTF-8")
+            session.refuse(error)
+            continue
         if text is None:
             return "end of input"
-        answer = interpret(text, grammar)
-        if answer.kind in ("good", "quit"):
-            return answer.kind
-        if answer.kind == "help":
-            say(help_text(grammar, target is not None))
-            continue
-        if answer.kind == "same":
+        reply = session.tell(text)
+        if reply.kind in ("good", "quit"):
+            return reply.kind
+        if reply.kind == "help":
+            say(help_text(session.grammar, session.target is not None))
+        elif reply.kind == "same":
             if text.strip():
                 say("  say how it should change, or 'good' when it is right.")
-            continue
-        if answer.kind == "rejected":
-            say(explain(text, answer.error))
-            transcript.phrase({"text": text, "accepted": False,
-                               "error": error_record(answer.error)})
-            continue
-        search.tell(tau[None, :], [text])
-        next_tau = space.clip(search.mean)
-        transcript.phrase({"text": text, "accepted": True, **reading_record(answer.reading),
-                           "delta_tau": _floats(next_tau - tau), "next_tau": _floats(next_tau)})
-        say(f"  {answer.reading.meaning}: δτ = [{', '.join(f'{d:+.3g}' for d in next_tau - tau)}]")
-        return next_tau
+        elif reply.kind == "rejected":
+            say(explain(text, reply.error))
+        else:
+            words = session.drawer.describe_step(reply.step)
+            say(f"  {reply.reading.meaning}: δτ = [{', '.join(f'{d:+.3g}' for d in reply.step)}]"
+                + (f" ({words})" if words else ""))
+            return None
