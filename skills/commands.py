@@ -37,7 +37,8 @@ def register_experiment(subparsers) -> None:
                              "(default: 0 0.1 0.2 0.3). With --labels or --model the noise "
                              "reaches only the corrections, not the grounding's labels")
     parser.add_argument("--methods", nargs="+", default=None, metavar="METHOD",
-                        help="methods to run (default: asg asg-halving asg-projected pi2cma cmaes cem)")
+                        help="methods to run (default: all of "
+                             "asg asg-halving asg-projected asg-posterior oracle pi2cma cmaes cem bo)")
     add_backend_options(parser, "trials")
     parser.add_argument("--out", default=None, metavar="DIR",
                         help="directory for results.json, plots and the trial journal "
@@ -51,12 +52,24 @@ def register_experiment(subparsers) -> None:
                         help="a JSON Lines label file: one grounding fitted on it serves every trial")
     parser.add_argument("--model", default=None, metavar="FILE",
                         help="a saved grounding that serves every trial")
+    parser.add_argument("--pairs", type=_pair_count, nargs="+", default=None, metavar="N",
+                        help="labelled pairs each trial draws to train the adverb methods: the "
+                             "first for the table, several for the labels-needed figure "
+                             "(default: the task's, 30 for ball-throw)")
     parser.add_argument("--show-trial", type=non_negative_int, default=None, metavar="N",
                         help="the trial whose search the search figures show (default: one "
                              "whose first adverb search converged after at least three "
                              "corrections, as few as possible)")
     parser.add_argument("--no-plots", action="store_true", help="write results.json only")
     parser.set_defaults(func=run_experiment_command)
+
+
+def _pair_count(text: str) -> int:
+    """An argparse type: a number of labelled pairs, at least the 2 a grounding needs."""
+    value = positive_int(text)
+    if value < 2:
+        raise argparse.ArgumentTypeError(f"a grounding needs at least 2 labelled pairs, got {value}")
+    return value
 
 
 def run_experiment_command(args: argparse.Namespace) -> int:
@@ -92,6 +105,7 @@ def run_experiment_command(args: argparse.Namespace) -> int:
         model=args.model,
         backend=backend.kind,
         scheduler=backend.scheduler,
+        pairs=tuple(args.pairs or ()),
     )
     started = time.perf_counter()
     results = run_experiment(config, out=out, force=args.force)

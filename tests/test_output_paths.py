@@ -128,7 +128,7 @@ def test_a_replaced_file_keeps_its_mode_and_a_new_one_gets_the_umasks(tmp_path, 
 
 # teach into a folder that holds a session -----------------------------------------------------
 
-TEACH = ("teach", "ball-throw", "--seed", "3", "--no-pictures")
+TEACH = ("teach", "ball-throw", "--seed", "3", "--update", "asg", "--no-pictures")
 
 
 def steps_of(folder: Path) -> list[tuple]:

@@ -248,7 +248,7 @@ def test_a_teaching_session_draws_each_step_beside_the_one_before(tmp_path):
     out = io.StringIO()
     status, transcript = teach(task, grammar, simulated_grounding(task, grammar), tmp_path,
                                np.array([1.26, -7.9]), np.array([3.4, 2.46]), reader,
-                               stdout=out, stderr=io.StringIO())
+                               stdout=out, stderr=io.StringIO(), update="asg")
     pictures = [step["picture"] for step in transcript.steps]
     assert pictures[:2] == ["step-00.png", "step-01.png"]
     assert "(aim 1.72 s earlier and 10.02 m lower)" in out.getvalue()

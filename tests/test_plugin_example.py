@@ -73,8 +73,9 @@ def test_an_experiment_on_the_lamp_runs_in_two_worker_processes(site, tmp_path):
     assert "with 2 job(s)" in run.stdout
     results = json.loads((tmp_path / "results" / "results.json").read_text())
     assert results["task"] == "lamp" and len(results["per_trial"]) == 6
-    assert set(results["methods"]) == {"asg", "asg-halving", "asg-projected", "pi2cma",
-                                       "cmaes", "cem"}
+    assert set(results["methods"]) == {"asg", "asg-halving", "asg-projected",
+                                       "asg-posterior", "oracle", "pi2cma", "cmaes", "cem",
+                                       "bo"}
     assert any(results["methods"][m]["converged_fraction"] > 0 for m in results["methods"])
     # the generic plots and the lamp's own, drawn by its renderer's plots()
     for name in ("error_curves.png", "search.png", "episodes_vs_noise.png",

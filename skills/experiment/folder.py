@@ -41,7 +41,7 @@ JOURNAL = "trials.jsonl"
 RESULTS = "results.json"
 VERSION = 1
 COMPARED = ("task", "seed", "trials", "methods", "regressor", "noise", "labels", "model",
-            "keep_traces", "versions")
+            "keep_traces", "pairs", "versions")
 LOCKED_HINT = "wait for that run to end, or choose another --out"
 
 

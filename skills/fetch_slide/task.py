@@ -13,6 +13,7 @@ Convergence: the env's own success test, the puck resting within 5 cm of the tar
 
 from __future__ import annotations
 
+from functools import lru_cache
 from pathlib import Path
 
 import numpy as np
@@ -40,16 +41,22 @@ def make_skill():
     return FetchSlideSkill.load()
 
 
+@lru_cache(maxsize=None)
+def _grammar():
+    # Read once per process: a crowd of simulated workers shares one (immutable) grammar.
+    from adverbs import load_grammar
+
+    return load_grammar(GRAMMAR)
+
+
 def make_labeller(noise: float, rng: np.random.Generator):
     """The crowd worker at one noise level: ``perception = 0.05 noise`` m,
     ``threshold_spread = noise``, ``omission = noise / 2``, ``synonyms = min(1, 2 noise)``."""
-    from adverbs import load_grammar
-
     from adverbs.skills.fetch_slide.labeller import CrowdWorker
 
     noise = float(noise)
     return CrowdWorker(
-        load_grammar(GRAMMAR),
+        _grammar(),
         perception=0.05 * noise,
         threshold_spread=noise,
         omission=min(1.0, noise / 2),

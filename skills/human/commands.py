@@ -2,7 +2,8 @@
 :mod:`adverbs.skills.human.label_command`'s).
 
 ``adverbs teach TASK [--model FILE] [--target V ...|--no-target] [--start V ...] [--seed S]
-[--out DIR] [--max-steps N] [--no-pictures] [--hide-numbers] [--web [--port N]]``
+[--out DIR] [--update posterior|asg|halving|projected] [--max-steps N] [--no-pictures]
+[--hide-numbers] [--web [--port N]]``
     Teach a skill in words (see :mod:`adverbs.skills.human.teach`); a session already in DIR is
     continued when the command repeats its settings and refused otherwise. Exit status 0 when
     the person said ``good`` or the target was reached, 1 when the session ended otherwise (``quit``, end of
@@ -95,6 +96,11 @@ def register_teach(subparsers) -> None:
     teach.add_argument("--out", metavar="DIR",
                        help="session folder (default: teach-TASK-<UTC time>); a session there "
                        "is continued when this command repeats its settings, else refused")
+    teach.add_argument("--update", default="posterior",
+                       choices=("posterior", "asg", "halving", "projected"),
+                       help="how a phrase becomes the next execution: posterior (default, the "
+                       "experiments' best: a belief over the target learned from the model's "
+                       "labelled pairs), asg (the paper's update), halving or projected")
     teach.add_argument("--max-steps", type=positive_int, default=30, metavar="N",
                        help="stop after N executions (30)")
     teach.add_argument("--no-pictures", dest="pictures", action="store_false",
@@ -170,12 +176,12 @@ def run_teach(args) -> int:
 
         status = teach_on_the_web(task, grammar, grounding, out, target, start, header,
                                   args.port, pictures=args.pictures, max_steps=args.max_steps,
-                                  hide_numbers=args.hide_numbers)
+                                  hide_numbers=args.hide_numbers, update=args.update)
     else:
         reader = LineReader(words=vocabulary(grammar))
         status, _ = teach(task, grammar, grounding, out, target, start, reader, header=header,
                           pictures=args.pictures, max_steps=args.max_steps,
-                          hide_numbers=args.hide_numbers)
+                          hide_numbers=args.hide_numbers, update=args.update)
     if status == "interrupted":
         return EXIT_INTERRUPTED
     return EXIT_OK if status in ENDED_WELL else EXIT_REJECTED

@@ -64,7 +64,7 @@ def teach(
     max_steps: int = 30,
     stdout: IO[str] | None = None,
     stderr: IO[str] | None = None,
-    update: str = "asg",
+    update: str = "posterior",
     hide_numbers: bool = False,
 ) -> tuple[str, Transcript]:
     """Run one teaching session and return its final status and transcript.
@@ -91,9 +91,11 @@ def teach(
         Executions after which this run stops (status ``"step limit"``).
     hide_numbers : bool
         Show the pictures only: no summary, target or step in numbers.
-    update : {"asg", "halving", "projected"}
-        How a phrase becomes a step (see :mod:`adverbs.skills.searchers.adverb`); ``"asg"`` is the
-        paper's ``τ + Λ(l, τ)``.
+    update : {"posterior", "asg", "halving", "projected"}
+        How a phrase becomes the next execution
+        (:data:`adverbs.skills.human.teaching.TEACH_UPDATES`); ``"asg"`` is the paper's
+        ``τ + Λ(l, τ)``, ``"posterior"`` the belief over the target learned from the pairs the
+        grounding was fitted on.
 
     Returns
     -------

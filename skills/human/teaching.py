@@ -5,8 +5,9 @@ A :class:`TeachingSession` holds the session folder's lock from its creation to
 :meth:`~TeachingSession.close`. :meth:`~TeachingSession.next_execution` gives the execution to
 ask about (executing the task parameter in hand, drawing and recording it); each line the
 person says goes to :meth:`~TeachingSession.tell`, which reads it as a session word or a phrase
-of the grammar, records it in the transcript and, for a phrase, takes the adverb search's step
-(:class:`adverbs.skills.searchers.adverb.AdverbSearch`: by default the paper's
+of the grammar, records it in the transcript and, for a phrase, moves to the search's next
+execution (:func:`make_search`: by default the posterior search, every phrase so far evidence
+about the target, :mod:`adverbs.skills.searchers.posterior`; ``update="asg"`` is the paper's
 ``τ_{t+1} = τ_t + Λ(l, τ_t)``, clipped into the task space); :meth:`~TeachingSession.finish`
 records how the session ended.
 
@@ -32,9 +33,26 @@ from adverbs.skills.core import Outcome, Task
 from adverbs.skills.human.answers import error_record, interpret, reading_record
 from adverbs.skills.human.pictures import Pictures
 from adverbs.skills.human.transcript import Transcript, TranscriptError
-from adverbs.skills.searchers.adverb import AdverbSearch
+from adverbs.skills.searchers.adverb import UPDATES, AdverbSearch
 
-__all__ = ["TeachingSession", "Reply"]
+__all__ = ["TeachingSession", "Reply", "TEACH_UPDATES", "make_search"]
+
+TEACH_UPDATES = ("posterior",) + UPDATES
+"""How a phrase becomes the next execution: ``"posterior"`` (the default, the experiments'
+best, learned from the pairs the grounding was fitted on) or one of
+:data:`adverbs.skills.searchers.adverb.UPDATES` (``"asg"`` is the paper's)."""
+
+
+def make_search(update: str, grounding, grammar, space, start):
+    """The search that turns each phrase into the next execution (see :data:`TEACH_UPDATES`)."""
+    if update not in TEACH_UPDATES:
+        raise ValueError(f"unknown update {update!r}; known updates: {', '.join(TEACH_UPDATES)}")
+    if update == "posterior":
+        from adverbs.skills.searchers.levels import fit_level_model
+        from adverbs.skills.searchers.posterior import PosteriorSearch
+
+        return PosteriorSearch(fit_level_model(grounding, space), grammar, space, start)
+    return AdverbSearch(grounding, grammar, start, update=update)
 
 
 def _floats(values) -> list[float]:
@@ -69,12 +87,13 @@ class TeachingSession:
 
     def __init__(self, task: Task, grammar, grounding, out: str | Path,
                  target: np.ndarray | None, start: np.ndarray, header: dict[str, Any] | None = None,
-                 pictures: bool = True, update: str = "asg", stderr: IO[str] | None = None):
+                 pictures: bool = True, update: str = "posterior",
+                 stderr: IO[str] | None = None):
         self.task, self.grammar, self.target = task, grammar, target
         self.out = Path(out)
         space = task.task_space
         self.tau = space.check(start)
-        self.search = AdverbSearch(grounding, grammar, self.tau, update=update)
+        self.search = make_search(update, grounding, grammar, space, self.tau)
         self.skill = task.make_skill()
         self.drawer = Pictures(task, self.out, enabled=pictures,
                                stderr=stderr if stderr is not None else sys.stderr)

@@ -104,7 +104,7 @@ def label_on_the_web(task: Task, grammar, n: int, seed: int, out: Path | None, w
 
 def teach_on_the_web(task: Task, grammar, grounding, out: Path, target, start, header: dict,
                      port: int, pictures: bool = True, max_steps: int = 30,
-                     hide_numbers: bool = False, update: str = "asg",
+                     hide_numbers: bool = False, update: str = "posterior",
                      stdout: IO[str] | None = None, stderr: IO[str] | None = None) -> str:
     """Serve one teaching session in ``out``; return how it ended (as ``teach`` does)."""
     say = _printer(stdout or sys.stdout)
