@@ -134,6 +134,13 @@ class Diagnosis:
                 if run < len(tokens) and tokens[run].kind in (REFUSED, FOREIGN):
                     return self._fault(text, tokens, run)
                 return self.unknown(text, tokens, index)
+            if token.kind == UNKNOWN and not NUMBER.fullmatch(token.text):
+                # "with more force" on a slide: the word of another skill says more than the
+                # unknown function word before it, unless that word looks like a typo.
+                later = next((k for k in range(index + 1, len(tokens))
+                              if tokens[k].kind == FOREIGN), None)
+                if later is not None and not self.suggestions(tokens, index, index):
+                    return self._fault(text, tokens, later)
             if token.kind in (UNKNOWN, REFUSED, FOREIGN):
                 return self._fault(text, tokens, index)
         return None
@@ -154,8 +161,10 @@ class Diagnosis:
         if kind == "verb":
             return WrongSkillError(f"{token.text!r} is a verb of the skill {skill}, not of {grammar.name}"
                                    f" (verbs here: {', '.join(grammar.verbs) or 'none'})", text, token.column)
-        return ForeignWordError(f"{token.text!r} belongs to no axis of {grammar.name} (axes here: "
-                                f"{', '.join(grammar.axes)})", text, token.column)
+        directions = ", ".join(f"{p}/{n}" for p, n in (grammar.poles[a] for a in grammar.axes))
+        return ForeignWordError(f"{token.text!r} belongs to no axis of {grammar.name} (it is a "
+                                f"word of {skill}); say a direction of {grammar.name}: "
+                                f"{directions}", text, token.column)
 
     def unknown(self, text: str, tokens, index: int) -> UnknownWordError:
         """The error for the unknown token at ``index``.

@@ -3,10 +3,10 @@
     python benchmarks/level_models.py [--task ball-throw] [--trials 50] [--seed 11]
         [--noise 0] [--pairs N] [--variants ordinal:mean multinomial:mean ...]
 
-Each variant is ``MAGNITUDE:CHOOSE[:FLOOR]``: the level model's magnitude part (``ordinal``
-or ``multinomial``), the choice of the next execution (``mean`` or ``accept``) and the
-magnitude floor (default the model's). ``oracle`` runs the floor and ``asg`` /
-``asg-projected`` the grounding updates, for comparison. Trials use the experiment's own
+Each variant is ``MAGNITUDE:CHOOSE[:FLOOR[:PENALTY]]``: the level model's magnitude part
+(``ordinal`` or ``multinomial``), the choice of the next execution (``mean`` or ``accept``),
+the magnitude floor and the L2 penalty; an empty field keeps the model's default. ``oracle``
+runs the floor and ``asg`` / ``asg-projected`` the grounding updates, for comparison. Trials use the experiment's own
 draws (start, target, labelled pairs and the person's noise for a seed), so a variant's
 figures are comparable with the experiment's rows for the same seed. Prints paper_episodes
 (mean, median, max) and the fraction converged per variant.
@@ -25,7 +25,7 @@ from adverbs.skills.labels import fit_grounding, generate_pairs
 from adverbs.skills.search import run_search
 from adverbs.skills.searchers.levels import fit_level_model
 from adverbs.skills.searchers.posterior import PosteriorSearch
-from adverbs.skills.tasks import get_task
+from adverbs.skills.tasks import get_task, task_source
 
 
 def main() -> None:
@@ -37,7 +37,8 @@ def main() -> None:
     parser.add_argument("--pairs", type=int, default=None)
     parser.add_argument("--variants", nargs="+", default=["ordinal:mean", "multinomial:mean"])
     args = parser.parse_args()
-    task, skill, grammar = get_task(args.task), _skill(args.task), _grammar(args.task)
+    source = task_source(args.task)
+    task, skill, grammar = get_task(args.task), _skill(source), _grammar(source)
     key = _noise_key(args.noise)
     counts = {variant: [] for variant in args.variants}
     started = time.perf_counter()
@@ -58,8 +59,10 @@ def main() -> None:
                                            args.noise, np.random.default_rng(_child(trial, 3, key, 8)))
             else:
                 params = {"magnitude": parts[0]}
-                if len(parts) > 2:
+                if len(parts) > 2 and parts[2]:
                     params["magnitude_floor"] = float(parts[2])
+                if len(parts) > 3 and parts[3]:
+                    params["penalty"] = float(parts[3])
                 model = fit_level_model(grounding, task.task_space, **params)
                 searcher = PosteriorSearch(model, grammar, task.task_space, start, choose=parts[1])
             result = run_search(searcher, skill, target, task.error, task.converged,
