@@ -7,7 +7,7 @@ anyone can make them again and get the same pictures::
 
 The commands run in a scratch folder; the PNGs they write are copied into ``--out`` with 128
 colours (the pictures are flat colours and lines, so they look the same at a fraction of the
-size). It takes about seven minutes on two idle cores, most of it the Fetch Slide experiment.
+size). It takes about ten minutes on two idle cores, most of it the Fetch Slide experiment.
 """
 
 from __future__ import annotations

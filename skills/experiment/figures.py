@@ -224,7 +224,8 @@ def plot_search(results: dict, task: Task, path: Path, trial: int = 0) -> Path:
     ax.set_xlabel(_axis_label(space, 0))
     ax.set_ylabel(_axis_label(space, 1))
     ax.set_title(title, fontsize=10)
-    fig.legend(*ax.get_legend_handles_labels(), loc="outside lower center", ncol=3, fontsize=8,
+    # Two columns: with every adverb row, three of their labels are wider than the figure.
+    fig.legend(*ax.get_legend_handles_labels(), loc="outside lower center", ncol=2, fontsize=8,
                frameon=False)
     return save_png(fig, path, DPI)
 

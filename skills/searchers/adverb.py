@@ -33,12 +33,14 @@ from typing import Any, Sequence
 
 import numpy as np
 
+from adverbs.skills.searchers.told_phrases import PhraseSearch
+
 __all__ = ["AdverbSearch", "UPDATES"]
 
 UPDATES = ("asg", "halving", "projected")
 
 
-class AdverbSearch:
+class AdverbSearch(PhraseSearch):
     """Ask/tell search over task space told phrases (``feedback = "phrase"``).
 
     Parameters
@@ -58,7 +60,6 @@ class AdverbSearch:
         The factor ``s_i`` is multiplied by on each sign flip (0.5 halves).
     """
 
-    feedback = "phrase"
 
     def __init__(self, grounding, grammar, start: Sequence[float], update: str = "asg",
                  shrink: float = 0.5) -> None:
@@ -77,21 +78,9 @@ class AdverbSearch:
         self.corrections = 0
         self.history: list[tuple[np.ndarray, str | None]] = []
 
-    @property
-    def mean(self) -> np.ndarray:
-        return self._tau.copy()
-
-    def ask(self) -> np.ndarray:
-        """The one execution to try next, shape ``(1, n)``."""
-        return self._tau[None, :].copy()
-
     def tell(self, taus: np.ndarray, feedback: Sequence[Any]) -> None:
         """Take the phrase about the asked execution (``None``: nothing to say, stay put)."""
-        if len(feedback) != 1:
-            raise ValueError(f"an adverb search asks one execution at a time, told {len(feedback)}")
-        phrase = feedback[0]
-        tau = np.asarray(taus, dtype=float).reshape(-1)
-        self.history.append((tau.copy(), phrase))
+        tau, phrase = self._told(taus, feedback)
         if phrase is None:
             return
         vector = self.grammar.parse(phrase).vector

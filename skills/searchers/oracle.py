@@ -34,6 +34,7 @@ import numpy as np
 from adverbs.skills.core import TaskSpace
 from adverbs.skills.searchers.grid import GridBelief, default_points_per_axis
 from adverbs.skills.searchers.levels import phrase_levels
+from adverbs.skills.searchers.told_phrases import PhraseSearch
 
 __all__ = ["OracleSearch"]
 
@@ -47,7 +48,7 @@ SLOW_COPIES = 8
 """Copies of a noisy person the oracle draws at most when the labeller is not vectorised."""
 
 
-class OracleSearch:
+class OracleSearch(PhraseSearch):
     """Ask/tell search that knows the person (``feedback = "phrase"``).
 
     Parameters
@@ -70,8 +71,6 @@ class OracleSearch:
         The grid's resolution (default: at most 25,000 cells, or :data:`SLOW_CALLS` labeller
         calls per phrase for a labeller without ``sample_levels``).
     """
-
-    feedback = "phrase"
 
     def __init__(self, make_labeller: Callable[[np.random.Generator], Any], grammar,
                  space: TaskSpace, start: Sequence[float],
@@ -103,19 +102,8 @@ class OracleSearch:
         self.history: list[tuple[np.ndarray, str | None]] = []
         self._heard: list[tuple[np.ndarray, np.ndarray]] = []
 
-    @property
-    def mean(self) -> np.ndarray:
-        return self._tau.copy()
-
-    def ask(self) -> np.ndarray:
-        return self._tau[None, :].copy()
-
     def tell(self, taus: np.ndarray, feedback: Sequence[Any]) -> None:
-        if len(feedback) != 1:
-            raise ValueError(f"an adverb search asks one execution at a time, told {len(feedback)}")
-        phrase = feedback[0]
-        tau = np.asarray(taus, dtype=float).reshape(-1)
-        self.history.append((tau.copy(), phrase))
+        tau, phrase = self._told(taus, feedback)
         heard = np.array(self._read(phrase))
         result = np.asarray(self.outcome_of(tau), dtype=float)
         alive = np.flatnonzero(self.belief.log_weights > ALIVE)

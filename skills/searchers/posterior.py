@@ -30,13 +30,14 @@ import numpy as np
 from adverbs.skills.core import TaskSpace
 from adverbs.skills.searchers.grid import GridBelief
 from adverbs.skills.searchers.levels import LEVELS, TOP, phrase_levels
+from adverbs.skills.searchers.told_phrases import PhraseSearch
 
 __all__ = ["PosteriorSearch", "CHOICES"]
 
 CHOICES = ("mean", "accept")
 
 
-class PosteriorSearch:
+class PosteriorSearch(PhraseSearch):
     """Ask/tell adverb search over a grid belief (``feedback = "phrase"``).
 
     Parameters
@@ -58,8 +59,6 @@ class PosteriorSearch:
         Grid points (by weight) considered by ``choose="accept"`` besides the mean.
     """
 
-    feedback = "phrase"
-
     def __init__(self, model, grammar, space: TaskSpace, start: Sequence[float], floor: float = 1e-3,
                  choose: str = "mean", points_per_axis: int | None = None, candidates: int = 48) -> None:
         if choose not in CHOICES:
@@ -80,20 +79,10 @@ class PosteriorSearch:
         self.corrections = 0
         self.history: list[tuple[np.ndarray, str | None]] = []
 
-    @property
-    def mean(self) -> np.ndarray:
-        return self._tau.copy()
-
-    def ask(self) -> np.ndarray:
-        return self._tau[None, :].copy()
-
     def tell(self, taus: np.ndarray, feedback: Sequence[Any]) -> None:
         """Take the phrase about the asked execution (``None``: the person said nothing)."""
-        if len(feedback) != 1:
-            raise ValueError(f"an adverb search asks one execution at a time, told {len(feedback)}")
-        phrase = feedback[0]
-        tau = self.space.clip(np.asarray(taus, dtype=float).reshape(-1))
-        self.history.append((tau.copy(), phrase))
+        tau, phrase = self._told(taus, feedback)
+        tau = self.space.clip(tau)
         if phrase is None:
             levels = np.zeros(len(self.grammar.axes), dtype=int)
         else:
