@@ -60,7 +60,6 @@ class AdverbSearch(PhraseSearch):
         The factor ``s_i`` is multiplied by on each sign flip (0.5 halves).
     """
 
-
     def __init__(self, grounding, grammar, start: Sequence[float], update: str = "asg",
                  shrink: float = 0.5) -> None:
         if update not in UPDATES:
