@@ -35,7 +35,7 @@ def test_a_close_whole_entry_that_fits_is_suggested(grammar, text, column, sugge
 
 
 @pytest.mark.parametrize("text", [
-    "ligher",        # 'higher' and 'lighter' (softer) would move the puck opposite ways
+    "loger",         # 'lower' and 'longer' would move the puck opposite ways
     "a lit higher",  # 'a bit' and 'a lot' are degree words of different sizes
     "tooo high",     # 'too' flips the direction: a wrong guess would reverse the meaning
     "nto lower",     # 'not' likewise
