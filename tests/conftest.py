@@ -14,10 +14,13 @@ locally it explores new examples on every run.
 
 from __future__ import annotations
 
+import io
 import json
 import os
+import sys
 from importlib import metadata
 from pathlib import Path
+from typing import NamedTuple
 from urllib.parse import unquote, urlparse
 
 import pytest
@@ -83,3 +86,32 @@ def pytest_configure(config):
     if problem:
         pytest.exit(f"these tests test the installed package: {problem}",
                     returncode=pytest.ExitCode.USAGE_ERROR)
+
+
+class Run(NamedTuple):
+    """What one command did: the names of :class:`subprocess.CompletedProcess`, and a tuple
+    ``(code, out, err)``."""
+
+    returncode: int
+    stdout: str
+    stderr: str
+
+
+@pytest.fixture
+def cli(capsys, monkeypatch):
+    """Run ``adverbs ARGS`` through ``main()`` in this process (faster than a fresh one), with
+    ``input`` as a piped stdin and no history file."""
+    from adverbs.cli import main
+
+    monkeypatch.setenv("ADVERBS_HISTORY", "")
+
+    def run(*args: str, input: str = "") -> Run:
+        monkeypatch.setattr(sys, "stdin", io.StringIO(input))
+        try:
+            code = main(list(args))
+        except SystemExit as exit:  # argparse's usage errors
+            code = exit.code
+        out, err = capsys.readouterr()
+        return Run(code, out, err)
+
+    return run

@@ -3,10 +3,8 @@ pairs and why, and an axis whose words move the skill the wrong way."""
 
 from __future__ import annotations
 
-import io
 import json
 import re
-import sys
 
 import pytest
 
@@ -15,20 +13,6 @@ from adverbs.skills.human.fit import axis_directions, fit_label_file, sign_warni
 from adverbs.skills.tasks import get_task
 
 SWAPPED = {"higher": "lower", "lower": "higher", "left": "right", "right": "left"}
-
-
-@pytest.fixture
-def cli(capsys, monkeypatch):
-    from adverbs.cli import main
-
-    monkeypatch.setenv("ADVERBS_HISTORY", "")
-
-    def run(*args: str):
-        monkeypatch.setattr(sys, "stdin", io.StringIO(""))
-        code = main(list(args))
-        return code, *capsys.readouterr()
-
-    return run
 
 
 def _swap(source, target, words):

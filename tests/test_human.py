@@ -9,10 +9,8 @@ import os
 import signal
 import shutil
 import subprocess
-import sys
 import sysconfig
 import time
-from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -37,32 +35,6 @@ def adverbs(*args: str, input: str = "", cwd: Path | None = None, timeout: float
     """Run ``adverbs ARGS`` in a fresh process, as a user would, with ``input`` piped in."""
     return subprocess.run([ADVERBS, *args], input=input, text=True,
                           capture_output=True, env=ENV, cwd=cwd, timeout=timeout)
-
-
-@dataclass
-class Run:
-    returncode: int
-    stdout: str
-    stderr: str
-
-
-@pytest.fixture
-def cli(capsys, monkeypatch):
-    """Run ``adverbs ARGS`` in this process (faster), with ``input`` as a piped stdin."""
-    from adverbs.cli import main
-
-    monkeypatch.setenv("ADVERBS_HISTORY", "")
-
-    def run(*args: str, input: str = "") -> Run:
-        monkeypatch.setattr(sys, "stdin", io.StringIO(input))
-        try:
-            code = main(list(args))
-        except SystemExit as exit:
-            code = exit.code
-        out, err = capsys.readouterr()
-        return Run(code, out, err)
-
-    return run
 
 
 def spawn(*args: str, cwd: Path | None = None) -> subprocess.Popen:

@@ -6,12 +6,10 @@ Every hostile file is made here, by the test that feeds it."""
 
 from __future__ import annotations
 
-import io
 import json
 import os
 import shutil
 import subprocess
-import sys
 import sysconfig
 import time
 from pathlib import Path
@@ -34,21 +32,6 @@ def adverbs(*args: str, input: str | bytes = "", timeout: float = 60, env=None):
     """``adverbs ARGS`` in a fresh process; the timeout turns a hang into a failure."""
     return subprocess.run([ADVERBS, *args], input=input, text=isinstance(input, str),
                           capture_output=True, env=env or ENV, timeout=timeout)
-
-
-@pytest.fixture
-def cli(capsys, monkeypatch):
-    from adverbs.cli import main
-
-    monkeypatch.setenv("ADVERBS_HISTORY", "")
-
-    def run(*args: str, input: str = ""):
-        monkeypatch.setattr(sys, "stdin", io.StringIO(input))
-        code = main(list(args))
-        out, err = capsys.readouterr()
-        return code, out, err
-
-    return run
 
 
 def records(path: Path) -> list[dict]:

@@ -6,13 +6,11 @@ Every hostile file is generated here, in ``tmp_path``; none is committed.
 from __future__ import annotations
 
 import hashlib
-import io
 import json
 import pickle
 import subprocess
 import sys
 import warnings
-from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -48,32 +46,6 @@ def saved(setting, tmp_path_factory):
     path = tmp_path_factory.mktemp("model") / "ball.model"
     grounding.save(path, phrases=[p.phrase for p in pairs])
     return grounding, path
-
-
-@dataclass
-class Run:
-    returncode: int
-    stdout: str
-    stderr: str
-
-
-@pytest.fixture
-def cli(capsys, monkeypatch):
-    """``adverbs ARGS`` through ``main()`` in this process, with ``input`` on stdin."""
-    from adverbs.cli import main
-
-    monkeypatch.setenv("ADVERBS_HISTORY", "")
-
-    def run(*args: str, input: str = "") -> Run:
-        monkeypatch.setattr(sys, "stdin", io.StringIO(input))
-        try:
-            code = main(list(args))
-        except SystemExit as exit:
-            code = exit.code
-        out, err = capsys.readouterr()
-        return Run(code, out, err)
-
-    return run
 
 
 # Round trips ----------------------------------------------------------------------------------

@@ -6,10 +6,8 @@ Every file is generated here from a real model file, in ``tmp_path``; none is co
 
 from __future__ import annotations
 
-import io
 import json
 import re
-import sys
 
 import numpy as np
 import pytest
@@ -194,24 +192,6 @@ CASES = {
                                      r":1:\d+: JSON nested more than 16 deep"),
     "17 MiB": (lambda t: t[:-2] + " " * (17 * 2**20) + "}\n", "larger than 16 MiB"),
 }
-
-
-@pytest.fixture
-def cli(capsys, monkeypatch):
-    from adverbs.cli import main
-
-    monkeypatch.setenv("ADVERBS_HISTORY", "")
-
-    def run(*args: str, input: str = ""):
-        monkeypatch.setattr(sys, "stdin", io.StringIO(input))
-        try:
-            code = main(list(args))
-        except SystemExit as exit:
-            code = exit.code
-        out, err = capsys.readouterr()
-        return code, out, err
-
-    return run
 
 
 @pytest.mark.parametrize("case", sorted(CASES))

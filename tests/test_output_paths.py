@@ -4,32 +4,15 @@ is refused, and a file keeps the permissions of the one it replaces."""
 
 from __future__ import annotations
 
-import io
 import json
 import os
 import stat
-import sys
 from pathlib import Path
 
 import pytest
 
 from adverbs.atomic import write_text
 from adverbs.skills.human.transcript import read_transcript
-
-
-@pytest.fixture
-def cli(capsys, monkeypatch):
-    from adverbs.cli import main
-
-    monkeypatch.setenv("ADVERBS_HISTORY", "")
-
-    def run(*args: str, input: str = ""):
-        monkeypatch.setattr(sys, "stdin", io.StringIO(input))
-        code = main(list(args))
-        out, err = capsys.readouterr()
-        return code, out, err
-
-    return run
 
 
 @pytest.fixture

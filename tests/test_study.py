@@ -3,9 +3,7 @@
 
 from __future__ import annotations
 
-import io
 import json
-import sys
 from pathlib import Path
 
 import pytest
@@ -19,24 +17,6 @@ from adverbs.skills.tasks import get_task
 
 TASK = get_task("ball-throw")
 GRAMMAR = load_grammar(TASK.grammar)
-
-
-@pytest.fixture
-def cli(capsys, monkeypatch):
-    from adverbs.cli import main
-
-    monkeypatch.setenv("ADVERBS_HISTORY", "")
-
-    def run(*args: str, input: str = ""):
-        monkeypatch.setattr(sys, "stdin", io.StringIO(input))
-        try:
-            code = main(list(args))
-        except SystemExit as exit:
-            code = exit.code
-        out, err = capsys.readouterr()
-        return code, out, err
-
-    return run
 
 
 def label(cli, path: Path, *options: str, input: str = ""):

@@ -6,14 +6,11 @@ from __future__ import annotations
 
 import dataclasses
 import functools
-import io
 import json
 import re
-import sys
 
 import pytest
 
-from adverbs.cli import main
 from adverbs.skills.core import Task
 from adverbs.skills.tasks import (TaskLoadError, UnknownTaskError, get_task, register_task,
                                   task_names, task_source)
@@ -25,19 +22,6 @@ def known_tasks(err: str, command: str) -> list[str]:
                       err)
     assert match, err
     return match.group(1).split(", ")
-
-
-@pytest.fixture
-def cli(capsys, monkeypatch):
-    monkeypatch.setenv("ADVERBS_HISTORY", "")
-
-    def run(*args: str, input: str = ""):
-        monkeypatch.setattr(sys, "stdin", io.StringIO(input))
-        code = main(list(args))
-        out, err = capsys.readouterr()
-        return code, out, err
-
-    return run
 
 
 @pytest.mark.parametrize("command", [
