@@ -23,7 +23,7 @@ The names below are stable.
     ``category``, ``entry``, ``kind``), ``derive(text)`` -> :class:`Derivation`.
 :class:`Reading`
     ``raw``, ``normalized`` (tuples of Fraction), ``vector`` (numpy), ``meaning`` (str),
-    ``shift`` (the exact :class:`~adverbs.semantics.Shift`), ``derivation`` (``to_text()``,
+    ``shift`` (the exact :class:`~adverbs.language.semantics.Shift`), ``derivation`` (``to_text()``,
     ``to_json()``), ``to_json()``.
 Errors: :class:`AdverbError` > :class:`PhraseError` (``phrase``, ``column``, ``message``) >
     EmptyPhraseError, UnknownWordError (``suggestions``), UnexpectedWordError (``expected``),
@@ -31,11 +31,11 @@ Errors: :class:`AdverbError` > :class:`PhraseError` (``phrase``, ``column``, ``m
     CancelledPhraseError, ContradictionError, AmbiguousPhraseError (``readings``), PhraseTooLongError;
     :class:`GrammarFileError` (``path``, ``line``, ``column``, ``expected``).
 ``AdverbGrounding`` (imported on first use, as it brings scikit-learn)
-    The adverb-skill grounding, a scikit-learn regressor; see :mod:`adverbs.grounding`.
+    The adverb-skill grounding, a scikit-learn regressor; see :mod:`adverbs.grounding.estimator`.
 ``__version__``
     The installed distribution's version (``"0+unknown"`` for a checkout never installed).
-Categories and combinators: :mod:`adverbs.categories` (``Category.parse``, ``forward``,
-    ``backward``, ``coordinate``) and :mod:`adverbs.semantics` (the same on (category, meaning)
+Categories and combinators: :mod:`adverbs.language.categories` (``Category.parse``, ``forward``,
+    ``backward``, ``coordinate``) and :mod:`adverbs.language.semantics` (the same on (category, meaning)
     signs, and ``forward_application``, ``backward_application``, ``coordination``).
 """
 
@@ -43,16 +43,16 @@ from __future__ import annotations
 
 from importlib.metadata import PackageNotFoundError, version as _version
 
-from adverbs.categories import Atom, Category, Functor
-from adverbs.derivation import Derivation
+from adverbs.language.categories import Atom, Category, Functor
+from adverbs.language.derivation import Derivation
 from adverbs.errors import (
     AdverbError, AmbiguousPhraseError, CancelledPhraseError, ContradictionError, EmptyPhraseError,
     ForeignWordError, GrammarFileError, IncompletePhraseError, PhraseError, PhraseTooLongError, UnexpectedWordError,
     UnknownWordError, WrongSkillError,
 )
-from adverbs.includes import resolve, shipped_names
-from adverbs.lexicon import Entry, assemble
-from adverbs.parser import Grammar, Reading, RealiseError, Token
+from adverbs.grammar.includes import resolve, shipped_names
+from adverbs.grammar.lexicon import Entry, assemble
+from adverbs.parsing.parser import Grammar, Reading, RealiseError, Token
 
 __all__ = [
     "load_grammar", "list_grammars", "Grammar", "Reading", "Derivation", "Entry", "Token",
@@ -72,7 +72,7 @@ except PackageNotFoundError:  # a checkout on the path that was never installed
 def __getattr__(name: str):
     # The grounding brings scikit-learn (about 0.6 s to import), which parsing never needs.
     if name == "AdverbGrounding":
-        from adverbs.grounding import AdverbGrounding
+        from adverbs.grounding.estimator import AdverbGrounding
 
         return AdverbGrounding
     raise AttributeError(f"module 'adverbs' has no attribute {name!r}")

@@ -1,5 +1,5 @@
 import sys
 
-from adverbs.cli import main
+from adverbs.cli.main import main
 
 sys.exit(main())

@@ -85,7 +85,7 @@ class AmbiguousPhraseError(PhraseError):
     """The phrase has several readings with different meanings; ``readings`` holds them all.
 
     Grammars are refused at load time unless their categories give every phrase at most one
-    derivation (see :mod:`adverbs.parser`), so shipped grammars never raise it.
+    derivation (see :mod:`adverbs.parsing.parser`), so shipped grammars never raise it.
     """
 
     def __init__(self, message: str, phrase: str = "", column: int = 1, readings=()):

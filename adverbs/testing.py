@@ -32,7 +32,7 @@ from dataclasses import dataclass
 from fractions import Fraction
 from typing import Callable, Sequence
 
-from adverbs.categories import ADVERB, CONJ, CONTRAST, DESCRIPTION, FRAME, MODIFIED, POSITIVE, S, Category
+from adverbs.language.categories import ADVERB, CONJ, CONTRAST, DESCRIPTION, FRAME, MODIFIED, POSITIVE, S, Category
 
 try:
     from hypothesis import strategies as st

@@ -1,6 +1,6 @@
 """How long a grounding takes to fit, and to load from its model file, per regressor.
 
-A model file is a recipe: loading it fits the grounding again (see ``adverbs.model_file``), so
+A model file is a recipe: loading it fits the grounding again (see ``adverbs.grounding.model_file``), so
 the load time is the fit time plus reading and checking the JSON. The pairs are the Ball-Throw
 task's noiseless simulated labels (seed 0); the paper fits its groundings on 30 (Ball-Throw)
 and 50 (Fetch Slide) pairs, and a fit's cost depends only on the number of pairs and columns
@@ -42,9 +42,9 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
 
     from adverbs import load_grammar
-    from adverbs.grounding import REGRESSORS, load_grounding
-    from adverbs.skills.labels import fit_grounding, generate_pairs
-    from adverbs.skills.tasks import get_task
+    from adverbs.grounding.estimator import REGRESSORS, load_grounding
+    from adverbs.skills.labels.labelled import fit_grounding, generate_pairs
+    from adverbs.skills.tasks.registry import get_task
 
     task = get_task("ball-throw")
     grammar = load_grammar(task.grammar)

@@ -21,11 +21,11 @@ import numpy as np
 
 from adverbs.skills.experiment.methods import adverb_searcher
 from adverbs.skills.experiment.run import _child, _grammar, _noise_key, _skill
-from adverbs.skills.labels import fit_grounding, generate_pairs
-from adverbs.skills.search import run_search
+from adverbs.skills.labels.labelled import fit_grounding, generate_pairs
+from adverbs.skills.core.search import run_search
 from adverbs.skills.searchers.levels import fit_level_model
 from adverbs.skills.searchers.posterior import PosteriorSearch
-from adverbs.skills.tasks import get_task, task_source
+from adverbs.skills.tasks.registry import get_task, task_source
 
 
 def main() -> None:

@@ -101,7 +101,7 @@ class Run(NamedTuple):
 def cli(capsys, monkeypatch):
     """Run ``adverbs ARGS`` through ``main()`` in this process (faster than a fresh one), with
     ``input`` as a piped stdin and no history file."""
-    from adverbs.cli import main
+    from adverbs.cli.main import main
 
     monkeypatch.setenv("ADVERBS_HISTORY", "")
 

@@ -10,8 +10,8 @@ import pytest
 from adverbs import load_grammar
 from adverbs.skills.human.agreement import agreement_report, format_agreement
 from adverbs.skills.human.label import pair_sequence
-from adverbs.skills.labels import LabelFileError
-from adverbs.skills.tasks import get_task
+from adverbs.skills.labels.labelled import LabelFileError
+from adverbs.skills.tasks.registry import get_task
 
 TASK = get_task("ball-throw")
 GRAMMAR = load_grammar(TASK.grammar)
@@ -52,7 +52,7 @@ def write_labels(path: Path, answers: dict[int, str | None], seed: int = 0, who:
 
 @pytest.fixture
 def cli(capsys):
-    from adverbs.cli import main
+    from adverbs.cli.main import main
 
     def run(*args: str):
         try:

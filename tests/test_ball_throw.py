@@ -13,7 +13,7 @@ from adverbs.skills.ball_throw import ENV_ID, physics
 from adverbs.skills.ball_throw.labeller import BallThrowLabeller, algorithm1, nothing_to_say
 from adverbs.skills.ball_throw.skill import TASK_SPACE, BallThrowSkill, launch_velocity
 from adverbs.skills.ball_throw.task import converged, error, make_task
-from adverbs.skills.core import TaskParameterError
+from adverbs.skills.core.protocols import TaskParameterError
 
 
 @pytest.fixture(scope="module")

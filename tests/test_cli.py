@@ -15,8 +15,8 @@ from pathlib import Path
 import pytest
 
 from adverbs import load_grammar
-from adverbs.cli import main
-from adverbs.printing import answer_phrase
+from adverbs.cli.main import main
+from adverbs.console.printing import answer_phrase
 
 CHECKOUT = Path(__file__).resolve().parents[1]
 # The installed command, as a user runs it: ``python -m adverbs`` started in the repository would
@@ -222,7 +222,7 @@ def test_json_output_agrees_with_the_api(phrase):
 def test_a_plug_in_command_that_cannot_load_leaves_the_others_working(monkeypatch):
     from importlib.metadata import EntryPoint
 
-    import adverbs.cli as cli
+    import adverbs.cli.main as cli
 
     broken = EntryPoint(name="broken", value="no_such_module.commands:register",
                         group="adverbs.commands")
@@ -252,7 +252,7 @@ def test_a_bad_number_is_refused_by_the_real_process(arguments, message):
 def test_the_argument_types_say_what_was_expected():
     import argparse
 
-    from adverbs.options import (MAX_SEED, non_negative_float, non_negative_int, positive_int,
+    from adverbs.cli.options import (MAX_SEED, non_negative_float, non_negative_int, positive_int,
                                  seed)
 
     assert positive_int("3") == 3 and non_negative_int("0") == 0 and seed(str(MAX_SEED)) == MAX_SEED

@@ -8,7 +8,7 @@ import sys
 
 import pytest
 
-from adverbs.cli import main
+from adverbs.cli.main import main
 
 LABELS = "labels.jsonl"
 
@@ -148,12 +148,12 @@ def test_a_failed_write_after_the_run_names_the_file_and_keeps_the_table(
 # A bug is not bad input: it must surface as a traceback, not as a one-word message.
 
 def test_a_bug_in_a_human_command_is_not_reported_as_bad_input(run, monkeypatch):
-    import adverbs.skills.human.commands
+    import adverbs.skills.commands.human
 
     def broken(name):
         raise KeyError(40)
 
-    monkeypatch.setattr(adverbs.skills.human.commands, "make_task", broken)
+    monkeypatch.setattr(adverbs.skills.commands.human, "make_task", broken)
     with pytest.raises(KeyError):
         run(*COMMANDS["label"])
 
@@ -190,13 +190,13 @@ def test_bad_input_still_gets_its_message(run, tmp_path):
 def test_every_error_of_the_skills_derives_from_one_base():
     from adverbs.errors import AdverbError
     from adverbs.skills.ball_throw.physics import NoImpactError
-    from adverbs.skills.core import TaskParameterError
-    from adverbs.skills.errors import SkillError
+    from adverbs.skills.core.protocols import TaskParameterError
+    from adverbs.skills.core.errors import SkillError
     from adverbs.skills.fetch_slide.checkpoint import CheckpointError
     from adverbs.skills.fetch_slide.skill import SkillFileError
-    from adverbs.skills.journal import JournalError
-    from adverbs.skills.labels import LabelFileError
-    from adverbs.skills.tasks import UnknownTaskError
+    from adverbs.skills.storage.journal import JournalError
+    from adverbs.skills.labels.labelled import LabelFileError
+    from adverbs.skills.tasks.registry import UnknownTaskError
 
     assert issubclass(SkillError, AdverbError)
     for error in (NoImpactError, TaskParameterError, CheckpointError, SkillFileError,
@@ -208,13 +208,13 @@ def test_every_error_of_the_skills_derives_from_one_base():
 @pytest.mark.parametrize("command", ["teach", "label", "fit"])
 def test_the_command_line_reports_any_skill_error_in_one_line(run, monkeypatch, tmp_path,
                                                               command):
-    import adverbs.skills.human.commands
-    from adverbs.skills.errors import SkillError
+    import adverbs.skills.commands.human
+    from adverbs.skills.core.errors import SkillError
 
     def refused(name):
         raise SkillError("a task nobody can run here")
 
     (tmp_path / LABELS).write_text("")
-    monkeypatch.setattr(adverbs.skills.human.commands, "make_task", refused)
+    monkeypatch.setattr(adverbs.skills.commands.human, "make_task", refused)
     status, err = run(*COMMANDS[command])
     assert_refused(status, err, f"adverbs {command}: error: a task nobody can run here")

@@ -6,7 +6,7 @@ import contextlib
 import io
 import json
 
-from adverbs.cli import main
+from adverbs.cli.main import main
 
 LINES = [
     "a little higher\t1,0",

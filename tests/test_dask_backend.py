@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 from distributed import LocalCluster
 
-from adverbs.cli import main
+from adverbs.cli.main import main
 
 COMMAND = ["experiment", "ball-throw", "--trials", "6", "--noise", "0", "0.2", "--seed", "3",
            "--no-plots"]
@@ -63,7 +63,7 @@ def test_without_a_scheduler_a_local_cluster_of_worker_processes_runs_the_trials
 def test_a_build_on_a_dask_scheduler_gives_the_skill_of_one_process(tmp_path, monkeypatch,
                                                                    scheduler):
     from adverbs.skills.fetch_slide import build, goal_search
-    from adverbs.skills.parallel import Backend
+    from adverbs.skills.runtime.parallel import Backend
 
     # Three demonstrations and one update per goal keep the build to seconds; the cluster's
     # workers are threads of this process, so they see the same demonstrations.

@@ -7,7 +7,7 @@ import json
 import numpy as np
 import pytest
 
-from adverbs.cli import main
+from adverbs.cli.main import main
 from adverbs.skills.experiment import ExperimentConfig, format_table, run_experiment
 
 CONTRACT = ("episodes_mean", "episodes_median", "episodes_std", "paper_episodes_mean",
@@ -78,7 +78,7 @@ def test_unknown_task(tmp_path, capsys):
 def test_a_label_file_serves_every_trial_and_a_bad_one_is_named(tmp_path, capsys):
     from adverbs import load_grammar
     from adverbs.skills.ball_throw.task import make_task
-    from adverbs.skills.labels import generate_pairs, save_labels
+    from adverbs.skills.labels.labelled import generate_pairs, save_labels
 
     grammar = load_grammar("ball-throw")
     labels = save_labels(tmp_path / "labels.jsonl",

@@ -9,7 +9,7 @@ import json
 import numpy as np
 import pytest
 
-from adverbs.cli import main
+from adverbs.cli.main import main
 from adverbs.skills.experiment import ExperimentConfig, format_table, plot_results, run_experiment
 from adverbs.skills.experiment import figures
 from adverbs.skills.experiment.figures import corrections, representative_trial

@@ -16,7 +16,7 @@ from pathlib import Path
 
 import pytest
 
-from adverbs.cli import main
+from adverbs.cli.main import main
 
 # 16 Ball-Throw trials of every method at one noise level: about 4 s of CPU.
 COMMAND = ["experiment", "ball-throw", "--trials", "16", "--noise", "0", "--no-plots"]
@@ -100,7 +100,7 @@ LOST_WORKER = textwrap.dedent('''
     from adverbs.skills.ball_throw.skill import BallThrowSkill
     from adverbs.skills.ball_throw.task import make_task
     from adverbs.skills.experiment import ExperimentConfig, run_experiment
-    from adverbs.skills.tasks import register_task
+    from adverbs.skills.tasks.registry import register_task
 
     PARENT = os.getpid()
     MARKER = sys.argv[2]
@@ -235,7 +235,7 @@ def test_a_results_file_without_a_journal_is_refused(tmp_path, capsys):
 
 def test_two_runs_never_write_into_one_folder_at_once(tmp_path, capsys):
     from adverbs.skills.experiment.folder import ExperimentFolder
-    from adverbs.skills.journal import read_journal
+    from adverbs.skills.storage.journal import read_journal
 
     command = ["experiment", "ball-throw", "--trials", "1", "--methods", "pi2cma", "--noise",
                "0", "--out", str(tmp_path)]
@@ -272,7 +272,7 @@ def test_a_run_that_fails_before_its_first_trial_leaves_no_folder(tmp_path):
 
     from adverbs.skills.ball_throw.task import make_task
     from adverbs.skills.experiment import ExperimentConfig, run_experiment
-    from adverbs.skills.tasks import register_task
+    from adverbs.skills.tasks.registry import register_task
 
     def no_simulator():
         raise RuntimeError("the simulator is not installed")

@@ -26,7 +26,7 @@ def test_the_task_states_the_papers_setting():
 
 
 def test_a_two_trial_experiment_keeps_its_promises(tmp_path):
-    from adverbs.skills.tasks import register_task
+    from adverbs.skills.tasks.registry import register_task
 
     small = dataclasses.replace(make_task(), name="fetch-slide-small", training_pairs=12,
                                 max_episodes=16, max_corrections=3)

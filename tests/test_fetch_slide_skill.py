@@ -7,7 +7,7 @@ import json
 import numpy as np
 import pytest
 
-from adverbs.skills.core import Skill, TaskParameterError
+from adverbs.skills.core.protocols import Skill, TaskParameterError
 from adverbs.skills.fetch_slide import build, goal_search
 from adverbs.skills.fetch_slide.skill import (
     N_PARAMETERS,
@@ -132,7 +132,7 @@ def test_a_checkpoint_without_a_header_is_refused_where_it_goes_wrong(tmp_path):
 @pytest.mark.parametrize("option, value, message", [("--budget", "5", "--budget must be at least"),
                                                     ("--goals", "2", "--goals must be at least 4")])
 def test_build_skill_refuses_settings_that_cannot_build(tmp_path, capsys, option, value, message):
-    from adverbs.cli import main
+    from adverbs.cli.main import main
 
     status = main(["build-skill", "fetch-slide", option, value, "--out", str(tmp_path / "s.npz")])
     assert status == 2
@@ -141,7 +141,7 @@ def test_build_skill_refuses_settings_that_cannot_build(tmp_path, capsys, option
 
 
 def test_build_skill_writes_into_a_folder_of_the_users_by_default(tmp_path, monkeypatch, capsys):
-    from adverbs.cli import main
+    from adverbs.cli.main import main
     from adverbs.skills.fetch_slide.skill import SHIPPED_SKILL, _shipped_path
 
     built = {}

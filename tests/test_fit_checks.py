@@ -10,7 +10,7 @@ import pytest
 
 from adverbs import load_grammar
 from adverbs.skills.human.fit import axis_directions, fit_label_file, sign_warnings
-from adverbs.skills.tasks import get_task
+from adverbs.skills.tasks.registry import get_task
 
 SWAPPED = {"higher": "lower", "lower": "higher", "left": "right", "right": "left"}
 
@@ -31,7 +31,7 @@ def _swap(source, target, words):
 
 @pytest.fixture(scope="module")
 def simulated(tmp_path_factory):
-    from adverbs.cli import main
+    from adverbs.cli.main import main
 
     path = tmp_path_factory.mktemp("labels") / "simulated.jsonl"
     assert main(["label", "ball-throw", "--simulated", "--pairs", "30", "--out", str(path)]) == 0

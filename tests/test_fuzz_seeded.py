@@ -16,7 +16,7 @@ import pytest
 
 import adverbs
 from adverbs import PhraseError
-from adverbs.reference import meanings as reference_meanings
+from adverbs.parsing.reference import meanings as reference_meanings
 
 JUNK = ["higer", "not", "no", "very", "too", "less", "but", ",", ", not", ".", "!", "?", "&", "+",
         "it was", "the", "to", "a", "bit", "3", "cm", "please", "again", "and then", "closer",

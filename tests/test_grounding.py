@@ -14,9 +14,9 @@ from sklearn.exceptions import NotFittedError
 from sklearn.neighbors import KNeighborsRegressor
 
 from adverbs import load_grammar
-from adverbs.grounding import REGRESSORS, AdverbGrounding, GroundingError, make_regressor
+from adverbs.grounding.estimator import REGRESSORS, AdverbGrounding, GroundingError, make_regressor
 from adverbs.skills.ball_throw.task import make_task
-from adverbs.skills.labels import fit_grounding, generate_pairs, training_arrays
+from adverbs.skills.labels.labelled import fit_grounding, generate_pairs, training_arrays
 
 
 @pytest.fixture(scope="module")
@@ -172,7 +172,7 @@ def test_predict_turns_a_regressor_failure_into_a_grounding_error(setting):
 
 
 def test_the_language_package_does_not_import_skills(tmp_path):
-    code = ("import sys, adverbs.grounding; "
+    code = ("import sys, adverbs.grounding.estimator; "
             "sys.exit(any(m == 'adverbs.skills' or m.startswith('adverbs.skills.') "
             "for m in sys.modules))")
     # Run outside the checkout, so the installed package is the one imported.
@@ -181,7 +181,7 @@ def test_the_language_package_does_not_import_skills(tmp_path):
 
 def test_the_grounding_is_exported_by_the_package_but_imported_only_when_used():
     code = ("import sys, adverbs; assert 'sklearn' not in sys.modules; "
-            "from adverbs import AdverbGrounding; from adverbs.grounding import AdverbGrounding as A; "
+            "from adverbs import AdverbGrounding; from adverbs.grounding.estimator import AdverbGrounding as A; "
             "assert AdverbGrounding is A and 'AdverbGrounding' in adverbs.__all__; "
             "assert 'sklearn' in sys.modules")
     run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)

@@ -11,7 +11,7 @@ import os
 from sklearn.neural_network import MLPRegressor
 from sklearn.utils.estimator_checks import parametrize_with_checks
 
-from adverbs.grounding import AdverbGrounding
+from adverbs.grounding.estimator import AdverbGrounding
 
 SLOW = os.environ.get("ADVERBS_SLOW_CHECKS") == "1"
 

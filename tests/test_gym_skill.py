@@ -13,9 +13,9 @@ import math
 import gymnasium
 import numpy as np
 
-from adverbs.skills.core import Skill, TaskSpace
-from adverbs.skills.gym_skill import GymnasiumSkill
-from adverbs.skills.search import run_search
+from adverbs.skills.core.protocols import Skill, TaskSpace
+from adverbs.skills.runtime.gym_skill import GymnasiumSkill
+from adverbs.skills.core.search import run_search
 from adverbs.skills.searchers import PI2CMA
 
 ANGLES = TaskSpace(names=("angle",), low=(-0.25,), high=(0.25,), units=("rad",))

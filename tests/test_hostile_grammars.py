@@ -9,7 +9,7 @@ from pathlib import Path
 import pytest
 
 import adverbs
-from adverbs.repl import PhraseShell
+from adverbs.cli.repl import PhraseShell
 
 AXIS = "axis a: up / down\nup := S\\S {a +2}\ndown := S\\S {a -2}\n"
 

@@ -17,11 +17,11 @@ import numpy as np
 import pytest
 
 from adverbs import load_grammar
-from adverbs.skills.journal import JournalError, JsonLinesJournal
+from adverbs.skills.storage.journal import JournalError, JsonLinesJournal
 from adverbs.skills.human.label import pair_sequence
 from adverbs.skills.human.transcript import read_transcript
-from adverbs.skills.labels import generate_pairs, load_labels
-from adverbs.skills.tasks import get_task
+from adverbs.skills.labels.labelled import generate_pairs, load_labels
+from adverbs.skills.tasks.registry import get_task
 
 # The installed command, as a user runs it: ``python -m adverbs`` started in the repository would
 # import the checkout's adverbs/ folder instead of the installed package.
@@ -336,7 +336,7 @@ def test_a_drawn_throw_is_the_flight_that_meets_the_wall_where_and_when_it_hit(t
 # the REPL -------------------------------------------------------------------------------------
 
 def test_repl_apply_shows_the_step_a_saved_grounding_gives(tmp_path, cli):
-    from adverbs.grounding import load_grounding
+    from adverbs.grounding.estimator import load_grounding
 
     labels, model = tmp_path / "labels.jsonl", tmp_path / "model.json"
     assert cli("label", "ball-throw", "--simulated", "--pairs", "30",
@@ -378,7 +378,7 @@ def test_a_note_added_to_a_label_file_decides_nothing_on_a_rerun(tmp_path, cli):
 
 def test_a_failing_describe_is_reported_once_and_the_numbers_stand_in(tmp_path, monkeypatch):
     import adverbs.skills.ball_throw.render as render
-    from adverbs.skills.core import Outcome
+    from adverbs.skills.core.protocols import Outcome
     from adverbs.skills.human.pictures import Pictures, format_point
 
     def refuses(values):
@@ -421,7 +421,7 @@ def test_the_help_leaves_out_an_example_the_grammar_cannot_say():
 
 @pytest.fixture(scope="module")
 def ball_throw_grounding():
-    from adverbs.skills.labels import fit_grounding
+    from adverbs.skills.labels.labelled import fit_grounding
 
     task = get_task("ball-throw")
     grammar = load_grammar("ball-throw")
@@ -430,7 +430,7 @@ def ball_throw_grounding():
 
 
 def _taught(tmp_path, task, grammar, grounding, lines, update):
-    from adverbs.console import LineReader
+    from adverbs.console.lines import LineReader
     from adverbs.skills.human.teach import teach
 
     reader = LineReader(stdin=io.StringIO("".join(line + "\n" for line in lines)),
@@ -483,8 +483,8 @@ def test_fit_refuses_too_few_labels_for_the_regressor_and_saves_nothing(tmp_path
 
 def test_teach_with_a_model_that_cannot_predict_fails_cleanly_and_closes_the_transcript(
         tmp_path, cli, ball_throw_grounding, monkeypatch):
-    from adverbs.grounding import AdverbGrounding
-    from adverbs.skills.labels import training_arrays
+    from adverbs.grounding.estimator import AdverbGrounding
+    from adverbs.skills.labels.labelled import training_arrays
 
     task, grammar, _ = ball_throw_grounding
     X, y = training_arrays(generate_pairs(task, 5, rng=np.random.default_rng(1)), grammar)
@@ -494,7 +494,7 @@ def test_teach_with_a_model_that_cannot_predict_fails_cleanly_and_closes_the_tra
     # No model file can hold it (loading fits the recipe again, and fit checks the regressor),
     # so it reaches teach as a loaded grounding.
     model = tmp_path / "broken.model"
-    monkeypatch.setattr("adverbs.grounding.load_grounding", lambda path, grammar=None: broken)
+    monkeypatch.setattr("adverbs.grounding.estimator.load_grounding", lambda path, grammar=None: broken)
     out = tmp_path / "session"
     # The paper's update asks the grounding for every step (the default update reads only its pairs).
     run = cli("teach", "ball-throw", "--model", str(model), "--no-pictures", "--no-target",

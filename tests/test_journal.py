@@ -9,12 +9,12 @@ import numpy as np
 import pytest
 
 from adverbs import load_grammar
-from adverbs.bounded_json import is_prefix
-from adverbs.skills.file_lock import FileLockedError
+from adverbs.io.bounded_json import is_prefix
+from adverbs.skills.storage.file_lock import FileLockedError
 from adverbs.skills.human.label_session import LabelSession
-from adverbs.skills.journal import JournalError, JsonLinesJournal, read_journal, record_line
-from adverbs.skills.label_file import pair_at, read_label_file
-from adverbs.skills.tasks import get_task
+from adverbs.skills.storage.journal import JournalError, JsonLinesJournal, read_journal, record_line
+from adverbs.skills.labels.label_file import pair_at, read_label_file
+from adverbs.skills.tasks.registry import get_task
 
 TASK = get_task("ball-throw")
 GRAMMAR = load_grammar("ball-throw")

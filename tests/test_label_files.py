@@ -18,9 +18,9 @@ import numpy as np
 import pytest
 
 from adverbs import load_grammar
-from adverbs.skills.label_file import pair_at, pair_sequence, read_label_file
-from adverbs.skills.labels import LabelFileError, load_labels
-from adverbs.skills.tasks import get_task
+from adverbs.skills.labels.label_file import pair_at, pair_sequence, read_label_file
+from adverbs.skills.labels.labelled import LabelFileError, load_labels
+from adverbs.skills.tasks.registry import get_task
 
 ADVERBS = shutil.which("adverbs", path=sysconfig.get_path("scripts"))
 ENV = {**os.environ, "OMP_NUM_THREADS": "1", "ADVERBS_HISTORY": "", "PYTHONUNBUFFERED": "1"}

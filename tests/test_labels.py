@@ -10,7 +10,7 @@ import pytest
 from adverbs import load_grammar
 from adverbs.skills.ball_throw.labeller import algorithm1
 from adverbs.skills.ball_throw.task import make_task
-from adverbs.skills.labels import (LabelFileError, LabelledPair, generate_pairs, load_labels,
+from adverbs.skills.labels.labelled import (LabelFileError, LabelledPair, generate_pairs, load_labels,
                                    save_labels)
 
 

@@ -10,10 +10,10 @@ import numpy as np
 import pytest
 
 import adverbs
-from adverbs import categories, semantics
-from adverbs.categories import CONJ, Atom, Category, Functor, S
+from adverbs.language import categories, semantics
+from adverbs.language.categories import CONJ, Atom, Category, Functor, S
 from adverbs.errors import CategorySyntaxError
-from adverbs.grammar_files import parse_grammar_text
+from adverbs.grammar.files import parse_grammar_text
 
 ADVERB = Category.parse(r"S\S")
 DEGREE = Category.parse(r"(S\S)/(S\S)")

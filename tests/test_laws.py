@@ -2,7 +2,7 @@
 
 Phrases and their expected raw vectors come from :mod:`adverbs.testing`, which builds them from
 the lexicon entries alone; the parser has to agree. The reference CKY parser of
-:mod:`adverbs.reference` is a second, independent oracle.
+:mod:`adverbs.parsing.reference` is a second, independent oracle.
 """
 
 from __future__ import annotations
@@ -17,7 +17,7 @@ from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from adverbs import AdverbError, PhraseError, UnknownWordError, load_grammar
-from adverbs.reference import meanings as reference_meanings
+from adverbs.parsing.reference import meanings as reference_meanings
 from adverbs.testing import Conjunct, Vocabulary, conjuncts, phrases, render, sum_raw, word_soup
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"

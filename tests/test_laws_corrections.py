@@ -16,7 +16,7 @@ from hypothesis import strategies as st
 
 import adverbs
 from adverbs import ContradictionError, load_grammar
-from adverbs.reference import meanings as reference_meanings
+from adverbs.parsing.reference import meanings as reference_meanings
 from adverbs.testing import Vocabulary, conjuncts, descriptions, phrases
 
 GRAMMARS = {name: load_grammar(name) for name in ("ball-throw", "fetch-slide")}

@@ -28,9 +28,6 @@ import pytest
 # adverbs/, so walking adverbs/ alone would miss them).
 ROOTS = ("adverbs", "adverbs.grammars", "adverbs.skills")
 LONGEST_MODULE = 400  # lines: a module has one job
-# adverbs/parser.py is being split into parts on its own branch; this one exemption goes when
-# that split is merged.
-NOT_YET_SPLIT = {"adverbs.parser"}
 
 
 @dataclass(frozen=True)
@@ -183,7 +180,7 @@ def imports(modules) -> list[Import]:
 
 
 def test_the_walk_finds_every_layer(modules):
-    for name in ("adverbs.cli", "adverbs.grammars", "adverbs.skills.core",
+    for name in ("adverbs.cli.main", "adverbs.grammars", "adverbs.skills.core.protocols",
                  "adverbs.skills.fetch_slide.skill", "adverbs.skills.human.teach"):
         assert name in modules
 
@@ -208,37 +205,123 @@ def test_no_import_cycle(modules, imports):
     assert not cycles, "import cycles:\n" + "\n".join(describe(c, modules) for c in cycles)
 
 
-def test_the_language_never_imports_the_bodies(modules, imports):
-    # adverbs.skills reaches the command line through entry points, so the language layer
-    # (everything outside adverbs.skills) stands on its own.
-    def bodies(name):
-        return name == "adverbs.skills" or name.startswith("adverbs.skills.")
+# The contract between groups, as import-linter's "layers" contracts state it: a module may
+# import its own group and the groups of the layers below its own, never a layer above, and
+# groups that share a layer are independent of one another. A group is a subpackage of
+# adverbs/ or skills/; a subpackage of skills/ that is not named here is a body (a skill with
+# its environment, skill, labeller and renderer), and bodies are independent of one another.
+LAYERS = (
+    ("adverbs.__main__",),
+    ("adverbs.skills.commands",),
+    ("adverbs.skills.experiment", "adverbs.skills.human"),
+    ("BODIES",),
+    ("adverbs.skills.searchers",),
+    ("adverbs.skills.labels",),
+    ("adverbs.skills.storage", "adverbs.skills.tasks", "adverbs.skills.runtime"),
+    ("adverbs.skills.core", "adverbs.skills"),
+    ("adverbs.cli",),
+    ("adverbs.console",),
+    ("adverbs", "adverbs.testing"),
+    ("adverbs.grounding",),
+    ("adverbs.parsing",),
+    ("adverbs.grammar",),
+    ("adverbs.language",),
+    ("adverbs.io",),
+    ("adverbs.errors", "adverbs.grammars"),
+)
+# The command line sits above the bodies in the list only so that the commands of
+# adverbs.skills may use its options; nothing else of adverbs.skills may import it.
+COMMAND_LINE = "adverbs.cli"
+COMMAND_LINE_USERS = ("adverbs.__main__", "adverbs.cli", "adverbs.skills.commands")
 
-    upward = [edge for edge in imports if not bodies(edge.source) and bodies(edge.target)]
-    assert not upward, "\n".join(f"{modules[e.source]}:{e.line} imports {e.target}"
-                                 for e in upward)
+
+def group_of(module: str) -> str:
+    """The group a module belongs to: the longest group name of :data:`LAYERS` it lies in, or
+    ``adverbs.skills.<body>`` for a body."""
+    named = [name for layer in LAYERS for name in layer if name != "BODIES"]
+    inside = [name for name in named if module == name or module.startswith(name + ".")]
+    best = max(inside, key=len)
+    if best == "adverbs.skills" and module != "adverbs.skills":
+        return ".".join(module.split(".")[:3])
+    return best
+
+
+def layer_of(group: str) -> int:
+    for rank, layer in enumerate(LAYERS):
+        if group in layer:
+            return rank
+    return next(rank for rank, layer in enumerate(LAYERS) if "BODIES" in layer)
+
+
+def contract_breaches(imports: list[Import]) -> list[str]:
+    breaches = []
+    for edge in imports:
+        source, target = group_of(edge.source), group_of(edge.target)
+        if source == target:
+            continue
+        if layer_of(target) < layer_of(source):
+            breaches.append(f"{edge.source}:{edge.line} imports {edge.target}: {target} is a "
+                            f"layer above {source}")
+        elif layer_of(target) == layer_of(source):
+            breaches.append(f"{edge.source}:{edge.line} imports {edge.target}: {source} and "
+                            f"{target} share a layer and must stay independent")
+        elif target == COMMAND_LINE and source not in COMMAND_LINE_USERS:
+            breaches.append(f"{edge.source}:{edge.line} imports {edge.target}: only "
+                            f"{', '.join(COMMAND_LINE_USERS)} may use the command line")
+    return breaches
+
+
+def test_every_module_lies_in_a_group(modules):
+    groups = {group_of(module) for module in modules}
+    named = {name for layer in LAYERS for name in layer}
+    bodies = groups - named
+    assert {"adverbs.skills.ball_throw", "adverbs.skills.fetch_slide"} <= bodies
+    assert all(body.startswith("adverbs.skills.") and body.count(".") == 2 for body in bodies)
+
+
+def test_imports_keep_to_the_layers(imports):
+    breaches = contract_breaches(imports)
+    assert not breaches, "\n".join(breaches)
+
+
+def test_the_contract_catches_a_breach():
+    def edge(source, target):
+        return Import(source, target, 1)
+
+    assert contract_breaches([edge("adverbs.parsing.parser", "adverbs.grammar.lexicon"),
+                              edge("adverbs.skills.human.teach", "adverbs.skills.core")]) == []
+    breaches = contract_breaches([
+        edge("adverbs.language.semantics", "adverbs.parsing.parser"),  # upward
+        edge("adverbs.skills.ball_throw.task", "adverbs.skills.fetch_slide.skill"),  # two bodies
+        edge("adverbs.skills.experiment.run", "adverbs.skills.human.teach"),  # one layer
+        edge("adverbs.skills.storage.file_kinds", "adverbs.cli.options"),  # the command line
+        edge("adverbs.cli.main", "adverbs.skills.commands.experiment"),  # upward
+    ])
+    assert len(breaches) == 5, breaches
 
 
 def test_the_command_line_options_are_a_leaf(modules, imports):
-    # Every command imports adverbs.options; it imports nothing of the package but the errors.
-    assert {e.target for e in imports if e.source == "adverbs.options"} <= {"adverbs.errors"}
-    commands = {"adverbs.cli", "adverbs.commands", "adverbs.skills.commands",
-                "adverbs.skills.fetch_slide.commands", "adverbs.skills.human.commands"}
+    # Every command imports adverbs.cli.options; it imports nothing of the package but the
+    # errors and the output-path checks below it.
+    allowed = {"adverbs.errors", "adverbs.io.paths"}
+    assert {e.target for e in imports if e.source == "adverbs.cli.options"} <= allowed
+    commands = {"adverbs.cli.main", "adverbs.cli.commands", "adverbs.skills.commands.experiment",
+                "adverbs.skills.commands.build_skill", "adverbs.skills.commands.human"}
     assert commands <= set(modules)
     for command in commands:
-        assert any(e.source == command and e.target == "adverbs.options" for e in imports), command
+        assert any(e.source == command and e.target == "adverbs.cli.options"
+                   for e in imports), command
 
 
 def test_the_repl_imports_no_command(imports):
-    targets = {e.target for e in imports if e.source == "adverbs.repl"}
-    assert {"adverbs.printing", "adverbs.console"} <= targets
-    assert not targets & {"adverbs.cli", "adverbs.commands"}, targets
+    targets = {e.target for e in imports if e.source == "adverbs.cli.repl"}
+    assert {"adverbs.console.printing", "adverbs.console.lines"} <= targets
+    assert not targets & {"adverbs.cli.main", "adverbs.cli.commands"}, targets
 
 
 def test_no_module_is_longer_than_400_lines(modules):
     long = {name: length for name, path in modules.items()
-            if name not in NOT_YET_SPLIT
-            and (length := len(path.read_text(encoding="utf-8").splitlines())) > LONGEST_MODULE}
+            if (length := len(path.read_text(encoding="utf-8").splitlines())) > LONGEST_MODULE}
     assert not long, f"modules over {LONGEST_MODULE} lines: {long}"
 
 

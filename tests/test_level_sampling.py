@@ -8,7 +8,7 @@ from collections import Counter
 import numpy as np
 import pytest
 
-from adverbs.skills.tasks import get_task
+from adverbs.skills.tasks.registry import get_task
 
 
 @pytest.mark.parametrize("task_name", ["ball-throw", "fetch-slide"])

@@ -19,10 +19,10 @@ import sklearn
 
 from adverbs import load_grammar
 from adverbs.errors import ModelFileError
-from adverbs.grounding import (REGRESSORS, AdverbGrounding, GroundingError, RefitWarning,
+from adverbs.grounding.estimator import (REGRESSORS, AdverbGrounding, GroundingError, RefitWarning,
                                load_grounding, regressor_params)
 from adverbs.skills.ball_throw.task import make_task
-from adverbs.skills.labels import fit_grounding, generate_pairs, training_arrays
+from adverbs.skills.labels.labelled import fit_grounding, generate_pairs, training_arrays
 
 GRAMMAR = load_grammar("ball-throw")
 
@@ -207,8 +207,8 @@ def test_a_refit_that_differs_from_the_saved_model_is_reported(tmp_path, saved):
 # Saving ----------------------------------------------------------------------------------------
 
 def test_saving_is_atomic_and_refuses_what_it_cannot_record(tmp_path, setting, saved, monkeypatch):
-    import adverbs.atomic
-    import adverbs.regressors
+    import adverbs.io.atomic
+    import adverbs.grounding.regressors
 
     grounding, path = saved
     target = tmp_path / "keep.model"
@@ -219,7 +219,7 @@ def test_saving_is_atomic_and_refuses_what_it_cannot_record(tmp_path, setting, s
         raise KeyboardInterrupt
 
     with monkeypatch.context() as patch:
-        patch.setattr(adverbs.atomic.os, "fsync", interrupted)
+        patch.setattr(adverbs.io.atomic.os, "fsync", interrupted)
         with pytest.raises(KeyboardInterrupt):
             grounding.save(target, phrases=["higher"] * 30)
     assert target.read_bytes() == before and sorted(p.name for p in tmp_path.iterdir()) == ["keep.model"]
@@ -240,7 +240,7 @@ def test_saving_is_atomic_and_refuses_what_it_cannot_record(tmp_path, setting, s
         AdverbGrounding("linear").fit(X, y).save(target)
     with pytest.raises(GroundingError, match="29 phrases for 30 training tuples"):
         grounding.save(target, phrases=["higher"] * 29)
-    monkeypatch.setitem(adverbs.regressors.MAX_REFIT_TUPLES, "mlp", 20)
+    monkeypatch.setitem(adverbs.grounding.regressors.MAX_REFIT_TUPLES, "mlp", 20)
     with pytest.raises(GroundingError, match="a model file of the mlp regressor holds at most 20 "
                                              "tuples .*; this grounding has 30"):
         grounding.save(target)

@@ -14,9 +14,9 @@ import pytest
 
 from adverbs import load_grammar
 from adverbs.errors import ModelFileError
-from adverbs.grounding import load_grounding
+from adverbs.grounding.estimator import load_grounding
 from adverbs.skills.ball_throw.task import make_task
-from adverbs.skills.labels import fit_grounding, generate_pairs
+from adverbs.skills.labels.labelled import fit_grounding, generate_pairs
 
 GRAMMAR = load_grammar("ball-throw")
 
@@ -76,8 +76,8 @@ def _more_pairs(document):
 
 def _gp_of_501_pairs(document):
     """A valid recipe in every other way: its hash and fitted steps match its 501 pairs."""
-    from adverbs.model_file import training_arrays, training_sha256
-    from adverbs.regressors import regressor_params
+    from adverbs.grounding.model_file import training_arrays, training_sha256
+    from adverbs.grounding.regressors import regressor_params
 
     training = document["training"]
     training["pairs"] = (training["pairs"] * 17)[:501]

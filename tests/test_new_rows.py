@@ -11,11 +11,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from adverbs.cli import main
+from adverbs.cli.main import main
 from adverbs.skills import tasks
 from adverbs.skills.ball_throw.task import make_task
 from adverbs.skills.experiment import ExperimentConfig, run_experiment
-from adverbs.skills.search import run_search
+from adverbs.skills.core.search import run_search
 from adverbs.skills.searchers.bayesopt import BayesOpt
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"

@@ -11,7 +11,7 @@ from pathlib import Path
 
 import pytest
 
-from adverbs.atomic import write_text
+from adverbs.io.atomic import write_text
 from adverbs.skills.human.transcript import read_transcript
 
 

@@ -10,12 +10,12 @@ import numpy as np
 import pytest
 
 from adverbs.skills.ball_throw import render as throw
-from adverbs.skills.core import Outcome
+from adverbs.skills.core.protocols import Outcome
 from adverbs.skills.fetch_slide import render as table
 from adverbs.skills.fetch_slide.table import LEFT, RIGHT, to_picture
 from adverbs.skills.fetch_slide.env import TABLE_X
 from adverbs.skills.human.pictures import Pictures
-from adverbs.skills.tasks import get_task
+from adverbs.skills.tasks.registry import get_task
 
 
 def _drawn(fig):
@@ -236,7 +236,7 @@ def test_the_drawer_gives_the_previous_execution_to_a_renderer_that_draws_it(tmp
 
 
 def test_a_teaching_session_draws_each_step_beside_the_one_before(tmp_path):
-    from adverbs.console import LineReader
+    from adverbs.console.lines import LineReader
     from adverbs.skills.human.fit import simulated_grounding
     from adverbs.skills.human.teach import teach
     from adverbs import load_grammar

@@ -10,8 +10,8 @@ import pytest
 
 from adverbs import load_grammar
 from adverbs.skills.ball_throw.task import make_task
-from adverbs.skills.labels import fit_grounding, generate_pairs
-from adverbs.skills.search import run_search
+from adverbs.skills.labels.labelled import fit_grounding, generate_pairs
+from adverbs.skills.core.search import run_search
 from adverbs.skills.searchers.grid import GridBelief, default_points_per_axis, grid_points
 from adverbs.skills.searchers.levels import (PhraseLevelModel, fit_level_model, grounding_arrays,
                                              pair_arrays, phrase_levels)

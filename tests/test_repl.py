@@ -17,8 +17,8 @@ from pathlib import Path
 import pytest
 
 from adverbs import load_grammar
-from adverbs.cli import main
-from adverbs.repl import PhraseShell, complete, lexicon_phrases
+from adverbs.cli.main import main
+from adverbs.cli.repl import PhraseShell, complete, lexicon_phrases
 
 CHECKOUT = Path(__file__).resolve().parents[1]
 # The installed command, as a user runs it: ``python -m adverbs`` started in the repository would
@@ -219,7 +219,7 @@ class ScriptedReadline:
 def test_the_history_is_replaced_whole_and_a_failure_leaves_no_debris(tmp_path, monkeypatch):
     import tempfile
 
-    from adverbs.history import load_history, save_history
+    from adverbs.console.history import load_history, save_history
 
     scratch = tmp_path / "scratch"
     scratch.mkdir()
@@ -245,7 +245,7 @@ def test_the_history_is_replaced_whole_and_a_failure_leaves_no_debris(tmp_path, 
 
 
 def test_the_repl_and_the_teaching_prompt_share_one_history_file(tmp_path, monkeypatch):
-    from adverbs.console import LineReader
+    from adverbs.console.lines import LineReader
 
     path = tmp_path / "history"
     monkeypatch.setenv("ADVERBS_HISTORY", str(path))

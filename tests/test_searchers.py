@@ -7,7 +7,7 @@ import pytest
 
 from adverbs import load_grammar
 from adverbs.skills.ball_throw.task import make_task
-from adverbs.skills.search import run_search
+from adverbs.skills.core.search import run_search
 from adverbs.skills.searchers import CEM, CMAES, PI2CMA
 from adverbs.skills.searchers.adverb import AdverbSearch
 from adverbs.skills.searchers.pi2cma import clip_eigenvalues, probability_weights

@@ -10,10 +10,10 @@ import pytest
 
 from adverbs import load_grammar
 from adverbs.skills.human.study import StudyPlan
-from adverbs.skills.label_file import (LabelFileError, pair_at, read_label_file,
+from adverbs.skills.labels.label_file import (LabelFileError, pair_at, read_label_file,
                                        read_label_records)
-from adverbs.skills.labels import load_labels
-from adverbs.skills.tasks import get_task
+from adverbs.skills.labels.labelled import load_labels
+from adverbs.skills.tasks.registry import get_task
 
 TASK = get_task("ball-throw")
 GRAMMAR = load_grammar(TASK.grammar)

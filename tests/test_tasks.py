@@ -11,8 +11,8 @@ import re
 
 import pytest
 
-from adverbs.skills.core import Task
-from adverbs.skills.tasks import (TaskLoadError, UnknownTaskError, get_task, register_task,
+from adverbs.skills.core.protocols import Task
+from adverbs.skills.tasks.registry import (TaskLoadError, UnknownTaskError, get_task, register_task,
                                   task_names, task_source)
 
 
@@ -93,7 +93,7 @@ def test_register_task_refuses_what_it_cannot_keep_apart():
 def test_a_task_that_cannot_be_built_is_reported_with_where_it_comes_from(cli):
     register_task("not-a-task", lambda: "a string")
     with pytest.raises(TaskLoadError, match=r"task 'not-a-task' \(from register_task\): .* "
-                                            r"returned a str, not an adverbs.skills.core.Task"):
+                                            r"returned a str, not an adverbs.skills.core.protocols.Task"):
         get_task("not-a-task")
     register_task("misnamed", _plain_throw)
     with pytest.raises(TaskLoadError, match="returned a task named 'plain-throw'"):
@@ -149,7 +149,7 @@ def test_a_renderer_that_cannot_be_made_costs_the_pictures_not_the_session(cli, 
 
 
 def test_an_entry_point_that_cannot_be_loaded_is_reported_with_its_package():
-    from adverbs.skills.tasks import TaskSource, adopt
+    from adverbs.skills.tasks.registry import TaskSource, adopt
 
     missing = TaskSource("ghost", "adverbs-ghost 1.0", target="adverbs_ghost.task:make_task")
     with pytest.raises(TaskLoadError, match=r"task 'ghost' \(from adverbs-ghost 1.0\) is "

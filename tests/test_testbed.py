@@ -17,7 +17,7 @@ import numpy as np
 import pytest
 
 import adverbs
-from adverbs.semantics import normalize
+from adverbs.language.semantics import normalize
 
 TESTBED = Path(__file__).parent / "testbed"
 

@@ -25,8 +25,8 @@ import pytest
 from adverbs import load_grammar
 from adverbs.skills.human.study import StudyPlan
 from adverbs.skills.human.transcript import read_transcript
-from adverbs.skills.label_file import read_label_records
-from adverbs.skills.tasks import get_task
+from adverbs.skills.labels.label_file import read_label_records
+from adverbs.skills.tasks.registry import get_task
 
 ADVERBS = shutil.which("adverbs", path=sysconfig.get_path("scripts"))
 ENV = {**os.environ, "OMP_NUM_THREADS": "1", "ADVERBS_HISTORY": "", "PYTHONUNBUFFERED": "1"}

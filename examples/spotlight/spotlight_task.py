@@ -23,7 +23,7 @@ import numpy as np
 
 from adverbs import load_grammar
 from adverbs.skills.core import Outcome, Task, TaskSpace
-from adverbs.skills.wording import LARGE, SMALL, checked, degree_words, level
+from adverbs.skills.labels.wording import LARGE, SMALL, checked, degree_words, level
 
 GRAMMAR = str(Path(__file__).with_name("spotlight.ccg"))
 TASK_SPACE = TaskSpace(names=("pan", "tilt"), low=(-50.0, 20.0), high=(50.0, 70.0),

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from adverbs.skills.errors import SkillError
+from adverbs.skills.core.errors import SkillError
 
 GRAVITY = 10.0
 WALL_DISTANCE = 1.0

@@ -16,7 +16,7 @@ The legend sits below the panels, never over a throw.
 faded (the picture ``adverbs teach`` shows); :func:`render_pair` draws two executions side by
 side, the first faded in the second panel (the picture ``adverbs label`` shows, asking how the
 second throw differs from the first). Both write a PNG atomically and return its path (through
-:func:`adverbs.skills.plotting.save_png`).
+:func:`adverbs.skills.runtime.plotting.save_png`).
 """
 
 from __future__ import annotations
@@ -29,7 +29,7 @@ import numpy as np
 
 from adverbs.skills.ball_throw.physics import GRAVITY, WALL_DISTANCE
 from adverbs.skills.ball_throw.skill import TASK_SPACE
-from adverbs.skills.plotting import new_figure, save_png
+from adverbs.skills.runtime.plotting import new_figure, save_png
 
 TIME_RANGE = (float(TASK_SPACE.low[0]), float(TASK_SPACE.high[0]))
 HEIGHT_RANGE = (float(TASK_SPACE.low[1]), float(TASK_SPACE.high[1]))

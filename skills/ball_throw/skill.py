@@ -15,7 +15,7 @@ from typing import Sequence
 import numpy as np
 
 from adverbs.skills.ball_throw import physics
-from adverbs.skills.core import Outcome, TaskSpace
+from adverbs.skills.core.protocols import Outcome, TaskSpace
 
 TASK_SPACE = TaskSpace(
     names=("t_goal", "y_goal"), low=(1.0, -15.0), high=(4.0, 15.0), units=("s", "m")
@@ -31,7 +31,7 @@ def launch_velocity(tau: Sequence[float]) -> np.ndarray:
 class BallThrowSkill:
     """Executes a task parameter by throwing the ball and reporting where and when it hit.
 
-    ``execute`` raises :class:`adverbs.skills.core.TaskParameterError` for a τ outside the task
+    ``execute`` raises :class:`adverbs.skills.core.protocols.TaskParameterError` for a τ outside the task
     space.
     """
 

@@ -1,4 +1,4 @@
-"""The Ball-Throw experiment as a :class:`adverbs.skills.core.Task`.
+"""The Ball-Throw experiment as a :class:`adverbs.skills.core.protocols.Task`.
 
 Error: the distance between outcome and target with both coordinates scaled by their range,
 ``‖(r - τ*) / (high - low)‖₂`` (3 s and 30 m), so a second and two metres weigh alike and the
@@ -20,7 +20,7 @@ from functools import lru_cache
 
 import numpy as np
 
-from adverbs.skills.core import Task
+from adverbs.skills.core.protocols import Task
 
 GRAMMAR = "ball-throw"
 CONVERGENCE_ERROR = 1.0 / 60.0
@@ -70,7 +70,7 @@ def make_labeller(noise: float, rng: np.random.Generator):
 
 
 class BallThrowRenderer:
-    """Ball-Throw's pictures and words (the :class:`~adverbs.skills.core.Renderer` protocol),
+    """Ball-Throw's pictures and words (the :class:`~adverbs.skills.core.protocols.Renderer` protocol),
     drawn by :mod:`adverbs.skills.ball_throw.render`."""
 
     def execution(self, outcome, target, path, title=None, previous=None):

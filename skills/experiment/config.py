@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from adverbs.skills.errors import SkillError
+from adverbs.skills.core.errors import SkillError
 
 __all__ = ["ADVERB_METHODS", "REWARD_METHODS", "METHODS", "FLOOR", "STREAMS", "DEFAULT_NOISE",
            "LABELS", "ExperimentConfig", "ExperimentConfigError"]
@@ -44,7 +44,7 @@ class ExperimentConfig:
     numbers of labelled pairs each trial's adverb methods are trained on (the first for the
     table, every one for the labels-needed figure; empty means the Task's own number).
     ``jobs``, ``backend`` (``"local"`` or ``"dask"``) and ``scheduler`` say where the trials
-    run (:mod:`adverbs.skills.parallel`), which never changes the numbers."""
+    run (:mod:`adverbs.skills.runtime.parallel`), which never changes the numbers."""
 
     task: str
     trials: int | None = None

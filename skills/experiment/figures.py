@@ -7,10 +7,10 @@ from pathlib import Path
 
 import numpy as np
 
-from adverbs.skills.core import Task
+from adverbs.skills.core.protocols import Task
 from adverbs.skills.experiment.config import ADVERB_METHODS, FLOOR, LABELS, REWARD_METHODS
-from adverbs.skills.plotting import label_steps, new_figure, save_png
-from adverbs.skills.tasks import get_task
+from adverbs.skills.runtime.plotting import label_steps, new_figure, save_png
+from adverbs.skills.tasks.registry import get_task
 
 __all__ = ["plot_results", "plot_error_curves", "plot_search", "plot_noise", "plot_pairs",
            "representative_trial", "corrections"]
@@ -75,7 +75,7 @@ def plot_results(results: dict, out_dir: str | Path, task: Task | None = None) -
 
     The search figure shows ``results["shown_trial"]`` when set, else
     :func:`representative_trial`. A task adds its own plots through its renderer's
-    ``plots(results, out_dir)`` (the :class:`~adverbs.skills.core.Renderer` protocol), which
+    ``plots(results, out_dir)`` (the :class:`~adverbs.skills.core.protocols.Renderer` protocol), which
     gets ``results`` with that key set.
     """
     task = task or get_task(results["task"])

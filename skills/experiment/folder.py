@@ -1,7 +1,7 @@
 """The output folder of an experiment: its trial journal, the check that a rerun is the same
 run, and the files the run owns there.
 
-``DIR/trials.jsonl`` is a journal (:mod:`adverbs.skills.journal`): its first line holds the
+``DIR/trials.jsonl`` is a journal (:mod:`adverbs.skills.storage.journal`): its first line holds the
 run's settings, ``{"experiment": {...}, "format": "adverbs-experiment-trials", "version": 1}``;
 each further line one finished trial,
 ``{"trial": {...}}``, appended the moment the trial comes back from its worker; after the
@@ -18,7 +18,7 @@ be checked) is refused likewise. At the end of every run the files an earlier ru
 and this one did not redraw (a plot of a method no longer run, or every plot after
 ``--no-plots``) are removed, so the folder shows one run. Only files the journal names are ever
 removed, and only inside the folder. One run at a time writes into a folder: the journal is
-locked while a run writes it (:mod:`adverbs.skills.file_lock`), and a second run is refused
+locked while a run writes it (:mod:`adverbs.skills.storage.file_lock`), and a second run is refused
 naming the process that holds it.
 """
 
@@ -30,10 +30,10 @@ import os
 from pathlib import Path
 from typing import Any, Callable
 
-from adverbs.skills.errors import SkillError
-from adverbs.skills.file_kinds import TRIAL_JOURNAL, check_output_kind
-from adverbs.skills.journal import JournalError, JsonLinesJournal
-from adverbs.skills.journal_lines import split_entries
+from adverbs.skills.core.errors import SkillError
+from adverbs.skills.storage.file_kinds import TRIAL_JOURNAL, check_output_kind
+from adverbs.skills.storage.journal import JournalError, JsonLinesJournal
+from adverbs.skills.storage.journal_lines import split_entries
 
 __all__ = ["JOURNAL", "RESULTS", "ExperimentFolderError", "ExperimentFolder", "fingerprint"]
 

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from adverbs.skills.core import Task
+from adverbs.skills.core.protocols import Task
 from adverbs.skills.experiment.config import ADVERB_METHODS, REWARD_METHODS
 
 __all__ = ["reward_searcher", "adverb_searcher", "ORACLE_COPIES"]

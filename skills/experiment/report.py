@@ -8,8 +8,8 @@ from typing import Sequence
 
 import numpy as np
 
-from adverbs.atomic import write_json
-from adverbs.skills.core import Task
+from adverbs.io.atomic import write_json
+from adverbs.skills.core.protocols import Task
 from adverbs.skills.experiment.config import (ADVERB_METHODS, FLOOR, LABELS, REWARD_METHODS,
                                               ExperimentConfig)
 

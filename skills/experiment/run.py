@@ -25,15 +25,15 @@ from typing import Sequence
 
 import numpy as np
 
-from adverbs.skills.core import Task
+from adverbs.skills.core.protocols import Task
 from adverbs.skills.experiment.config import (ADVERB_METHODS, FLOOR, METHODS, REWARD_METHODS,
                                               STREAMS, ExperimentConfig, ExperimentConfigError)
 from adverbs.skills.experiment.folder import ExperimentFolder, fingerprint
 from adverbs.skills.experiment.methods import adverb_searcher, reward_searcher
 from adverbs.skills.experiment.report import summarise
-from adverbs.skills.parallel import Backend, WorkerLostError, unordered
-from adverbs.skills.search import run_search
-from adverbs.skills.tasks import TaskSource, adopt, task_source
+from adverbs.skills.runtime.parallel import Backend, WorkerLostError, unordered
+from adverbs.skills.core.search import run_search
+from adverbs.skills.tasks.registry import TaskSource, adopt, task_source
 
 __all__ = ["run_experiment", "run_trial", "reward_searcher"]
 
@@ -91,7 +91,7 @@ def run_trial(task: str | TaskSource, index: int, seed: int, noise: Sequence[flo
               keep_trace: bool = True, pairs: Sequence[int] = ()) -> dict:
     """One trial: the same start and target for every method, every noise level.
 
-    ``task`` is a task's name or, in a worker, the :class:`~adverbs.skills.tasks.TaskSource`
+    ``task`` is a task's name or, in a worker, the :class:`~adverbs.skills.tasks.registry.TaskSource`
     the job brought (so a task registered in the parent process is known here too).
 
     ``pairs`` are the numbers of labelled pairs the adverb methods are trained on: the first
@@ -140,7 +140,7 @@ def _adverb_runs(source, task, skill, trial_seq, level, start, target, names, re
                  grounding, n_pairs, keep_trace, kept_paths) -> dict:
     """Every adverb method of ``names`` at one noise level, trained on ``n_pairs`` pairs;
     those in ``kept_paths`` keep their executions and phrases."""
-    from adverbs.skills.labels import fit_grounding, generate_pairs
+    from adverbs.skills.labels.labelled import fit_grounding, generate_pairs
     from adverbs.skills.searchers.levels import fit_level_model
 
     runs = {}
@@ -179,11 +179,11 @@ def _fixed_grounding(config: ExperimentConfig, source: TaskSource, task: Task, r
     if not any(m in ADVERB_METHODS and m != FLOOR for m in methods):
         return None
     if config.model:
-        from adverbs.grounding import load_grounding
+        from adverbs.grounding.estimator import load_grounding
 
         return load_grounding(config.model, grammar=_grammar(source))
     if config.labels:
-        from adverbs.skills.labels import fit_grounding, load_labels
+        from adverbs.skills.labels.labelled import fit_grounding, load_labels
 
         grammar = _grammar(source)
         pairs = load_labels(config.labels, grammar, task.task_space)
@@ -222,7 +222,7 @@ def _settings(config: ExperimentConfig, source: TaskSource, trials: int, regress
 
 def run_experiment(config: ExperimentConfig, progress="stderr", out=None,
                    force: bool = False) -> dict:
-    """Run every trial (through :mod:`adverbs.skills.parallel`) and gather the results.
+    """Run every trial (through :mod:`adverbs.skills.runtime.parallel`) and gather the results.
 
     Progress goes to ``progress`` (a text stream; the default is the current ``sys.stderr``;
     None is silent). With ``out``, each finished trial is kept in ``out/trials.jsonl`` as it
@@ -246,7 +246,7 @@ def run_experiment(config: ExperimentConfig, progress="stderr", out=None,
     if any(not math.isfinite(n) or n < 0 for n in noise):
         raise ValueError(f"noise levels must be non-negative numbers, got {list(noise)}")
     if any(m in ADVERB_METHODS for m in methods) and config.regressor is not None and not config.model:
-        from adverbs.grounding import make_regressor
+        from adverbs.grounding.estimator import make_regressor
 
         make_regressor(regressor)
     pairs = tuple(dict.fromkeys(int(n) for n in config.pairs))

@@ -18,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
-from adverbs.atomic import write_json
+from adverbs.io.atomic import write_json
 
 
 def held_out_accuracy(skill, goals: int, seed: int) -> dict:

@@ -21,7 +21,7 @@ from adverbs.skills.fetch_slide.checkpoint import CheckpointError, open_checkpoi
 from adverbs.skills.fetch_slide.goal_search import (DEMONSTRATIONS, BuildConfig, goal_grid,
                                                     search_goal)
 from adverbs.skills.fetch_slide.skill import FetchSlideSkill
-from adverbs.skills.parallel import Backend, unordered
+from adverbs.skills.runtime.parallel import Backend, unordered
 
 __all__ = ["build", "BuildConfig", "CheckpointError", "DEMONSTRATIONS"]
 
@@ -48,7 +48,7 @@ def build(
 ) -> FetchSlideSkill | None:
     """Search every goal of the grid not in ``checkpoint`` yet, then write the skill to ``out``.
 
-    The goals run on ``backend`` (:mod:`adverbs.skills.parallel`; default ``jobs`` local
+    The goals run on ``backend`` (:mod:`adverbs.skills.runtime.parallel`; default ``jobs`` local
     processes); each goal's search draws from the seed and its index alone, so any backend
     builds the same skill.
     """

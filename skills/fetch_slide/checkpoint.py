@@ -2,7 +2,7 @@
 
 The first line is the build's header (its :class:`~adverbs.skills.fetch_slide.goal_search.
 BuildConfig`), each further line the record of one finished goal (:func:`~adverbs.skills.
-fetch_slide.goal_search.search_goal`), appended through :mod:`adverbs.skills.journal` the
+fetch_slide.goal_search.search_goal`), appended through :mod:`adverbs.skills.storage.journal` the
 moment the goal is done. The checkpoint is locked while a build appends to it, so a second
 build on it is refused naming the first; a file that is not a checkpoint (a label file, a
 model) is refused before anything in it is read or repaired.
@@ -13,10 +13,10 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any, Callable
 
-from adverbs.skills.errors import SkillError
+from adverbs.skills.core.errors import SkillError
 from adverbs.skills.fetch_slide.goal_search import BuildConfig
-from adverbs.skills.file_kinds import check_output_kind
-from adverbs.skills.journal import JournalError, JsonLinesJournal
+from adverbs.skills.storage.file_kinds import check_output_kind
+from adverbs.skills.storage.journal import JournalError, JsonLinesJournal
 
 __all__ = ["CheckpointError", "open_checkpoint"]
 
@@ -49,9 +49,9 @@ def open_checkpoint(
     CheckpointError
         A line is not a JSON object, the header is missing or another build's, or a goal
         record lacks its index or samples (file and line in the message).
-    adverbs.options.OutputPathError
+    adverbs.cli.options.OutputPathError
         The file is not a checkpoint.
-    adverbs.skills.file_lock.FileLockedError
+    adverbs.skills.storage.file_lock.FileLockedError
         Another build is writing it.
     """
     # An unreached goal's best distance is infinite.

@@ -37,7 +37,7 @@ from typing import Sequence
 import numpy as np
 
 from adverbs.skills.fetch_slide.table import picture_axes
-from adverbs.skills.wording import (
+from adverbs.skills.labels.wording import (
     LARGE, SMALL, checked, degree_words, grammar_order, in_grammar_order, level, levels_of,
     omit_one, omit_one_of_many,
 )

@@ -12,7 +12,7 @@ labeller's view (``adverbs label``): the FIRST and the SECOND execution side by 
 with the question, the first puck faded in the second panel. :func:`search_picture` is one
 search (the paper's Fig. 2b) and :func:`accuracy_map` the skill's accuracy.
 
-Every function writes its PNG file atomically (through :func:`adverbs.skills.plotting.save_png`).
+Every function writes its PNG file atomically (through :func:`adverbs.skills.runtime.plotting.save_png`).
 """
 
 from __future__ import annotations
@@ -27,7 +27,7 @@ from adverbs.skills.fetch_slide.table import (FADED_ALPHA, PUCK_COLOUR, VIEW, ad
                                               draw_arrow, draw_puck, draw_strike, draw_table,
                                               draw_target, in_words, picture_axes, to_picture,
                                               to_world)
-from adverbs.skills.plotting import label_steps, new_figure, save_png
+from adverbs.skills.runtime.plotting import label_steps, new_figure, save_png
 
 __all__ = ["table_picture", "pair_picture", "search_picture", "accuracy_map", "describe",
            "describe_target", "describe_step", "table_figure", "pair_figure", "picture_axes",

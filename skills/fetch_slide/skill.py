@@ -28,10 +28,10 @@ from typing import Any, Sequence
 
 import numpy as np
 
-from adverbs.atomic import replacing, write_text
+from adverbs.io.atomic import replacing, write_text
 
-from adverbs.skills.core import Outcome, TaskSpace
-from adverbs.skills.errors import SkillError
+from adverbs.skills.core.protocols import Outcome, TaskSpace
+from adverbs.skills.core.errors import SkillError
 from adverbs.skills.fetch_slide import dmp
 from adverbs.skills.fetch_slide.env import PUCK_START, Episode, FetchSlide, process_env
 

@@ -1,4 +1,4 @@
-"""The Fetch Slide experiment as a :class:`adverbs.skills.core.Task`.
+"""The Fetch Slide experiment as a :class:`adverbs.skills.core.protocols.Task`.
 
 Task space: the puck goal ``tau = (x, y)`` in metres
 (:data:`adverbs.skills.fetch_slide.skill.TASK_SPACE`); an execution's result is where the puck came
@@ -18,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
-from adverbs.skills.core import Task
+from adverbs.skills.core.protocols import Task
 from adverbs.skills.fetch_slide.env import SUCCESS_RADIUS
 
 GRAMMAR = "fetch-slide"
@@ -88,7 +88,7 @@ def plot_search_from_above(results: dict, out_dir: str | Path, method: str = "as
 
 
 class FetchSlideRenderer:
-    """Fetch Slide's pictures and words (the :class:`~adverbs.skills.core.Renderer` protocol):
+    """Fetch Slide's pictures and words (the :class:`~adverbs.skills.core.protocols.Renderer` protocol):
     the table seen from above, drawn by :mod:`adverbs.skills.fetch_slide.render`, and the
     search seen from above as the experiment's own plot."""
 

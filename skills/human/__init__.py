@@ -11,6 +11,6 @@
 - :mod:`adverbs.skills.human.fit`: groundings from any label file;
 - :mod:`adverbs.skills.human.agreement`: ``adverbs agreement``, label files compared pair by pair;
 - :mod:`adverbs.skills.human.answers`, :mod:`adverbs.skills.human.pictures`: what a person's
-  lines mean, what is shown (lines are read through :mod:`adverbs.console`, what is kept is
-  written through :mod:`adverbs.skills.journal`).
+  lines mean, what is shown (lines are read through :mod:`adverbs.console.lines`, what is kept is
+  written through :mod:`adverbs.skills.storage.journal`).
 """

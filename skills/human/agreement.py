@@ -1,7 +1,7 @@
 """How far people's labels agree, pair by pair: the files of ``adverbs label`` joined on ``pair``.
 
 Files labelled with the same task and seed hold answers about the same pairs ``(τ, τ')`` (pair
-``i`` is the ``i``-th draw of the seed, :func:`adverbs.skills.label_file.pair_sequence`). For each
+``i`` is the ``i``-th draw of the seed, :func:`adverbs.skills.labels.label_file.pair_sequence`). For each
 file and a reference (the simulated person, say), the pairs both answered are split into those both
 gave a phrase for and those one side or both called "same" (the ``# {"same": true}`` comment
 lines). Every phrase is parsed through the task's grammar; on each axis a phrase has a *signed
@@ -23,9 +23,9 @@ from pathlib import Path
 
 import numpy as np
 
-from adverbs.skills.core import Task
+from adverbs.skills.core.protocols import Task
 from adverbs.skills.human.agreement_formats import agreement_csv, format_agreement
-from adverbs.skills.label_file import LabelFileError, read_label_records
+from adverbs.skills.labels.label_file import LabelFileError, read_label_records
 
 __all__ = ["PairAnswers", "read_pair_answers", "signed_levels", "compare_answers",
            "self_agreement", "agreement_report", "format_agreement", "agreement_csv"]
@@ -60,7 +60,7 @@ def read_pair_answers(path: str | Path, task: Task, grammar, seed: int | None = 
                       reference: str | None = None) -> PairAnswers:
     """Read a label file written by ``adverbs label`` for ``task``, without changing it.
 
-    Every line is checked as :func:`adverbs.skills.label_file.read_label_file` checks it for
+    Every line is checked as :func:`adverbs.skills.labels.label_file.read_label_file` checks it for
     ``adverbs fit`` (so a pair answered twice is refused alike); here every answer must also
     carry its pair number and seed, the file's grammar must be the task's and its seed the
     reference's.

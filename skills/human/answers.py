@@ -65,7 +65,7 @@ def interpret(text: str, grammar) -> Answer:
 
 def explain(text: str, error: AdverbError, indent: str = "  ") -> str:
     """The parser's message for a rejected phrase, with a caret under the column."""
-    from adverbs.printing import format_error
+    from adverbs.console.printing import format_error
 
     return "\n".join(indent + line for line in format_error(text, error).split("\n"))
 

@@ -1,8 +1,8 @@
 """Groundings from label files, and the grounding a teaching session starts with.
 
 A grounding fitted here is the same estimator the experiments fit
-(:func:`adverbs.skills.labels.fit_grounding`), trained on any label file, simulated or written by
-people with ``adverbs label``, and saved with :meth:`adverbs.grounding.AdverbGrounding.save`,
+(:func:`adverbs.skills.labels.labelled.fit_grounding`), trained on any label file, simulated or written by
+people with ``adverbs label``, and saved with :meth:`adverbs.grounding.estimator.AdverbGrounding.save`,
 which records the grammar's axes so that the model refuses to load against another grammar.
 """
 
@@ -12,8 +12,8 @@ from pathlib import Path
 
 import numpy as np
 
-from adverbs.skills.core import Task
-from adverbs.skills.labels import fit_grounding, generate_pairs, load_labels
+from adverbs.skills.core.protocols import Task
+from adverbs.skills.labels.labelled import fit_grounding, generate_pairs, load_labels
 
 DEFAULT_LABEL_SEED = 0
 
@@ -30,7 +30,7 @@ def fit_label_file(task: Task, grammar, labels: str | Path, regressor: str | Non
 
     Raises
     ------
-    adverbs.skills.labels.LabelFileError
+    adverbs.skills.labels.labelled.LabelFileError
         The file is unreadable, malformed, labelled for another grammar's axes or holds a
         phrase the grammar rejects (the message names the file and line).
     """
@@ -79,7 +79,7 @@ def holdout_errors(task: Task, grammar, pairs, regressor: str | None = None, fol
     """
     from sklearn.model_selection import KFold
 
-    from adverbs.skills.labels import training_arrays
+    from adverbs.skills.labels.labelled import training_arrays
 
     if holdout_skipped(pairs, folds):
         return None

@@ -2,11 +2,11 @@
 
 The pairs come from the seed alone: pair ``i`` is the ``i``-th draw of two task parameters
 ``(τ, τ')`` uniformly from the task space with ``numpy.random.default_rng(seed)``
-(:func:`adverbs.skills.label_file.pair_sequence`), so every person and every rerun with the
+(:func:`adverbs.skills.labels.label_file.pair_sequence`), so every person and every rerun with the
 same seed sees the same pairs in the same order. Both are executed, the person sees the two
 outcomes side by side and says how the second differs from the first.
 
-The label file is the JSON Lines format of :mod:`adverbs.skills.label_file` (``phrase``,
+The label file is the JSON Lines format of :mod:`adverbs.skills.labels.label_file` (``phrase``,
 ``tau``, ``tau_prime``, ``delta``, ``grammar``, ``axes``, ``pair``, ``seed``, ``labeller``,
 ``labelled_at``), written through :class:`~adverbs.skills.human.label_session.LabelSession`:
 each label is appended and fsynced the moment it is given, so Ctrl-C or the end of input loses
@@ -30,7 +30,7 @@ such as ``# {"pair": 40, "note": "skip this one"}``) is kept and decides nothing
 
 *Resuming.* A rerun with the same file reads it, drops a last line that a crash cut short (a
 record begun by this command; any other text without a line end is kept and the file refused,
-see :mod:`adverbs.skills.journal`), checks that the file is a label file of the same grammar and
+see :mod:`adverbs.skills.storage.journal`), checks that the file is a label file of the same grammar and
 seed, and goes on with the first pair of the sequence it holds no answer for, until N labels
 are there.
 """
@@ -41,12 +41,12 @@ import sys
 from pathlib import Path
 from typing import IO
 
-from adverbs.console import LineReader, UndecodableLineError
-from adverbs.skills.core import Task
+from adverbs.console.lines import LineReader, UndecodableLineError
+from adverbs.skills.core.protocols import Task
 from adverbs.skills.human.answers import explain, interpret
 from adverbs.skills.human.label_session import LabelSession, Shown
 from adverbs.skills.human.pictures import Pictures
-from adverbs.skills.label_file import pair_at, pair_sequence
+from adverbs.skills.labels.label_file import pair_at, pair_sequence
 
 __all__ = ["label", "pair_sequence", "pair_at", "QUESTION", "INSTRUCTIONS", "said_undone"]
 
@@ -95,7 +95,7 @@ def label(
     ----------
     wait : bool
         When another process is writing ``path``, wait for it to end (saying so on
-        ``stderr``) instead of raising :class:`~adverbs.skills.file_lock.FileLockedError`.
+        ``stderr``) instead of raising :class:`~adverbs.skills.storage.file_lock.FileLockedError`.
     labeller : Labeller, optional
         A simulated person answering in place of ``reader`` (its ``None`` means "same").
     who : str

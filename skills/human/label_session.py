@@ -7,7 +7,7 @@ the first (or waits), and every method that changes the file appends its record 
 file's first one, the study record) and returns once it is on disk (a rejected attempt
 within a second).
 
-Records (see :mod:`adverbs.skills.label_file` for the fields a reader checks)::
+Records (see :mod:`adverbs.skills.labels.label_file` for the fields a reader checks)::
 
     # {"kind": "study", "order": "shuffled", "labeller": "P01", "seed": 0, "block": 30,
        "repeat_every": 10, "at": "..."}
@@ -39,12 +39,12 @@ from typing import Any, Callable
 
 import numpy as np
 
-from adverbs.skills.core import TaskSpace
-from adverbs.skills.file_kinds import check_output_kind
+from adverbs.skills.core.protocols import TaskSpace
+from adverbs.skills.storage.file_kinds import check_output_kind
 from adverbs.skills.human.answers import error_record
 from adverbs.skills.human.study import StudyPlan, plain_plan
-from adverbs.skills.journal import JournalError, JsonLinesJournal, now
-from adverbs.skills.label_file import (REJECTED, REPEAT, WITHDRAWN, LabelAnswer, LabelFileError,
+from adverbs.skills.storage.journal import JournalError, JsonLinesJournal, now
+from adverbs.skills.labels.label_file import (REJECTED, REPEAT, WITHDRAWN, LabelAnswer, LabelFileError,
                                        LabelRecords, pair_at, read_label_records)
 
 __all__ = ["LabelSession", "Shown", "answered_pairs"]
@@ -167,9 +167,9 @@ class LabelSession:
 
         Raises
         ------
-        adverbs.options.OutputPathError
+        adverbs.cli.options.OutputPathError
             The file is not a label file (a model, a transcript, text).
-        adverbs.skills.file_lock.FileLockedError
+        adverbs.skills.storage.file_lock.FileLockedError
             Another process writes it and ``wait`` is false.
         LabelFileError
             A line is malformed, of other axes or another seed, answers a pair twice, or the

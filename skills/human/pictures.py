@@ -1,13 +1,13 @@
 """The pictures a person judges, drawn by the task's own renderer.
 
-A :class:`~adverbs.skills.core.Task` names its renderer in ``task.renderer``, a callable that
-returns an object of the :class:`~adverbs.skills.core.Renderer` protocol: ``execution(outcome,
+A :class:`~adverbs.skills.core.protocols.Task` names its renderer in ``task.renderer``, a callable that
+returns an object of the :class:`~adverbs.skills.core.protocols.Renderer` protocol: ``execution(outcome,
 target, path, title=None)`` (one execution beside the target, ``target`` possibly ``None``),
 ``pair(first, second, path, title=None)`` (two executions side by side, the second to be
 described relative to the first), and optionally ``describe(outcome)``,
 ``describe_target(target)`` and ``describe_step(delta)``, one line in words each. An
 ``execution`` that takes a ``previous`` keyword is given the execution before (an
-:class:`~adverbs.skills.core.Outcome`), which it draws faded; one that does not is called
+:class:`~adverbs.skills.core.protocols.Outcome`), which it draws faded; one that does not is called
 without it. A task without a renderer works in text.
 
 A picture that cannot be drawn costs the person the picture, never the session: the failure is
@@ -24,8 +24,8 @@ from typing import IO, Any, Sequence
 
 import numpy as np
 
-from adverbs.atomic import write_bytes
-from adverbs.skills.core import Outcome, Task, TaskSpace
+from adverbs.io.atomic import write_bytes
+from adverbs.skills.core.protocols import Outcome, Task, TaskSpace
 
 DESCRIBE_FAILURES = (ValueError, TypeError, LookupError, ArithmeticError)
 """What a renderer's ``describe`` raises for a result it cannot put into words (a result of

@@ -1,7 +1,7 @@
 """The order a participant sees the pairs in, and which pairs they see twice.
 
 *An order of their own.* Every participant labelling with one seed answers about the same pairs
-(:func:`adverbs.skills.label_file.pair_sequence`), so their files join on ``pair``; shown in the
+(:func:`adverbs.skills.labels.label_file.pair_sequence`), so their files join on ``pair``; shown in the
 seed's order, every participant would also meet them in the same order, and what is learnt
 along the way (the first pairs judged while still unsure, the later ones tired) would fall on
 the same pairs for everyone. With ``order="shuffled"`` the sequence is cut into blocks of
@@ -15,7 +15,7 @@ shows the pairs left in the same order.
 every ``k``-th label the next pair shown is one labelled before, drawn from the same seed and
 name among the pairs labelled and not yet repeated, never the one just labelled. The person is
 not told which pairs are repeats; the answer is kept as a ``repeat`` record
-(:mod:`adverbs.skills.label_file`) and counts toward no label, so 30 labels with ``k = 10`` take
+(:mod:`adverbs.skills.labels.label_file`) and counts toward no label, so 30 labels with ``k = 10`` take
 33 answers (more with "same"). ``adverbs agreement`` compares each repeat with the first answer:
 a person's agreement with themselves.
 
@@ -34,8 +34,8 @@ from typing import Any
 
 import numpy as np
 
-from adverbs.skills.journal import now
-from adverbs.skills.label_file import STUDY, LabelFileError
+from adverbs.skills.storage.journal import now
+from adverbs.skills.labels.label_file import STUDY, LabelFileError
 
 __all__ = ["StudyPlan", "ORDERS", "REPEAT_EVERY", "plain_plan"]
 

@@ -30,8 +30,8 @@ from typing import IO, Any
 
 import numpy as np
 
-from adverbs.console import LineReader, UndecodableLineError
-from adverbs.skills.core import Task
+from adverbs.console.lines import LineReader, UndecodableLineError
+from adverbs.skills.core.protocols import Task
 from adverbs.skills.human.answers import example_phrases, explain
 from adverbs.skills.human.teaching import TeachingSession
 from adverbs.skills.human.transcript import ENDED_WELL, Transcript

@@ -28,8 +28,8 @@ from typing import IO, Any
 import numpy as np
 
 from adverbs import AdverbError
-from adverbs.console import UndecodableLineError
-from adverbs.skills.core import Outcome, Task
+from adverbs.console.lines import UndecodableLineError
+from adverbs.skills.core.protocols import Outcome, Task
 from adverbs.skills.human.answers import error_record, interpret, reading_record
 from adverbs.skills.human.pictures import Pictures
 from adverbs.skills.human.transcript import Transcript, TranscriptError
@@ -80,7 +80,7 @@ class TeachingSession:
 
     Raises
     ------
-    TranscriptError, adverbs.skills.file_lock.FileLockedError
+    TranscriptError, adverbs.skills.storage.file_lock.FileLockedError
         From :meth:`Transcript.open`, or when a continued session's steps are not those the
         grounding gives.
     """

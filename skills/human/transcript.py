@@ -1,6 +1,6 @@
 """The transcript of a teaching session: a journal of everything shown and said, resumable.
 
-``DIR/transcript.jsonl`` is a journal (:mod:`adverbs.skills.journal`): one JSON record a line,
+``DIR/transcript.jsonl`` is a journal (:mod:`adverbs.skills.storage.journal`): one JSON record a line,
 each appended and fsynced the moment it happens, so writing it costs the same for the
 4,000th line typed as for the first, and an interruption keeps everything said. The session
 folder is locked while a session writes it. Records, by ``kind``::
@@ -41,9 +41,9 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
-from adverbs.skills.errors import SkillError
-from adverbs.skills.file_kinds import check_output_kind
-from adverbs.skills.journal import JournalError, JsonLinesJournal, now, read_journal
+from adverbs.skills.core.errors import SkillError
+from adverbs.skills.storage.file_kinds import check_output_kind
+from adverbs.skills.storage.journal import JournalError, JsonLinesJournal, now, read_journal
 
 __all__ = ["Transcript", "TranscriptError", "read_transcript", "TRANSCRIPT", "FORMAT",
            "VERSION", "ENDED_WELL"]
@@ -173,7 +173,7 @@ class Transcript:
             The folder holds a finished session, one with other settings (the message says
             which and how to continue it), pictures of a session without its transcript, or
             a transcript of an earlier version.
-        adverbs.skills.file_lock.FileLockedError
+        adverbs.skills.storage.file_lock.FileLockedError
             Another session is writing the folder.
         """
         folder = Path(folder)

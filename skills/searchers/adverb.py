@@ -45,7 +45,7 @@ class AdverbSearch(PhraseSearch):
 
     Parameters
     ----------
-    grounding : fitted :class:`adverbs.grounding.AdverbGrounding`
+    grounding : fitted :class:`adverbs.grounding.estimator.AdverbGrounding`
         Λ over ``[τ, l]``: ``step(τ, l)`` keeps ``τ`` in the task space, ``predict(X,
         clip=False)`` gives unclipped steps for many rows; ``low`` and ``high`` bound the
         task space.

@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from adverbs.skills.core import TaskSpace
+from adverbs.skills.core.protocols import TaskSpace
 
 __all__ = ["GridBelief", "grid_points", "default_points_per_axis"]
 

@@ -37,7 +37,7 @@ from sklearn.exceptions import ConvergenceWarning
 from sklearn.linear_model import LogisticRegression
 from threadpoolctl import threadpool_limits
 
-from adverbs.semantics import SCALE_OF_MAXIMUM
+from adverbs.language.semantics import SCALE_OF_MAXIMUM
 
 __all__ = ["PhraseLevelModel", "phrase_levels", "pair_arrays", "grounding_arrays",
            "fit_level_model", "MAGNITUDES", "LEVELS"]

@@ -31,7 +31,7 @@ from typing import Any, Callable, Sequence
 
 import numpy as np
 
-from adverbs.skills.core import TaskSpace
+from adverbs.skills.core.protocols import TaskSpace
 from adverbs.skills.searchers.grid import GridBelief, default_points_per_axis
 from adverbs.skills.searchers.levels import phrase_levels
 from adverbs.skills.searchers.told_phrases import PhraseSearch

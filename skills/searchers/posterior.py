@@ -27,7 +27,7 @@ from typing import Any, Sequence
 
 import numpy as np
 
-from adverbs.skills.core import TaskSpace
+from adverbs.skills.core.protocols import TaskSpace
 from adverbs.skills.searchers.grid import GridBelief
 from adverbs.skills.searchers.levels import LEVELS, TOP, phrase_levels
 from adverbs.skills.searchers.told_phrases import PhraseSearch

@@ -20,7 +20,7 @@ from pathlib import Path
 from typing import IO, Any
 
 from adverbs import AdverbError
-from adverbs.skills.core import Task
+from adverbs.skills.core.protocols import Task
 from adverbs.skills.human.answers import interpret
 from adverbs.skills.human.label import QUESTION, said_undone
 from adverbs.skills.human.label_session import LabelSession

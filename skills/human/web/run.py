@@ -14,7 +14,7 @@ import time
 from pathlib import Path
 from typing import IO, Callable
 
-from adverbs.skills.core import Task
+from adverbs.skills.core.protocols import Task
 from adverbs.skills.human.label_session import LabelSession
 from adverbs.skills.human.teaching import TeachingSession
 from adverbs.skills.human.web.app import PageApp

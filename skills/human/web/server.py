@@ -27,7 +27,7 @@ from importlib import resources
 from typing import Any
 from urllib.parse import parse_qs, unquote, urlsplit
 
-from adverbs.skills.errors import SkillError
+from adverbs.skills.core.errors import SkillError
 
 __all__ = ["PageServer", "Answer", "NotFound", "WebError", "static_file", "STATIC_TYPES"]
 

@@ -2,7 +2,7 @@
 
 On each axis the difference, as a fraction of the task space's range, gets a level against the
 thresholds (5 %, 20 %, 40 %): nothing to say, "a little", the bare adverb, "much"
-(:func:`adverbs.skills.wording.level`). Brightness is said as "brighter"/"dimmer"; a lower
+(:func:`adverbs.skills.labels.wording.level`). Brightness is said as "brighter"/"dimmer"; a lower
 colour temperature is "warmer". Noise ``σ``: the person misjudges each difference by a factor
 ``exp(σ ε)`` plus ``σ`` times the no-word width, and with probability ``σ / 2`` leaves out one
 of two axes that both deserve a word.
@@ -14,7 +14,7 @@ from typing import Sequence
 
 import numpy as np
 
-from adverbs.skills.wording import (LARGE, SMALL, checked, degree_words, in_grammar_order, level,
+from adverbs.skills.labels.wording import (LARGE, SMALL, checked, degree_words, in_grammar_order, level,
                                     omit_one)
 
 from adverbs_lamp.skill import TASK_SPACE

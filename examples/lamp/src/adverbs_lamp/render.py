@@ -4,7 +4,7 @@
 ``execution`` and ``pair`` draw what ``adverbs teach`` and ``adverbs label`` show, ``describe``
 and ``describe_target`` put a light into words, and ``plots`` adds the lamp's own figure to an
 experiment's (the shown trial's adverb search, each execution drawn in the colour of its light).
-Figures are written through :func:`adverbs.skills.plotting.save_png`, whole or not at all.
+Figures are written through :func:`adverbs.skills.runtime.plotting.save_png`, whole or not at all.
 """
 
 from __future__ import annotations
@@ -15,7 +15,7 @@ from typing import Sequence
 
 import numpy as np
 
-from adverbs.skills.plotting import new_figure, save_png
+from adverbs.skills.runtime.plotting import new_figure, save_png
 
 from adverbs_lamp.skill import TASK_SPACE
 

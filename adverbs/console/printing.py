@@ -1,0 +1,279 @@
+"""Printers for readings, errors, grammars and lexicons: each returns a string or a JSON dict.
+
+The JSON object of a parsed phrase (``adverbs parse --json``, one object a line)::
+
+    {"phrase": "a little higher and much more to the left",
+     "grammar": "fetch-slide",
+     "axes": ["vertical", "horizontal"],
+     "raw": [1, -3],                     # numbers: int when integral, else float
+     "normalized": [0.3333333333333333, -1.0],   # always floats
+     "exact": {"raw": ["1", "-3"], "normalized": ["1/3", "-1"]},   # exact fractions as text
+     "meaning": "1·higher + 3·left",
+     "tokens": [{"text": "a little", "column": 1, "category": "(S\\\\S)/(S\\\\S)"}, ...],
+     "derivation": {"category": ..., "rule": ..., "meaning": ..., "children": [...]}}
+
+Raw values are on the paper's scale (a bare adverb 2, a small degree 1, a large one 3), so they
+are plain integers for almost every phrase; a stacked degree ("much much higher" = 9/2) gives a
+float, exact in binary for the shipped scales, and ``exact`` always holds the fractions as
+``"a/b"`` text for consumers that need exact values. A rejected phrase gives::
+
+    {"phrase": "higer", "error": {"type": "UnknownWordError", "message": "...", "column": 1,
+                                  "suggestions": ["higher"]}}
+
+and a phrase with several readings of different meaning gives the error
+``AmbiguousPhraseError`` plus ``"readings": [<one object as above per reading>]``.
+
+Text from files and from people (a phrase or a labeller's name in a label file, a word of a
+grammar file, a line typed) can hold characters a terminal obeys rather than shows: ESC and
+the CSI and OSC sequences it starts (colours, window titles, hyperlinks, the clipboard), the C1
+controls, carriage returns, and the bidirectional overrides that show text in another order
+than it is stored. :func:`escape_controls` writes each as a ``\\uXXXX`` escape; the command
+line passes everything it prints through it (:class:`adverbs.console.lines.EscapingStream`), so no
+printer has to remember. The escape is the JSON one, so a JSON answer stays JSON of the same
+value.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import re
+from fractions import Fraction
+from typing import Sequence
+
+from adverbs.language.derivation import describe_meaning
+from adverbs.errors import AdverbError, AmbiguousPhraseError
+
+
+# Terminal safety ----------------------------------------------------------------------------
+
+# C0 controls but tab and line feed, DEL, C1, the bidirectional marks, embeddings, overrides
+# and isolates, and the line and paragraph separators.
+_CONTROLS = re.compile("[\x00-\x08\x0b-\x1f\x7f-\x9f\u061c\u200e\u200f\u2028-\u202e"
+                       "\u2066-\u2069]")
+
+
+def _escape(match: re.Match) -> str:
+    return f"\\u{ord(match.group()):04x}"
+
+
+def escape_controls(text: str) -> str:
+    """``text`` with every character a terminal would obey written as ``\\uXXXX``.
+
+    Tabs and line feeds stay; so does one carriage return ending ``text``, which brings the
+    cursor back for a progress line and can overwrite nothing. The escapes are plain ASCII,
+    so escaping twice changes nothing.
+    """
+    if text.endswith("\r"):
+        return _CONTROLS.sub(_escape, text[:-1]) + "\r"
+    return _CONTROLS.sub(_escape, text)
+
+
+# Numbers ------------------------------------------------------------------------------------
+
+def fraction_text(value) -> str:
+    """``1/3``, ``-3``, ``9/2``: an exact value as text."""
+    value = Fraction(value)
+    return str(value.numerator) if value.denominator == 1 else f"{value.numerator}/{value.denominator}"
+
+
+def json_number(value) -> int | float:
+    """An exact value as a JSON number: an int when integral, else the nearest float."""
+    value = Fraction(value)
+    return value.numerator if value.denominator == 1 else float(value)
+
+
+# Readings -----------------------------------------------------------------------------------
+
+def reading_tokens(reading) -> list:
+    """The lexical tokens of a reading, from its derivation's leaves."""
+    return list(reading.derivation.leaves())
+
+
+def reading_to_json(grammar, phrase: str, reading) -> dict:
+    """The JSON object of one parsed phrase (see the module docstring)."""
+    return {
+        "phrase": phrase,
+        "grammar": grammar.name,
+        "axes": list(grammar.axes),
+        "raw": [json_number(v) for v in reading.raw],
+        "normalized": [float(v) for v in reading.normalized],
+        "exact": {"raw": [fraction_text(v) for v in reading.raw],
+                  "normalized": [fraction_text(v) for v in reading.normalized]},
+        "meaning": reading.meaning,
+        "tokens": [{"text": leaf.text, "column": leaf.column, "category": str(leaf.category)}
+                   for leaf in reading_tokens(reading)],
+        "derivation": reading.derivation.to_json(),
+    }
+
+
+def error_to_json(phrase: str, error) -> dict:
+    """The JSON object of a rejected phrase."""
+    detail = {"type": type(error).__name__,
+              "message": getattr(error, "message", str(error)),
+              "column": getattr(error, "column", None)}
+    for extra in ("suggestions", "expected"):
+        values = getattr(error, extra, None)
+        if values:
+            detail[extra] = list(values)
+    return {"phrase": phrase, "error": detail}
+
+
+def ambiguity_to_json(grammar, phrase: str, error) -> dict:
+    answer = error_to_json(phrase, error)
+    answer["readings"] = [reading_to_json(grammar, phrase, r) for r in error.readings]
+    return answer
+
+
+def format_vector_table(grammar, reading) -> str:
+    rows = [("axis", "raw", "normalized")]
+    for axis, raw, normalized in zip(grammar.axes, reading.raw, reading.normalized):
+        exact = fraction_text(normalized)
+        shown = exact if Fraction(normalized).denominator == 1 else \
+            f"{exact} = {float(normalized):.3f}"
+        rows.append((axis, fraction_text(raw), shown))
+    return _table(rows, align="<><")
+
+
+def format_tokens(reading) -> str:
+    rows = [("column", "word", "category")]
+    rows += [(str(leaf.column), leaf.text, str(leaf.category)) for leaf in reading_tokens(reading)]
+    return _table(rows, align="><<")
+
+
+def format_reading(grammar, phrase: str, reading, *, show_derivation: bool = True) -> str:
+    """Tokens with categories, derivation, meaning and both vectors, as text."""
+    parts = [f"phrase: {phrase}", "tokens:", _indent(format_tokens(reading))]
+    if show_derivation:
+        parts += ["derivation:", _indent(reading.derivation.to_text())]
+    parts += [f"meaning: {reading.meaning}", "vector:", _indent(format_vector_table(grammar, reading))]
+    return "\n".join(parts)
+
+
+def format_ambiguity(grammar, phrase: str, error, *, show_derivation: bool = True) -> str:
+    readings = list(error.readings)
+    parts = [f"ambiguous: {phrase!r} has {len(readings)} readings with different meanings"]
+    for number, reading in enumerate(readings, 1):
+        parts.append(f"--- reading {number} of {len(readings)}: {reading.meaning}")
+        parts.append(format_reading(grammar, phrase, reading, show_derivation=show_derivation))
+    return "\n".join(parts)
+
+
+def format_error(phrase: str, error) -> str:
+    """The error message, the phrase, and a caret under the column it is about."""
+    message = getattr(error, "message", str(error))
+    lines = [f"error: {message} ({type(error).__name__})"]
+    column = getattr(error, "column", None)
+    if column is not None and phrase.isprintable():
+        lines.append(f"  {phrase}")
+        lines.append("  " + " " * (column - 1) + f"^ column {column}")
+    elif column is not None:
+        lines.append(f"  {phrase!r}: column {column}")
+    return "\n".join(lines)
+
+
+def answer_phrase(grammar, phrase: str, *, as_json: bool, show_derivation: bool = True
+                  ) -> tuple[str, bool]:
+    """Parse one phrase; return the text to print and whether it was accepted (the answer of
+    ``adverbs parse`` and of the REPL to a phrase).
+
+    A phrase with several readings of different meaning is shown with all its readings and
+    counts as rejected, since no single vector can be handed on.
+    """
+    try:
+        readings = grammar.parse_all(phrase)
+        if len(readings) > 1:
+            raise AmbiguousPhraseError(
+                f"{len(readings)} readings with different meanings", phrase, 1, readings)
+        reading = readings[0] if readings else grammar.parse(phrase)
+    except AmbiguousPhraseError as error:
+        if as_json:
+            return json.dumps(ambiguity_to_json(grammar, phrase, error),
+                              ensure_ascii=False), False
+        return format_ambiguity(grammar, phrase, error, show_derivation=show_derivation), False
+    except AdverbError as error:
+        if as_json:
+            return json.dumps(error_to_json(phrase, error), ensure_ascii=False), False
+        return format_error(phrase, error), False
+    if as_json:
+        return json.dumps(reading_to_json(grammar, phrase, reading), ensure_ascii=False), True
+    return format_reading(grammar, phrase, reading, show_derivation=show_derivation), True
+
+
+# Grammars -----------------------------------------------------------------------------------
+
+def format_grammar_line(grammar) -> str:
+    axes = ", ".join(f"{axis} ({grammar.poles[axis][0]}/{grammar.poles[axis][1]})"
+                     for axis in grammar.axes)
+    return f"grammar {grammar.name}: axes {axes}"
+
+
+def grammar_to_json(grammar) -> dict:
+    return {"name": grammar.name, "axes": list(grammar.axes),
+            "poles": {axis: list(grammar.poles[axis]) for axis in grammar.axes},
+            "verbs": list(grammar.verbs)}
+
+
+def format_grammar_list(grammars: Sequence) -> str:
+    lines = []
+    for grammar in grammars:
+        lines.append(grammar.name)
+        axes = ", ".join(f"{axis} (+{grammar.poles[axis][0]} / -{grammar.poles[axis][1]})"
+                         for axis in grammar.axes)
+        lines.append(f"  axes:  {axes}")
+        lines.append(f"  verbs: {', '.join(grammar.verbs) if grammar.verbs else '(none)'}")
+    return "\n".join(lines)
+
+
+def format_axes(grammar) -> str:
+    rows = [("#", "axis", "positive", "negative")]
+    for number, axis in enumerate(grammar.axes, 1):
+        positive, negative = grammar.poles[axis]
+        rows.append((str(number), axis, f"+ {positive}", f"- {negative}"))
+    return f"axes of {grammar.name}, in vector order:\n" + _indent(_table(rows, align="><<<"))
+
+
+def source_text(source) -> str:
+    """``file:line`` of an entry, the file relative to the working folder when inside it."""
+    path, line = source
+    relative = os.path.relpath(path) if os.path.isabs(path) else path
+    shown = path if relative.startswith("..") else relative
+    return f"{shown}:{line}"
+
+
+def format_lexicon(grammar, only: str | None = None) -> str:
+    """Every entry (or those whose words contain ``only``): words, category, meaning, source."""
+    rows = [("words", "category", "meaning", "source")]
+    needle = only.lower() if only else None
+    for entry in grammar.lexicon:
+        text = " ".join(entry.words).replace(" ,", ",")
+        if needle and needle not in text.lower():
+            continue
+        meaning = describe_meaning(entry.meaning, grammar.axes, grammar.poles)
+        rows.append((text, str(entry.category), meaning, source_text(entry.source)))
+    if len(rows) == 1:
+        return f"no lexicon entry contains {only!r}"
+    return _table(rows, align="<<<<")
+
+
+def load_with_extras(load_grammar, spec: str, extras: Sequence[str]):
+    """``load_grammar(spec)``, with extra axis files when there are any."""
+    if extras:
+        return load_grammar(spec, extra=list(extras))
+    return load_grammar(spec)
+
+
+# Layout -------------------------------------------------------------------------------------
+
+def _table(rows, align: str) -> str:
+    widths = [max(len(row[i]) for row in rows) for i in range(len(rows[0]))]
+    lines = []
+    for row in rows:
+        cells = [cell.rjust(width) if how == ">" else cell.ljust(width)
+                 for cell, width, how in zip(row, widths, align)]
+        lines.append("  ".join(cells).rstrip())
+    return "\n".join(lines)
+
+
+def _indent(text: str, by: str = "  ") -> str:
+    return "\n".join(by + line if line else line for line in text.split("\n"))

@@ -1,0 +1,235 @@
+r"""Reading grammar files (``*.ccg``) into statements, with file, line and column on every fault.
+
+The format, one statement a line, ``#`` starts a comment::
+
+    grammar fetch-slide                     # the grammar's name
+    include core                            # another file: a shipped name or a relative path
+    axis vertical: higher / lower           # an axis and its (positive, negative) pole words
+    start S, S\S                            # root categories (core)
+    coordinate S\S                          # categories a coordinator joins (core)
+    trailing ".", "!", "?"                  # punctuation ignored at the end of a phrase (core)
+    refuse not, never : "why"               # words refused with a reason of their own
+    filler please, "can you"                # words that add nothing and are dropped
+    higher, "further up" := S\S {vertical +2}   # lexicon entry: words := category {meaning}
+    override "too far" := (S\S)[d] {vertical -2}  # replace the entries for these words
+
+A word list holds bare words or quoted phrases (``"to the left"``, ``","``). A meaning is one of
+``{AXIS ±N, ...}`` (a displacement on the paper's scale), ``{scale Q}`` (a degree word; Q an
+integer or a fraction such as ``1/2``, negative for a word that flips the direction such as
+"too" or "less"), ``{verb}`` (a skill verb), ``{conj}`` (a coordinator), ``{contrast}`` ("not"
+in "higher, not lower") and ``{frame}`` ("it was" before a description). The same words may
+have entries of several categories; the parser picks one by context (see :mod:`adverbs.parsing.table`).
+An entry of words that an earlier file (the core, say) already has adds a category to them;
+``override`` replaces the earlier entries instead. The file is read by a small LALR
+meta-grammar, so a malformed line gets a :class:`~adverbs.errors.GrammarFileError` naming the
+file, line, column and what was expected.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from fractions import Fraction
+from pathlib import Path
+
+from lark import Lark, Token, Tree
+from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken
+
+from adverbs.language.categories import Category
+from adverbs.errors import CategorySyntaxError, GrammarFileError
+
+META_GRAMMAR = r"""
+start: _NL* (statement _NL+)* statement?
+
+statement: "grammar" NAME                                   -> grammar
+         | "include" NAME                                   -> include
+         | "axis" NAME ":" phrase "/" phrase                -> axis
+         | "start" CATEGORY ("," CATEGORY)*                 -> start_categories
+         | "coordinate" CATEGORY ("," CATEGORY)*            -> coordinate
+         | "trailing" phrase ("," phrase)*                  -> trailing
+         | "refuse" phrase ("," phrase)* ":" STRING         -> refuse
+         | "filler" phrase ("," phrase)*                    -> filler
+         | phrase ("," phrase)* _DEFINES CATEGORY meaning   -> entry
+         | "override" phrase ("," phrase)* _DEFINES CATEGORY meaning -> override
+
+phrase: STRING | WORD
+meaning: "{" term ("," term)* "}"
+term: NAME [NUMBER]
+
+_DEFINES: ":="
+NAME: /[A-Za-z_][A-Za-z0-9_.\-]*/
+WORD: /[^\W\d_][\w']*/
+STRING: /"[^"\n]+"/
+CATEGORY: /[A-Za-z(][A-Za-z0-9_()\[\]\/\\]*/
+NUMBER: /[+-]?[0-9]+(\/[0-9]+)?/
+COMMENT: /#[^\n]*/
+_NL: /(\r?\n)+/
+
+%ignore /[ \t\f]+/
+%ignore COMMENT
+"""
+
+_TERMINAL_NAMES = {
+    "NAME": "a name",
+    "WORD": "a word",
+    "STRING": 'a quoted phrase such as "to the left"',
+    "CATEGORY": r"a category such as S\S",
+    "NUMBER": "a number such as +2 or 1/2",
+    "_NL": "the end of the line",
+    "$END": "the end of the file",
+    "COLON": "':'",
+    "COMMA": "','",
+    "SLASH": "'/'",
+    "LBRACE": "'{'",
+    "RBRACE": "'}'",
+    "_DEFINES": "':='",
+}
+
+_META_PARSER = Lark(META_GRAMMAR, parser="lalr", propagate_positions=False, maybe_placeholders=True)
+
+
+@dataclass(frozen=True)
+class Statement:
+    """One statement of a grammar file."""
+
+    kind: str
+    values: tuple
+    path: str
+    line: int
+    column: int
+
+    @property
+    def source(self) -> tuple[str, int]:
+        return (self.path, self.line)
+
+
+def _readable(expected) -> tuple[str, ...]:
+    names = []
+    for name in sorted(expected):
+        if name.startswith("__ANON"):
+            continue
+        names.append(_TERMINAL_NAMES.get(name, repr(name.lower()) if name.isupper() else name))
+    return tuple(dict.fromkeys(names))
+
+
+def read_grammar_file(path: str | Path) -> list[Statement]:
+    """Read one grammar file into its statements.
+
+    Raises
+    ------
+    GrammarFileError
+        If the file cannot be read or is malformed (with line, column and what was expected).
+    """
+    path = str(path)
+    try:
+        text = Path(path).read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as error:
+        raise GrammarFileError(f"cannot read grammar file: {error}", path) from None
+    return parse_grammar_text(text, path)
+
+
+def parse_grammar_text(text: str, path: str = "<string>") -> list[Statement]:
+    """Parse the text of a grammar file; ``path`` is only used in messages."""
+    if not text.endswith("\n"):
+        text += "\n"
+    try:
+        tree = _META_PARSER.parse(text)
+    except UnexpectedInput as error:
+        raise _file_error(error, text, path) from None
+    return [_statement(node, path) for node in tree.children]
+
+
+def _file_error(error: UnexpectedInput, text: str, path: str) -> GrammarFileError:
+    line, column = getattr(error, "line", 0), getattr(error, "column", 0)
+    if isinstance(error, UnexpectedCharacters):
+        expected = _readable(error.allowed or ())
+        found = repr(text[error.pos_in_stream]) if error.pos_in_stream < len(text) else "end of file"
+        message = f"unexpected character {found}"
+    elif isinstance(error, UnexpectedToken):
+        expected = _readable(error.expected)
+        token = error.token
+        if token.type == "$END":
+            found = "end of file"
+            lines = text.splitlines()
+            line, column = len(lines), len(lines[-1]) + 1 if lines else 1
+        elif token.type == "_NL":
+            found = "end of line"
+        else:
+            found = repr(str(token))
+        message = f"unexpected {found}"
+    elif isinstance(error, UnexpectedEOF):
+        expected = _readable(error.expected)
+        lines = text.splitlines()
+        line, column = len(lines), len(lines[-1]) + 1 if lines else 1
+        message = "unexpected end of file"
+    else:
+        expected = ()
+        message = str(error)
+    if line is None or line < 1:
+        line, column = 1, 1
+    if expected:
+        message += "; expected " + " or ".join(expected)
+    return GrammarFileError(message, path, line, column, expected)
+
+
+def _phrase(node: Tree) -> tuple[str, int, int]:
+    token: Token = node.children[0]
+    text = token[1:-1] if token.type == "STRING" else str(token)
+    return text, token.line, token.column
+
+
+def _category(token: Token, path: str) -> Category:
+    try:
+        return Category.parse(str(token))
+    except CategorySyntaxError as error:
+        raise GrammarFileError(
+            error.message, path, token.line, token.column + error.offset, (error.expected,)
+        ) from None
+
+
+def _number(token: Token, path: str) -> Fraction:
+    try:
+        return Fraction(str(token))
+    except (ValueError, ZeroDivisionError):
+        raise GrammarFileError(
+            f"{str(token)!r} is not a number", path, token.line, token.column, ("a number",)
+        ) from None
+
+
+def _first_position(node) -> tuple[int, int]:
+    for item in node.iter_subtrees_topdown() if isinstance(node, Tree) else ():
+        for child in item.children:
+            if isinstance(child, Token):
+                return child.line, child.column
+    return 0, 0
+
+
+def _statement(node: Tree, path: str) -> Statement:
+    kind = node.data
+    children = [child for child in node.children]
+    line, column = _first_position(node)
+    if kind in ("grammar", "include"):
+        values = (str(children[0]),)
+        line, column = children[0].line, children[0].column
+    elif kind == "axis":
+        values = (str(children[0]), _phrase(children[1])[0], _phrase(children[2])[0])
+        line, column = children[0].line, children[0].column
+    elif kind in ("start_categories", "coordinate"):
+        values = tuple(_category(token, path) for token in children)
+    elif kind in ("trailing", "filler"):
+        values = tuple(_phrase(child)[0] for child in children)
+    elif kind == "refuse":
+        values = (tuple(_phrase(child)[0] for child in children[:-1]), str(children[-1])[1:-1])
+    else:
+        phrases = tuple(_phrase(child) for child in children[:-2])
+        category = _category(children[-2], path)
+        terms = []
+        for term in children[-1].children:
+            name, number = term.children
+            terms.append((str(name), None if number is None else _number(number, path), name.line, name.column))
+        values = (tuple(text for text, _, _ in phrases), category, tuple(terms))
+        line, column = phrases[0][1], phrases[0][2]
+        if kind == "override":
+            kind, values = "entry", values + (True,)
+        else:
+            values = values + (False,)
+    return Statement(kind, values, path, line, column)

@@ -1,0 +1,303 @@
+r"""Assembling one skill's lexicon from grammar files: the shared core, the skill's axes, extras.
+
+A skill file says ``include core``; extra axis files (a new axis such as softer-harder) are read
+after it and add their axes after the skill's own, so every old phrase keeps its vector on the
+old axes. A skill file extends a core word by giving it an entry of another category, and
+replaces the core's entries for a word with ``override``. Faults that concern several entries are
+refused here with the entries named: two entries for the same words and category, an entry
+whose meaning does not fit its category, a pole word that is not an adverb of its axis, a
+filler that is also an entry, and a multiword entry whose words also read as a sequence of
+other entries that combine (:mod:`adverbs.grammar.overlaps`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from fractions import Fraction
+from pathlib import Path
+
+from adverbs.language.categories import (
+    ADVERB, CONJ, CONTRAST, DESCRIPTION, FRAME, POSITIVE, Atom, Category, Functor, S, is_adverb,
+)
+from adverbs.errors import GrammarFileError
+from adverbs.grammar.files import Statement
+from adverbs.grammar.includes import CORE_NAME, GRAMMAR_SUFFIX, read_statements, resolve, shipped_directory, shipped_names
+from adverbs.grammar.overlaps import refuse_hidden_readings
+from adverbs.language.semantics import Scale, Shift, Skill, Word
+
+__all__ = ["Entry", "Lexicon", "assemble", "resolve", "shipped_names", "shipped_directory", "words_of",
+           "read_statements", "GRAMMAR_SUFFIX", "CORE_NAME"]
+
+MAX_ENTRY_WORDS = 16
+LEXICAL_ADVERB_FEATURES = frozenset({None, POSITIVE, DESCRIPTION})
+
+
+@dataclass(frozen=True)
+class Entry:
+    """One lexicon entry: the words it covers, its category and meaning, where it was written."""
+
+    words: tuple[str, ...]
+    category: Category
+    meaning: object
+    source: tuple[str, int]
+    kind: str
+    column: int = 1
+
+    @property
+    def text(self) -> str:
+        return " ".join(self.words).replace(" ,", ",")
+
+    def describe(self) -> str:
+        return f"{self.text!r} := {self.category} at {self.source[0]}:{self.source[1]}"
+
+
+@dataclass
+class Lexicon:
+    """Everything a grammar's parser is built from."""
+
+    name: str
+    axes: tuple[str, ...]
+    poles: dict[str, tuple[str, str]]
+    entries: list[Entry]
+    start: tuple[Category, ...]
+    coordinable: tuple[Category, ...]
+    trailing: tuple[str, ...]
+    sources: tuple[str, ...]
+    foreign: dict[tuple[str, ...], tuple[str, str]] = field(default_factory=dict)
+    refused: dict[tuple[str, ...], str] = field(default_factory=dict)
+    fillers: frozenset = frozenset()
+
+    @property
+    def verbs(self) -> tuple[str, ...]:
+        return tuple(entry.text for entry in self.entries if entry.kind == "verb")
+
+
+def _fault(statement: Statement, message: str, expected=()) -> GrammarFileError:
+    return GrammarFileError(message, statement.path, statement.line, statement.column, expected)
+
+
+def is_adverb_category(category: Category) -> bool:
+    r"""Whether ``category`` is ``S\S`` without features (a plain skill modifier)."""
+    return category == ADVERB
+
+
+def is_scale_category(category: Category) -> bool:
+    r"""Whether ``category`` is a functor between adverb categories (``(S\S)/(S\S)``,
+    ``(S\S)[d]/(S\S)[p]``, ...) or between such functors (``((S\S)/(S\S))/((S\S)/(S\S))``)."""
+    if not isinstance(category, Functor) or category.feature is not None:
+        return False
+    if is_adverb(category.result) and is_adverb(category.argument):
+        return True
+    return is_scale_category(category.result) and is_scale_category(category.argument)
+
+
+_WORD_KINDS = {"verb": ((S,), Skill), "conj": ((CONJ,), Word), "contrast": ((CONTRAST, CONTRAST / CONTRAST), Word),
+               "frame": ((FRAME,), Word)}
+
+
+def _meaning(statement: Statement, category: Category, terms, axes: dict[str, int]):
+    """The kind and meaning an entry's terms denote, checked against its category."""
+    path = statement.path
+    heads = [name for name, _, _, _ in terms]
+    if len(heads) == 1 and heads[0] in _WORD_KINDS and terms[0][1] is None:
+        kind = heads[0]
+        wanted, make = _WORD_KINDS[kind]
+        meaning, fits, want = make(statement.values[0][0]), category in wanted, " or ".join(map(str, wanted))
+    elif heads == ["scale"]:
+        value = terms[0][1]
+        if value is None or value == 0:
+            raise GrammarFileError("a scale needs a non-zero number such as 1/2 (or -1 for a word "
+                                   "that flips the direction)", path, terms[0][2], terms[0][3],
+                                   ("a non-zero number",))
+        kind, meaning = "degree", Scale(value.numerator, value.denominator)
+        fits = is_scale_category(category)
+        want = r"(S\S)/(S\S), (S\S)[m]\(S\S) or (S\S)[d]/(S\S)[p]"
+    else:
+        values = [Fraction(0)] * len(axes)
+        known = tuple(axes) + ("scale", "verb", "conj", "contrast", "frame")
+        for name, number, line, column in terms:
+            if name not in axes:
+                raise GrammarFileError(f"unknown axis or meaning {name!r} (known: {', '.join(known)})",
+                                       path, line, column, known)
+            if number is None:
+                raise GrammarFileError(f"axis {name!r} needs a signed amount such as +2", path, line,
+                                       column + len(name), ("a number such as +2",))
+            values[axes[name]] += number
+        kind, meaning = "adverb", Shift.from_fractions(values)
+        fits = is_adverb(category) and category.feature in LEXICAL_ADVERB_FEATURES
+        want = r"S\S, (S\S)[p] or (S\S)[d]"
+    if not fits:
+        raise _fault(statement, f"a {kind} entry needs a category like {want}, not {category}", (want,))
+    return kind, meaning
+
+
+def _settings(statements, paths):
+    """The grammar's name, axes, poles, roots, coordinable categories, trailing marks,
+    refused words and fillers."""
+    name = None
+    axes: dict[str, int] = {}
+    poles: dict[str, tuple[str, str, Statement]] = {}
+    start: list[Category] = []
+    coordinable: list[Category] = []
+    trailing: list[str] = []
+    refused: dict[tuple[str, ...], tuple[str, Statement]] = {}
+    fillers: dict[tuple[str, ...], Statement] = {}
+    for statement in statements:
+        if statement.kind == "grammar":
+            if statement.path == str(Path(paths[0])):
+                name = statement.values[0]
+        elif statement.kind == "axis":
+            axis, positive, negative = statement.values
+            if axis in axes:
+                raise _fault(statement, f"axis {axis!r} is declared twice")
+            axes[axis] = len(axes)
+            poles[axis] = (positive.lower(), negative.lower(), statement)
+        elif statement.kind == "start_categories":
+            for category in statement.values:
+                if not (isinstance(category, Atom) or is_adverb_category(category)):
+                    raise _fault(statement, f"a start category must be a skill category such as S or an "
+                                            f"adverb category such as S\\S, not {category}", ("S", "S\\S"))
+            start.extend(c for c in statement.values if c not in start)
+        elif statement.kind == "coordinate":
+            for category in statement.values:
+                if not is_adverb_category(category):
+                    raise _fault(statement, f"coordination adds displacements, so it joins adverb categories "
+                                            f"such as S\\S, not {category}", ("S\\S",))
+            coordinable.extend(c for c in statement.values if c not in coordinable)
+        elif statement.kind == "trailing":
+            trailing.extend(t for t in statement.values if t not in trailing)
+        elif statement.kind == "refuse":
+            for phrase in statement.values[0]:
+                refused[words_of(phrase)] = (statement.values[1], statement)
+        elif statement.kind == "filler":
+            for phrase in statement.values:
+                fillers.setdefault(_checked_words(statement, phrase), statement)
+    if name is None:
+        name = Path(paths[0]).name.removesuffix(GRAMMAR_SUFFIX)
+    return name, axes, poles, start or [S], coordinable, trailing, refused, fillers
+
+
+def _checked_words(statement: Statement, phrase: str) -> tuple[str, ...]:
+    words = words_of(phrase)
+    if not words:
+        raise _fault(statement, f"the entry {phrase!r} holds no word")
+    if len(words) > MAX_ENTRY_WORDS:
+        raise _fault(statement, f"the entry {phrase!r} holds {len(words)} words; at most {MAX_ENTRY_WORDS}")
+    return words
+
+
+def _entries(statements, axes, fillers) -> tuple[list[Entry], dict]:
+    """The lexicon entries in file order, after overrides, and the entries of each word list."""
+    entries: list[Entry] = []
+    by_words: dict[tuple[str, ...], list[Entry]] = {}
+    for statement in statements:
+        if statement.kind != "entry":
+            continue
+        phrases, category, terms, override = statement.values
+        kind, meaning = _meaning(statement, category, terms, axes)
+        for phrase in phrases:
+            words = _checked_words(statement, phrase)
+            here = Skill(" ".join(words)) if kind == "verb" else meaning
+            entry = Entry(words, category, here, (statement.path, statement.line), kind, statement.column)
+            if words in fillers:
+                raise _fault(statement, f"{entry.text!r} is both a filler "
+                                        f"({fillers[words].path}:{fillers[words].line}) and an entry")
+            if override:
+                if words not in by_words:
+                    raise _fault(statement, f"override: no earlier entry for {entry.text!r} to replace")
+                if any(e.source[0] != statement.path for e in by_words[words]):
+                    entries = [e for e in entries if e.words != words or e.source[0] == statement.path]
+                    by_words[words] = [e for e in by_words[words] if e.source[0] == statement.path]
+            for other in by_words.get(words, ()):
+                if other.category == category:
+                    raise _fault(statement, f"conflicting entries for {entry.text!r}: {other.describe()} "
+                                            f"and {entry.describe()}")
+            by_words.setdefault(words, []).append(entry)
+            entries.append(entry)
+    return entries, by_words
+
+
+def _check_poles(poles, axes, by_words) -> None:
+    for axis, (positive, negative, statement) in poles.items():
+        for word, sign in ((positive, 1), (negative, -1)):
+            index = axes[axis]
+            adverbs = [e for e in by_words.get(words_of(word), ()) if e.category == ADVERB]
+            entry = adverbs[0] if adverbs else None
+            if entry is None or entry.meaning.numerators[index] * sign <= 0 or sum(
+                    1 for n in entry.meaning.numerators if n) != 1:
+                raise _fault(statement, f"pole word {word!r} of axis {axis!r} must be an adverb entry (S\\S) "
+                                        f"that moves {'up' if sign > 0 else 'down'} that axis alone")
+
+
+def assemble(paths, foreign_paths=()) -> Lexicon:
+    """Read grammar files (with their includes) into one lexicon, refusing faulty ones.
+
+    Parameters
+    ----------
+    paths : sequence of path
+        The skill's file first, then extra axis files.
+    foreign_paths : sequence of path
+        Files of other skills: their adverbs and verbs are recognised to be refused with
+        :class:`~adverbs.errors.ForeignWordError` and :class:`~adverbs.errors.WrongSkillError`.
+    """
+    statements, order = read_statements(paths)
+    name, axes, poles, start, coordinable, trailing, refused, fillers = _settings(statements, paths)
+    entries, by_words = _entries(statements, axes, fillers)
+    _check_poles(poles, axes, by_words)
+    for words, (_, statement) in refused.items():
+        if words in fillers:
+            raise _fault(statement, f"{' '.join(words)!r} is both refused and a filler")
+    refuse_hidden_readings(by_words, tuple(coordinable))
+    foreign = _foreign_words(foreign_paths, set(by_words) | set(fillers))
+    return Lexicon(
+        name=name,
+        axes=tuple(axes),
+        poles={axis: (p, n) for axis, (p, n, _) in poles.items()},
+        entries=entries,
+        start=tuple(start),
+        coordinable=tuple(coordinable),
+        trailing=tuple(trailing),
+        sources=tuple(order),
+        foreign=foreign,
+        refused={words: reason for words, (reason, _) in refused.items()},
+        fillers=frozenset(fillers),
+    )
+
+
+def words_of(phrase: str) -> tuple[str, ...]:
+    """The canonical words of a phrase: lower case, commas split off."""
+    return tuple(phrase.lower().replace(",", " , ").split())
+
+
+def _foreign_words(paths, own) -> dict[tuple[str, ...], tuple[str, str]]:
+    """Adverbs and verbs of other skills: words -> (kind, skill name)."""
+    foreign: dict[tuple[str, ...], tuple[str, str]] = {}
+    for path in paths:
+        try:
+            statements, _ = read_statements([path])
+        except GrammarFileError:
+            continue
+        skill = next((s.values[0] for s in statements if s.kind == "grammar" and s.values[0] != CORE_NAME),
+                     Path(path).stem)
+        for statement in statements:
+            if statement.kind != "entry" or statement.path != str(path):
+                continue
+            heads = {t[0] for t in statement.values[2]}
+            if heads & {"scale", "conj", "contrast", "frame"}:
+                continue
+            kind = "verb" if heads == {"verb"} else "adverb"
+            for phrase in statement.values[0]:
+                words = words_of(phrase)
+                if words and not _covered(words, own):
+                    foreign.setdefault(words, (kind, skill))
+    return foreign
+
+
+def _covered(words, own) -> bool:
+    """Whether ``words`` can be cut into word lists of this grammar's own (then they are read
+    as those, never refused as another skill's)."""
+    reachable = {0}
+    for start in range(len(words)):
+        if start in reachable:
+            reachable.update(stop for stop in range(start + 1, len(words) + 1) if words[start:stop] in own)
+    return len(words) in reachable

@@ -1,0 +1,81 @@
+r"""The combinators of the language, each with its symbol, name, category function and meaning.
+
+This list is the one place a rule is defined; the parse table (:mod:`adverbs.parsing.table`), the
+reference chart parser (:mod:`adverbs.parsing.reference`) and the derivation printers read it::
+
+    symbol  name                    categories                      meaning
+    >       forward application     X/Y  Y  =>  X                   fn(arg)
+    <       backward application    Y  X\Y  =>  X                   fn(arg)
+    <Φ>     coordination            X  conj  X  =>  X[conj]         the sum (or a restatement)
+    <¬>     contrast                X  contrast  Y  =>  X[m]        X, when Y is its opposite
+    <F>     framing                 frame  X[d]  =>  S[d]           X
+
+A combinator's ``categories`` function takes the children's categories (and the grammar's
+coordinable categories) and returns the result category or ``None``; its ``meaning`` function
+takes the children's meanings and the result category and returns the result's meaning, or
+raises :class:`~adverbs.language.semantics.MeaningError`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Callable
+
+from adverbs.language import categories, semantics
+from adverbs.language.categories import CONJ, CONTRAST as CONTRAST_WORD, FRAME as FRAME_WORD, MIXED
+
+
+@dataclass(frozen=True)
+class Combinator:
+    """One rule of the grammar.
+
+    Attributes
+    ----------
+    symbol : str
+        How derivations print it (``>``, ``<``, ``<Φ>``, ``<¬>``, ``<F>``).
+    name : str
+    arity : int
+        The number of children.
+    categories : callable
+        ``categories(children, coordinable) -> Category | None``.
+    meaning : callable
+        ``meaning(child_meanings, result_category) -> meaning``.
+    """
+
+    symbol: str
+    name: str
+    arity: int
+    categories: Callable
+    meaning: Callable
+
+
+def _coordination_category(children, coordinable):
+    left, middle, right = children
+    return categories.coordinate(left, right, coordinable) if middle == CONJ else None
+
+
+def _contrast_category(children, coordinable):
+    left, middle, right = children
+    return categories.contrast(left, right, coordinable) if middle == CONTRAST_WORD else None
+
+
+FORWARD = Combinator(">", "forward application", 2,
+                     lambda children, coordinable: categories.forward(*children),
+                     lambda meanings, result: semantics.forward_application(*meanings))
+BACKWARD = Combinator("<", "backward application", 2,
+                      lambda children, coordinable: categories.backward(*children),
+                      lambda meanings, result: semantics.backward_application(*meanings))
+COORDINATION = Combinator("<Φ>", "coordination", 3, _coordination_category,
+                          lambda meanings, result: semantics.coordination(
+                              meanings[0], meanings[2], result.feature == MIXED))
+CONTRAST = Combinator("<¬>", "contrast", 3, _contrast_category,
+                      lambda meanings, result: semantics.contrast(meanings[0], meanings[2]))
+FRAMING = Combinator("<F>", "framing", 2,
+                     lambda children, coordinable: categories.frame(children[1])
+                     if children[0] == FRAME_WORD else None,
+                     lambda meanings, result: semantics.framing(*meanings))
+
+COMBINATORS: tuple[Combinator, ...] = (FORWARD, BACKWARD, COORDINATION, CONTRAST, FRAMING)
+"""Every rule of the language, in the order the parse table lists their productions."""
+
+BY_SYMBOL = {combinator.symbol: combinator for combinator in COMBINATORS}
