@@ -28,38 +28,68 @@ The names below are stable.
 Errors: :class:`AdverbError` > :class:`PhraseError` (``phrase``, ``column``, ``message``) >
     EmptyPhraseError, UnknownWordError (``suggestions``), UnexpectedWordError (``expected``),
     IncompletePhraseError (``expected``), ForeignWordError, WrongSkillError,
-    CancelledPhraseError, ContradictionError, AmbiguousPhraseError (``readings``), PhraseTooLongError;
-    :class:`GrammarFileError` (``path``, ``line``, ``column``, ``expected``).
+    CancelledPhraseError, ContradictionError, AmbiguousPhraseError (``readings``),
+    PhraseTooLongError; :class:`GrammarFileError` (``path``, ``line``, ``column``, ``expected``).
 ``AdverbGrounding`` (imported on first use, as it brings scikit-learn)
     The adverb-skill grounding, a scikit-learn regressor; see :mod:`adverbs.grounding.estimator`.
 ``__version__``
     The installed distribution's version (``"0+unknown"`` for a checkout never installed).
 Categories and combinators: :mod:`adverbs.language.categories` (``Category.parse``, ``forward``,
-    ``backward``, ``coordinate``) and :mod:`adverbs.language.semantics` (the same on (category, meaning)
-    signs, and ``forward_application``, ``backward_application``, ``coordination``).
+    ``backward``, ``coordinate``) and :mod:`adverbs.language.semantics` (the same on (category,
+    meaning) signs, and ``forward_application``, ``backward_application``, ``coordination``).
 """
 
 from __future__ import annotations
 
-from importlib.metadata import PackageNotFoundError, version as _version
+from importlib.metadata import PackageNotFoundError
+from importlib.metadata import version as _version
 
-from adverbs.language.categories import Atom, Category, Functor
-from adverbs.language.derivation import Derivation
 from adverbs.errors import (
-    AdverbError, AmbiguousPhraseError, CancelledPhraseError, ContradictionError, EmptyPhraseError,
-    ForeignWordError, GrammarFileError, IncompletePhraseError, PhraseError, PhraseTooLongError, UnexpectedWordError,
-    UnknownWordError, WrongSkillError,
+    AdverbError,
+    AmbiguousPhraseError,
+    CancelledPhraseError,
+    ContradictionError,
+    EmptyPhraseError,
+    ForeignWordError,
+    GrammarFileError,
+    IncompletePhraseError,
+    PhraseError,
+    PhraseTooLongError,
+    UnexpectedWordError,
+    UnknownWordError,
+    WrongSkillError,
 )
 from adverbs.grammar.includes import resolve, shipped_names
 from adverbs.grammar.lexicon import Entry, assemble
+from adverbs.language.categories import Atom, Category, Functor
+from adverbs.language.derivation import Derivation
 from adverbs.parsing.parser import Grammar, Reading, RealiseError, Token
 
 __all__ = [
-    "load_grammar", "list_grammars", "Grammar", "Reading", "Derivation", "Entry", "Token",
-    "Category", "Atom", "Functor",
-    "AdverbError", "PhraseError", "EmptyPhraseError", "UnknownWordError", "UnexpectedWordError",
-    "IncompletePhraseError", "ForeignWordError", "WrongSkillError", "CancelledPhraseError", "ContradictionError",
-    "AmbiguousPhraseError", "PhraseTooLongError", "GrammarFileError", "RealiseError",
+    "load_grammar",
+    "list_grammars",
+    "Grammar",
+    "Reading",
+    "Derivation",
+    "Entry",
+    "Token",
+    "Category",
+    "Atom",
+    "Functor",
+    "AdverbError",
+    "PhraseError",
+    "EmptyPhraseError",
+    "UnknownWordError",
+    "UnexpectedWordError",
+    "IncompletePhraseError",
+    "ForeignWordError",
+    "WrongSkillError",
+    "CancelledPhraseError",
+    "ContradictionError",
+    "AmbiguousPhraseError",
+    "PhraseTooLongError",
+    "GrammarFileError",
+    "RealiseError",
     "AdverbGrounding",
 ]
 
@@ -95,8 +125,10 @@ def load_grammar(name_or_path, extra=()) -> Grammar:
         main = resolve(name_or_path)
     except FileNotFoundError:
         shipped = ", ".join(list_grammars())
-        raise GrammarFileError(f"no shipped grammar or file named {str(name_or_path)!r} "
-                               f"(shipped: {shipped})", str(name_or_path)) from None
+        raise GrammarFileError(
+            f"no shipped grammar or file named {str(name_or_path)!r} (shipped: {shipped})",
+            str(name_or_path),
+        ) from None
     paths = [main]
     for path in extra:
         try:

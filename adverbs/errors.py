@@ -136,8 +136,14 @@ class ModelFileError(GroundingError):
     """A model file that cannot be loaded; ``path`` and, when known, the ``key`` (a JSON path
     such as ``training.pairs[3].tau``) or the 1-based ``line`` and ``column`` say where."""
 
-    def __init__(self, path: str, message: str, key: str | None = None,
-                 line: int | None = None, column: int | None = None):
+    def __init__(
+        self,
+        path: str,
+        message: str,
+        key: str | None = None,
+        line: int | None = None,
+        column: int | None = None,
+    ):
         self.path = str(path)
         self.message = message
         self.key = key

@@ -28,11 +28,21 @@ fixed, seeded set of phrases; that part works without hypothesis installed (it c
 
 from __future__ import annotations
 
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from fractions import Fraction
-from typing import Callable, Sequence
 
-from adverbs.language.categories import ADVERB, CONJ, CONTRAST, DESCRIPTION, FRAME, MODIFIED, POSITIVE, S, Category
+from adverbs.language.categories import (
+    ADVERB,
+    CONJ,
+    CONTRAST,
+    DESCRIPTION,
+    FRAME,
+    MODIFIED,
+    POSITIVE,
+    Category,
+    S,
+)
 
 try:
     from hypothesis import strategies as st
@@ -82,11 +92,20 @@ class Vocabulary:
         return False
 
     @staticmethod
-    def from_grammar(grammar) -> "Vocabulary":
+    def from_grammar(grammar) -> Vocabulary:
         found: dict[str, list] = {}
-        shifts = {ADVERB: "adverbs", ADVERB.with_feature(POSITIVE): "positives",
-                  ADVERB.with_feature(DESCRIPTION): "described"}
-        scales = {PRE: "degrees", POST: "post_degrees", TOO: "too", LESS: "less", VERY: "intensifiers"}
+        shifts = {
+            ADVERB: "adverbs",
+            ADVERB.with_feature(POSITIVE): "positives",
+            ADVERB.with_feature(DESCRIPTION): "described",
+        }
+        scales = {
+            PRE: "degrees",
+            POST: "post_degrees",
+            TOO: "too",
+            LESS: "less",
+            VERY: "intensifiers",
+        }
         words = {CONJ: "coordinators", CONTRAST: "contrasts", FRAME: "frames", S: "verbs"}
         for entry in lexicon_entries(grammar):
             text, category = entry_text(entry), entry.category
@@ -96,14 +115,25 @@ class Vocabulary:
                 found.setdefault(scales[category], []).append((text, entry.meaning.value))
             elif category in words:
                 found.setdefault(words[category], []).append(text)
-        trailing = tuple(getattr(grammar, "trailing", ()) or getattr(grammar.lexicon, "trailing", ()))
+        trailing = tuple(
+            getattr(grammar, "trailing", ()) or getattr(grammar.lexicon, "trailing", ())
+        )
         fillers = tuple(getattr(grammar, "fillers", ()))
         entries = frozenset(tuple(e.words) for e in lexicon_entries(grammar)) | frozenset(
-            tuple(f.replace(",", " , ").split()) for f in fillers)
-        return Vocabulary(tuple(grammar.axes), trailing=trailing, fillers=fillers, entries=entries,
-                          **{name: tuple(values) for name, values in found.items()},
-                          **{name: () for name in ("adverbs", "degrees", "coordinators", "verbs")
-                             if name not in found})
+            tuple(f.replace(",", " , ").split()) for f in fillers
+        )
+        return Vocabulary(
+            tuple(grammar.axes),
+            trailing=trailing,
+            fillers=fillers,
+            entries=entries,
+            **{name: tuple(values) for name, values in found.items()},
+            **{
+                name: ()
+                for name in ("adverbs", "degrees", "coordinators", "verbs")
+                if name not in found
+            },
+        )
 
 
 def lexicon_entries(grammar) -> list:
@@ -167,10 +197,16 @@ class GeneratedPhrase:
             pieces.extend(conjunct.pieces)
         return pieces
 
-    def reordered(self, order: Sequence[int]) -> "GeneratedPhrase":
+    def reordered(self, order: Sequence[int]) -> GeneratedPhrase:
         """The same phrase with its conjuncts in another order (coordinators stay in place)."""
-        return GeneratedPhrase(self.verb, tuple(self.conjuncts[i] for i in order),
-                               self.coordinators, self.ending, self.raw, self.frame)
+        return GeneratedPhrase(
+            self.verb,
+            tuple(self.conjuncts[i] for i in order),
+            self.coordinators,
+            self.ending,
+            self.raw,
+            self.frame,
+        )
 
 
 def render(verb, conjuncts, coordinators, ending="") -> str:
@@ -200,9 +236,21 @@ Choose = Callable[[Sequence], object]
 Integer = Callable[[int, int], int]
 
 
-def _conjunct(vocabulary: Vocabulary, choose: Choose, integer: Integer, max_degrees: int, *,
-              after: bool, flips: bool, describe: bool = False) -> Conjunct:
-    degrees = [choose(vocabulary.degrees) for _ in range(integer(0, max_degrees))] if vocabulary.degrees else []
+def _conjunct(
+    vocabulary: Vocabulary,
+    choose: Choose,
+    integer: Integer,
+    max_degrees: int,
+    *,
+    after: bool,
+    flips: bool,
+    describe: bool = False,
+) -> Conjunct:
+    degrees = (
+        [choose(vocabulary.degrees) for _ in range(integer(0, max_degrees))]
+        if vocabulary.degrees
+        else []
+    )
     factor = Fraction(1)
     for _, scale in degrees:
         factor *= scale
@@ -224,16 +272,32 @@ def _conjunct(vocabulary: Vocabulary, choose: Choose, integer: Integer, max_degr
     if after and not describe and vocabulary.post_degrees and integer(0, 3) == 0:
         posts = [choose(vocabulary.post_degrees)]
         factor *= posts[0][1]
-    return Conjunct(tuple(text for text, _ in degrees), adverb, tuple(value * factor for value in shift),
-                    tuple(text for text, _ in posts), flip[0] if flip else None)
+    return Conjunct(
+        tuple(text for text, _ in degrees),
+        adverb,
+        tuple(value * factor for value in shift),
+        tuple(text for text, _ in posts),
+        flip[0] if flip else None,
+    )
 
 
-def build_phrase(vocabulary: Vocabulary, choose: Choose, integer: Integer, *,
-                 max_conjuncts: int = 4, max_degrees: int = 2, verbs: bool = True,
-                 endings: bool = True, after: bool = True, flips: bool = True) -> GeneratedPhrase:
+def build_phrase(
+    vocabulary: Vocabulary,
+    choose: Choose,
+    integer: Integer,
+    *,
+    max_conjuncts: int = 4,
+    max_degrees: int = 2,
+    verbs: bool = True,
+    endings: bool = True,
+    after: bool = True,
+    flips: bool = True,
+) -> GeneratedPhrase:
     """One command phrase from choices made by ``choose(options)`` and ``integer(low, high)``."""
-    conjuncts = [_conjunct(vocabulary, choose, integer, max_degrees, after=after, flips=flips)
-                 for _ in range(integer(1, max_conjuncts))]
+    conjuncts = [
+        _conjunct(vocabulary, choose, integer, max_degrees, after=after, flips=flips)
+        for _ in range(integer(1, max_conjuncts))
+    ]
     coordinators = tuple(choose(vocabulary.coordinators) for _ in conjuncts[1:])
     verb = None
     if verbs and vocabulary.verbs and integer(0, 1):
@@ -241,33 +305,56 @@ def build_phrase(vocabulary: Vocabulary, choose: Choose, integer: Integer, *,
     ending = ""
     if endings and vocabulary.trailing and integer(0, 2) == 0:
         ending = choose(vocabulary.trailing)
-    return GeneratedPhrase(verb, tuple(conjuncts), coordinators, ending,
-                           sum_raw(conjuncts, len(vocabulary.axes)))
+    return GeneratedPhrase(
+        verb, tuple(conjuncts), coordinators, ending, sum_raw(conjuncts, len(vocabulary.axes))
+    )
 
 
-def build_description(vocabulary: Vocabulary, choose: Choose, integer: Integer, *,
-                      max_conjuncts: int = 3, max_degrees: int = 1) -> GeneratedPhrase:
+def build_description(
+    vocabulary: Vocabulary,
+    choose: Choose,
+    integer: Integer,
+    *,
+    max_conjuncts: int = 3,
+    max_degrees: int = 1,
+) -> GeneratedPhrase:
     """What went wrong ("it was a bit too fast and too high") and the fix it denotes."""
-    conjuncts = [_conjunct(vocabulary, choose, integer, max_degrees, after=False, flips=False, describe=True)
-                 for _ in range(integer(1, max_conjuncts))]
+    conjuncts = [
+        _conjunct(vocabulary, choose, integer, max_degrees, after=False, flips=False, describe=True)
+        for _ in range(integer(1, max_conjuncts))
+    ]
     coordinators = tuple(choose(vocabulary.coordinators) for _ in conjuncts[1:])
     frame = choose(vocabulary.frames) if vocabulary.frames and integer(0, 1) else None
-    return GeneratedPhrase(None, tuple(conjuncts), coordinators, "", sum_raw(conjuncts, len(vocabulary.axes)),
-                           frame)
+    return GeneratedPhrase(
+        None, tuple(conjuncts), coordinators, "", sum_raw(conjuncts, len(vocabulary.axes)), frame
+    )
 
 
 def _require_hypothesis() -> None:
     if st is None:
-        raise ImportError("the strategies of adverbs.testing need hypothesis "
-                          "(pip install 'adverbs[test]')")
+        raise ImportError(
+            "the strategies of adverbs.testing need hypothesis (pip install 'adverbs[test]')"
+        )
 
 
 def _drawn(draw):
-    return (lambda options: draw(st.sampled_from(options)), lambda low, high: draw(st.integers(low, high)))
+    return (
+        lambda options: draw(st.sampled_from(options)),
+        lambda low, high: draw(st.integers(low, high)),
+    )
 
 
-def phrases(grammar, *, max_conjuncts: int = 4, max_degrees: int = 2, verbs: bool = True,
-            endings: bool = True, allow_cancelled: bool = False, after: bool = True, flips: bool = True):
+def phrases(
+    grammar,
+    *,
+    max_conjuncts: int = 4,
+    max_degrees: int = 2,
+    verbs: bool = True,
+    endings: bool = True,
+    allow_cancelled: bool = False,
+    after: bool = True,
+    flips: bool = True,
+):
     """Grammatical command phrases of ``grammar`` as :class:`GeneratedPhrase` values.
 
     Parameters
@@ -295,8 +382,16 @@ def phrases(grammar, *, max_conjuncts: int = 4, max_degrees: int = 2, verbs: boo
 
     @st.composite
     def draw_phrase(draw):
-        return build_phrase(vocabulary, *_drawn(draw), max_conjuncts=max_conjuncts, max_degrees=max_degrees,
-                            verbs=verbs, endings=endings, after=after, flips=flips)
+        return build_phrase(
+            vocabulary,
+            *_drawn(draw),
+            max_conjuncts=max_conjuncts,
+            max_degrees=max_degrees,
+            verbs=verbs,
+            endings=endings,
+            after=after,
+            flips=flips,
+        )
 
     strategy = draw_phrase().filter(lambda p: not vocabulary.run_together(p.pieces))
     return strategy if allow_cancelled else strategy.filter(lambda p: any(p.raw))
@@ -316,8 +411,15 @@ def descriptions(grammar, *, max_conjuncts: int = 3):
 
 def conjuncts(grammar, *, max_degrees: int = 2, after: bool = True, flips: bool = True):
     """Single command conjuncts (degree words, an adverb, maybe a degree word after it)."""
-    return phrases(grammar, max_conjuncts=1, max_degrees=max_degrees, verbs=False,
-                   endings=False, after=after, flips=flips).map(lambda phrase: phrase.conjuncts[0])
+    return phrases(
+        grammar,
+        max_conjuncts=1,
+        max_degrees=max_degrees,
+        verbs=False,
+        endings=False,
+        after=after,
+        flips=flips,
+    ).map(lambda phrase: phrase.conjuncts[0])
 
 
 def word_soup(grammar, *, max_words: int = 8):
@@ -329,8 +431,12 @@ def word_soup(grammar, *, max_words: int = 8):
 
 def random_phrase(vocabulary: Vocabulary, rng, **options) -> GeneratedPhrase:
     """One phrase drawn with a :class:`numpy.random.Generator` (same builder as :func:`phrases`)."""
-    return build_phrase(vocabulary, lambda seq: seq[int(rng.integers(len(seq)))],
-                        lambda low, high: int(rng.integers(low, high + 1)), **options)
+    return build_phrase(
+        vocabulary,
+        lambda seq: seq[int(rng.integers(len(seq)))],
+        lambda low, high: int(rng.integers(low, high + 1)),
+        **options,
+    )
 
 
 def distinct_phrases(grammar, count: int, rng, **options) -> list[GeneratedPhrase]:
@@ -341,14 +447,31 @@ def distinct_phrases(grammar, count: int, rng, **options) -> list[GeneratedPhras
     while len(seen) < count:
         attempts += 1
         if attempts > 100 * count:
-            raise ValueError(f"the grammar {grammar.name!r} has fewer than {count} distinct "
-                             f"phrases of this shape")
+            raise ValueError(
+                f"the grammar {grammar.name!r} has fewer than {count} distinct "
+                f"phrases of this shape"
+            )
         phrase = random_phrase(vocabulary, rng, **options)
         if any(phrase.raw) and not vocabulary.run_together(phrase.pieces):
             seen.setdefault(phrase.text, phrase)
     return list(seen.values())
 
 
-__all__ = ["Vocabulary", "Conjunct", "GeneratedPhrase", "phrases", "descriptions", "conjuncts", "word_soup",
-           "random_phrase", "distinct_phrases", "build_phrase", "build_description", "render", "sum_raw",
-           "lexicon_entries", "entry_text", "MODIFIED"]
+__all__ = [
+    "Vocabulary",
+    "Conjunct",
+    "GeneratedPhrase",
+    "phrases",
+    "descriptions",
+    "conjuncts",
+    "word_soup",
+    "random_phrase",
+    "distinct_phrases",
+    "build_phrase",
+    "build_description",
+    "render",
+    "sum_raw",
+    "lexicon_entries",
+    "entry_text",
+    "MODIFIED",
+]

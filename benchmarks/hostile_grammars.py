@@ -21,7 +21,7 @@ from pathlib import Path
 import adverbs
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
-from test_hostile_grammars import chained, included, many_categories, nested, overlapping  # noqa: E402
+from test_hostile_grammars import chained, included, many_categories, nested, overlapping
 
 
 def main() -> int:

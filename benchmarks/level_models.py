@@ -6,9 +6,9 @@
 Each variant is ``MAGNITUDE:CHOOSE[:FLOOR[:PENALTY]]``: the level model's magnitude part
 (``ordinal`` or ``multinomial``), the choice of the next execution (``mean`` or ``accept``),
 the magnitude floor and the L2 penalty; an empty field keeps the model's default. ``oracle``
-runs the floor and ``asg`` / ``asg-projected`` the grounding updates, for comparison. Trials use the experiment's own
-draws (start, target, labelled pairs and the person's noise for a seed), so a variant's
-figures are comparable with the experiment's rows for the same seed. Prints paper_episodes
+runs the floor and ``asg`` / ``asg-projected`` the grounding updates, for comparison. Trials use the
+experiment's own draws (start, target, labelled pairs and the person's noise for a seed), so a
+variant's figures are comparable with the experiment's rows for the same seed. Prints paper_episodes
 (mean, median, max) and the fraction converged per variant.
 """
 
@@ -19,10 +19,10 @@ import time
 
 import numpy as np
 
+from adverbs.skills.core.search import run_search
 from adverbs.skills.experiment.methods import adverb_searcher
 from adverbs.skills.experiment.run import _child, _grammar, _noise_key, _skill
 from adverbs.skills.labels.labelled import fit_grounding, generate_pairs
-from adverbs.skills.core.search import run_search
 from adverbs.skills.searchers.levels import fit_level_model
 from adverbs.skills.searchers.posterior import PosteriorSearch
 from adverbs.skills.tasks.registry import get_task, task_source
@@ -48,15 +48,28 @@ def main() -> None:
         start, target = task.task_space.sample(draw), task.task_space.sample(draw)
         label_rng = np.random.default_rng(_child(trial, 2, key, 0))
         pairs = generate_pairs(task, n=args.pairs, noise=args.noise, rng=label_rng, skill=skill)
-        grounding = fit_grounding(pairs, grammar, task.task_space, task.default_regressor,
-                                  random_state=int(label_rng.integers(2**31 - 1)))
+        grounding = fit_grounding(
+            pairs,
+            grammar,
+            task.task_space,
+            task.default_regressor,
+            random_state=int(label_rng.integers(2**31 - 1)),
+        )
         for variant in args.variants:
             # Every variant hears the same person (the stream of the experiment's asg row).
             person = task.make_labeller(args.noise, np.random.default_rng(_child(trial, 2, key, 1)))
             parts = variant.split(":")
             if parts[0] in ("oracle", "asg", "asg-projected"):
-                searcher = adverb_searcher(parts[0], task, grammar, start, grounding, skill,
-                                           args.noise, np.random.default_rng(_child(trial, 3, key, 8)))
+                searcher = adverb_searcher(
+                    parts[0],
+                    task,
+                    grammar,
+                    start,
+                    grounding,
+                    skill,
+                    args.noise,
+                    np.random.default_rng(_child(trial, 3, key, 8)),
+                )
             else:
                 params = {"magnitude": parts[0]}
                 if len(parts) > 2 and parts[2]:
@@ -65,16 +78,27 @@ def main() -> None:
                     params["penalty"] = float(parts[3])
                 model = fit_level_model(grounding, task.task_space, **params)
                 searcher = PosteriorSearch(model, grammar, task.task_space, start, choose=parts[1])
-            result = run_search(searcher, skill, target, task.error, task.converged,
-                                labeller=person, max_corrections=task.max_corrections)
+            result = run_search(
+                searcher,
+                skill,
+                target,
+                task.error,
+                task.converged,
+                labeller=person,
+                max_corrections=task.max_corrections,
+            )
             counts[variant].append((result.paper_episodes, result.converged))
-    print(f"{args.task}: {args.trials} trials, seed {args.seed}, noise {args.noise:g}, "
-          f"{args.pairs or task.training_pairs} labelled pairs")
+    print(
+        f"{args.task}: {args.trials} trials, seed {args.seed}, noise {args.noise:g}, "
+        f"{args.pairs or task.training_pairs} labelled pairs"
+    )
     for variant, runs in counts.items():
         episodes = np.array([r[0] for r in runs], dtype=float)
         converged = np.mean([r[1] for r in runs])
-        print(f"{variant:28s} paper_episodes mean {episodes.mean():.2f} median "
-              f"{np.median(episodes):.1f} max {episodes.max():.0f}  converged {converged:.2f}")
+        print(
+            f"{variant:28s} paper_episodes mean {episodes.mean():.2f} median "
+            f"{np.median(episodes):.1f} max {episodes.max():.0f}  converged {converged:.2f}"
+        )
     print(f"wall time {time.perf_counter() - started:.1f} s")
 
 

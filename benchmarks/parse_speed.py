@@ -51,7 +51,6 @@ import platform
 import re
 import sys
 import time
-from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -105,7 +104,9 @@ def nltk_tokens(phrase) -> list[str]:
     return tokens
 
 
-def phrase_set(name: str, grammar_name: str, count: int, seed: int, max_conjuncts: int, max_degrees: int):
+def phrase_set(
+    name: str, grammar_name: str, count: int, seed: int, max_conjuncts: int, max_degrees: int
+):
     """``(phrases, texts, NLTK lexicon grammar)`` of the named set (see the module docstring)."""
     rng = np.random.default_rng(seed)
     shape = dict(max_conjuncts=max_conjuncts, max_degrees=max_degrees, endings=False)
@@ -162,7 +163,7 @@ def time_adverbs_with_derivation(grammar, texts) -> tuple[float, int]:
     start = CLOCK[0]()
     for text in texts:
         reading = grammar.parse(text)
-        reading.vector
+        _ = reading.vector  # the vector is part of what is timed
         accepted += reading.derivation is not None
     return CLOCK[0]() - start, accepted
 
@@ -194,33 +195,41 @@ def measure(contenders, rounds: int, count: int) -> dict[str, tuple[float, int]]
 
 
 def run_set(args, set_name: str, chart) -> dict:
-    phrases, texts, source = phrase_set(set_name, args.grammar, args.phrases + 200, args.seed,
-                                        args.max_conjuncts, args.max_degrees)
-    phrases, warmup = phrases[: args.phrases], phrases[args.phrases:]
-    texts, warmup_texts = texts[: args.phrases], texts[args.phrases:]
+    phrases, texts, source = phrase_set(
+        set_name, args.grammar, args.phrases + 200, args.seed, args.max_conjuncts, args.max_degrees
+    )
+    phrases = phrases[: args.phrases]
+    texts, warmup_texts = texts[: args.phrases], texts[args.phrases :]
     token_lists = [nltk_tokens(phrase) for phrase in phrases]
     has_verb = [phrase.verb is not None for phrase in phrases]
     tokens = sum(len(t) for t in token_lists)
-    print(f"{set_name}: {len(texts)} distinct phrases of {args.grammar!r} (seed {args.seed}), "
-          f"{tokens / len(texts):.1f} tokens each on average; e.g. {texts[0]!r}", file=sys.stderr)
+    print(
+        f"{set_name}: {len(texts)} distinct phrases of {args.grammar!r} (seed {args.seed}), "
+        f"{tokens / len(texts):.1f} tokens each on average; e.g. {texts[0]!r}",
+        file=sys.stderr,
+    )
 
     ours = load_grammar(args.grammar)
     for text in warmup_texts:
-        ours.parse(text).vector
+        _ = ours.parse(text).vector
     application = nltk_parsers(source, chart.ApplicationRuleSet)
     contenders = {
-        "adverbs: parse + embed (LALR)":
-            lambda low, high: time_adverbs(ours, texts[low:high]),
-        "adverbs: parse + embed + derivation tree":
-            lambda low, high: time_adverbs_with_derivation(ours, texts[low:high]),
-        "NLTK CCGChartParser: application + coordination":
-            lambda low, high: time_nltk(application, token_lists[low:high], has_verb[low:high]),
+        "adverbs: parse + embed (LALR)": lambda low, high: time_adverbs(ours, texts[low:high]),
+        "adverbs: parse + embed + derivation tree": lambda low, high: time_adverbs_with_derivation(
+            ours, texts[low:high]
+        ),
+        "NLTK CCGChartParser: application + coordination": lambda low, high: time_nltk(
+            application, token_lists[low:high], has_verb[low:high]
+        ),
     }
     if not args.skip_default:
         default = nltk_parsers(source, chart.DefaultRuleSet)
-        contenders["NLTK CCGChartParser: default rule set"] = \
-            lambda low, high: time_nltk(default, token_lists[low:high], has_verb[low:high])
-    print(f"timing {len(contenders)} parsers in {args.rounds} interleaved rounds ...", file=sys.stderr)
+        contenders["NLTK CCGChartParser: default rule set"] = lambda low, high: time_nltk(
+            default, token_lists[low:high], has_verb[low:high]
+        )
+    print(
+        f"timing {len(contenders)} parsers in {args.rounds} interleaved rounds ...", file=sys.stderr
+    )
     totals = measure(contenders, args.rounds, len(texts))
     rows = [(name, seconds, ok) for name, (seconds, ok) in totals.items()]
     rates = {name: len(texts) / seconds for name, seconds, _ in rows}
@@ -228,58 +237,110 @@ def run_set(args, set_name: str, chart) -> dict:
     wrong = sum(ours.parse(text).raw != phrase.raw for text, phrase in zip(texts, phrases))
     if wrong:
         failures.append(("adverbs (raw vector differs from the lexicon's)", wrong))
-    return {"set": set_name, "phrases": len(texts), "example": texts[0], "rows": rows, "rates": rates,
-            "ratio": rates[rows[0][0]] / rates[rows[2][0]], "failures": failures}
+    return {
+        "set": set_name,
+        "phrases": len(texts),
+        "example": texts[0],
+        "rows": rows,
+        "rates": rates,
+        "ratio": rates[rows[0][0]] / rates[rows[2][0]],
+        "failures": failures,
+    }
 
 
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--grammar", default="ball-throw")
-    parser.add_argument("--set", choices=["classic", "grown", "both"], default="both",
-                        help="which phrase set (both by default for ball-throw, grown otherwise)")
+    parser.add_argument(
+        "--set",
+        choices=["classic", "grown", "both"],
+        default="both",
+        help="which phrase set (both by default for ball-throw, grown otherwise)",
+    )
     parser.add_argument("--phrases", type=int, default=3000)
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--max-conjuncts", type=int, default=3)
     parser.add_argument("--max-degrees", type=int, default=2)
-    parser.add_argument("--rounds", type=int, default=10,
-                        help="interleaved timing rounds (each parser gets every chunk once)")
-    parser.add_argument("--skip-default", action="store_true",
-                        help="skip NLTK's (slow) default rule set")
+    parser.add_argument(
+        "--rounds",
+        type=int,
+        default=10,
+        help="interleaved timing rounds (each parser gets every chunk once)",
+    )
+    parser.add_argument(
+        "--skip-default", action="store_true", help="skip NLTK's (slow) default rule set"
+    )
     parser.add_argument("--json", action="store_true", help="print the figures as JSON")
-    parser.add_argument("--clock", choices=["wall", "cpu"], default="wall",
-                        help="time by the wall clock (default) or the process's CPU time")
+    parser.add_argument(
+        "--clock",
+        choices=["wall", "cpu"],
+        default="wall",
+        help="time by the wall clock (default) or the process's CPU time",
+    )
     args = parser.parse_args(argv)
     CLOCK[0] = time.process_time if args.clock == "cpu" else time.perf_counter
 
     from nltk.ccg import chart
 
-    names = {"both": ["classic", "grown"] if args.grammar == "ball-throw" else ["grown"]}.get(args.set, [args.set])
+    names = {"both": ["classic", "grown"] if args.grammar == "ball-throw" else ["grown"]}.get(
+        args.set, [args.set]
+    )
     results = [run_set(args, name, chart) for name in names]
     if args.json:
-        print(json.dumps({
-            "grammar": args.grammar, "seed": args.seed, "python": platform.python_version(), "clock": args.clock,
-            "goal_ratio": GOAL_RATIO,
-            "sets": [{"set": r["set"], "phrases": r["phrases"], "example": r["example"],
-                      "rows": [{"parser": name, "seconds": seconds, "phrases_per_second": r["rates"][name],
-                                "parsed": ok} for name, seconds, ok in r["rows"]],
-                      "ratio_to_nltk_application": r["ratio"]} for r in results],
-        }, indent=2))
+        print(
+            json.dumps(
+                {
+                    "grammar": args.grammar,
+                    "seed": args.seed,
+                    "python": platform.python_version(),
+                    "clock": args.clock,
+                    "goal_ratio": GOAL_RATIO,
+                    "sets": [
+                        {
+                            "set": r["set"],
+                            "phrases": r["phrases"],
+                            "example": r["example"],
+                            "rows": [
+                                {
+                                    "parser": name,
+                                    "seconds": seconds,
+                                    "phrases_per_second": r["rates"][name],
+                                    "parsed": ok,
+                                }
+                                for name, seconds, ok in r["rows"]
+                            ],
+                            "ratio_to_nltk_application": r["ratio"],
+                        }
+                        for r in results
+                    ],
+                },
+                indent=2,
+            )
+        )
     for result in results:
         if not args.json:
             rows, rates = result["rows"], result["rates"]
             application_rate = rates[rows[2][0]]
             width = max(len(name) for name, _, _ in rows)
             print(f"{result['set']} set ({result['phrases']} phrases, e.g. {result['example']!r})")
-            print(f"{'parser'.ljust(width)}  {'phrases':>7}  {'parsed':>7}  {'seconds':>8}  "
-                  f"{'phrases/s':>10}  {'vs NLTK app':>11}")
+            print(
+                f"{'parser'.ljust(width)}  {'phrases':>7}  {'parsed':>7}  {'seconds':>8}  "
+                f"{'phrases/s':>10}  {'vs NLTK app':>11}"
+            )
             for name, seconds, ok in rows:
-                print(f"{name.ljust(width)}  {result['phrases']:>7}  {ok:>7}  {seconds:>8.3f}  "
-                      f"{rates[name]:>10.0f}  {rates[name] / application_rate:>10.2f}x")
+                print(
+                    f"{name.ljust(width)}  {result['phrases']:>7}  {ok:>7}  {seconds:>8.3f}  "
+                    f"{rates[name]:>10.0f}  {rates[name] / application_rate:>10.2f}x"
+                )
             verdict = "meets" if result["ratio"] >= GOAL_RATIO else "misses"
-            print(f"adverbs / NLTK application-only = {result['ratio']:.1f}x ({verdict} the goal of "
-                  f"{GOAL_RATIO:.0f}x)\n")
+            print(
+                f"adverbs / NLTK application-only = {result['ratio']:.1f}x ({verdict} the goal of "
+                f"{GOAL_RATIO:.0f}x)\n"
+            )
         for name, missing in result["failures"]:
-            print(f"warning: {result['set']}: {name} did not parse {missing} phrases", file=sys.stderr)
+            print(
+                f"warning: {result['set']}: {name} did not parse {missing} phrases", file=sys.stderr
+            )
     return 1 if any(result["failures"] for result in results) else 0
 
 

@@ -28,9 +28,13 @@ def _session(command: str, lines: int, folder: Path) -> float:
     text = "fastr\n" * lines + "quit\n"
     env = {**os.environ, "OMP_NUM_THREADS": "1", "ADVERBS_HISTORY": ""}
     started = time.perf_counter()
-    done = subprocess.run([command, "teach", "ball-throw", "--no-target", "--no-pictures",
-                           "--out", str(folder)], input=text, text=True, capture_output=True,
-                          env=env)
+    done = subprocess.run(
+        [command, "teach", "ball-throw", "--no-target", "--no-pictures", "--out", str(folder)],
+        input=text,
+        text=True,
+        capture_output=True,
+        env=env,
+    )
     elapsed = time.perf_counter() - started
     if done.returncode != 1:
         sys.exit(f"adverbs teach ended with status {done.returncode}:\n{done.stderr}")
@@ -39,8 +43,13 @@ def _session(command: str, lines: int, folder: Path) -> float:
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--lines", type=int, nargs="+", default=[500, 4000],
-                        help="rejected lines typed per session (500 4000)")
+    parser.add_argument(
+        "--lines",
+        type=int,
+        nargs="+",
+        default=[500, 4000],
+        help="rejected lines typed per session (500 4000)",
+    )
     args = parser.parse_args(argv)
     command = shutil.which("adverbs", path=sysconfig.get_path("scripts"))
     if command is None:

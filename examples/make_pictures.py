@@ -27,30 +27,58 @@ ADVERBS = shutil.which("adverbs", path=sysconfig.get_path("scripts")) or "adverb
 # (picture in --out, the PNG a command writes (relative to the scratch folder), the command
 # (after "adverbs"), what is typed into it)
 PICTURES = [
-    ("ball-throw-teach.png", "teach-ball-throw/step-01.png",
-     ["teach", "ball-throw", "--seed", "3", "--out", "teach-ball-throw"],
-     "much faster and lower\na little faster\na little lower\n"),
-    ("ball-throw-label.png", "ball-throw-pictures/pair-000.png",
-     ["label", "ball-throw", "--pairs", "1", "--seed", "0", "--out", "ball-throw.jsonl"],
-     "much faster and lower\n"),
-    ("fetch-slide-teach.png", "teach-fetch-slide/step-01.png",
-     ["teach", "fetch-slide", "--seed", "2", "--out", "teach-fetch-slide"],
-     "much lower and to the left\n"),
-    ("fetch-slide-label.png", "fetch-slide-pictures/pair-000.png",
-     ["label", "fetch-slide", "--pairs", "1", "--seed", "0", "--out", "fetch-slide.jsonl"],
-     "much lower and a little to the right\n"),
+    (
+        "ball-throw-teach.png",
+        "teach-ball-throw/step-01.png",
+        ["teach", "ball-throw", "--seed", "3", "--out", "teach-ball-throw"],
+        "much faster and lower\na little faster\na little lower\n",
+    ),
+    (
+        "ball-throw-label.png",
+        "ball-throw-pictures/pair-000.png",
+        ["label", "ball-throw", "--pairs", "1", "--seed", "0", "--out", "ball-throw.jsonl"],
+        "much faster and lower\n",
+    ),
+    (
+        "fetch-slide-teach.png",
+        "teach-fetch-slide/step-01.png",
+        ["teach", "fetch-slide", "--seed", "2", "--out", "teach-fetch-slide"],
+        "much lower and to the left\n",
+    ),
+    (
+        "fetch-slide-label.png",
+        "fetch-slide-pictures/pair-000.png",
+        ["label", "fetch-slide", "--pairs", "1", "--seed", "0", "--out", "fetch-slide.jsonl"],
+        "much lower and a little to the right\n",
+    ),
 ]
 FIGURES = [
-    (["experiment", "ball-throw", "--seed", "0", "--out", "ball-throw-run"],
-     {"ball-throw-error-curves.png": "ball-throw-run/error_curves.png",
-      "ball-throw-search.png": "ball-throw-run/search.png",
-      "ball-throw-noise.png": "ball-throw-run/episodes_vs_noise.png"}),
-    (["experiment", "fetch-slide", "--seed", "0", "--out", "fetch-slide-run"],
-     {"fetch-slide-error-curves.png": "fetch-slide-run/error_curves.png",
-      "fetch-slide-search-from-above.png": "fetch-slide-run/search_from_above.png"}),
+    (
+        ["experiment", "ball-throw", "--seed", "0", "--out", "ball-throw-run"],
+        {
+            "ball-throw-error-curves.png": "ball-throw-run/error_curves.png",
+            "ball-throw-search.png": "ball-throw-run/search.png",
+            "ball-throw-noise.png": "ball-throw-run/episodes_vs_noise.png",
+        },
+    ),
+    (
+        ["experiment", "fetch-slide", "--seed", "0", "--out", "fetch-slide-run"],
+        {
+            "fetch-slide-error-curves.png": "fetch-slide-run/error_curves.png",
+            "fetch-slide-search-from-above.png": "fetch-slide-run/search_from_above.png",
+        },
+    ),
 ]
-ACCURACY = ["-m", "adverbs.skills.fetch_slide.accuracy", "--goals", "100", "--seed", "1",
-            "--out", "fetch-slide-accuracy"]
+ACCURACY = [
+    "-m",
+    "adverbs.skills.fetch_slide.accuracy",
+    "--goals",
+    "100",
+    "--seed",
+    "1",
+    "--out",
+    "fetch-slide-accuracy",
+]
 
 
 def run(command: list[str], cwd: Path, typed: str = "") -> None:

@@ -28,8 +28,13 @@ def show(grammar, phrase: str) -> None:
 def main() -> None:
     fetch = load_grammar("fetch-slide")
     print(f"{fetch.name}: axes {', '.join(fetch.axes)}")
-    for phrase in ["A little higher and much more to the left", "hit the puck a bit to the right!",
-                   "much lower, to the right", "higer", "higher and lower"]:
+    for phrase in [
+        "A little higher and much more to the left",
+        "hit the puck a bit to the right!",
+        "much lower, to the right",
+        "higer",
+        "higher and lower",
+    ]:
         show(fetch, phrase)
 
     print()
@@ -40,8 +45,7 @@ def main() -> None:
     throw = load_grammar("ball-throw", extra=[GRIPPER])
     print()
     print(f"{throw.name} + {GRIPPER.name}: axes {', '.join(throw.axes)}")
-    for phrase in ["throw it a little faster", "much tighter and slightly lower",
-                   "to the left"]:
+    for phrase in ["throw it a little faster", "much tighter and slightly lower", "to the left"]:
         show(throw, phrase)
 
 

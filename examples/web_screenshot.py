@@ -22,10 +22,29 @@ from PIL import Image
 from playwright.sync_api import expect, sync_playwright
 
 ADVERBS = shutil.which("adverbs", path=sysconfig.get_path("scripts")) or "adverbs"
-CHROMIUM_ARGS = ["--no-sandbox", "--disable-gpu", "--disable-background-networking",
-                 "--disable-component-update", "--no-first-run", "--disable-sync"]
-COMMAND = ["label", "ball-throw", "--pairs", "30", "--seed", "0", "--who", "P01",
-           "--out", "P01.jsonl", "--web", "--port", "0"]
+CHROMIUM_ARGS = [
+    "--no-sandbox",
+    "--disable-gpu",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--no-first-run",
+    "--disable-sync",
+]
+COMMAND = [
+    "label",
+    "ball-throw",
+    "--pairs",
+    "30",
+    "--seed",
+    "0",
+    "--who",
+    "P01",
+    "--out",
+    "P01.jsonl",
+    "--web",
+    "--port",
+    "0",
+]
 TYPED = "much slower and much lower"  # what the pair of seed 0 shows P01 first
 
 
@@ -38,17 +57,20 @@ def main() -> None:
         parser.error("Debian's chromium is not installed (apt-get install -y chromium)")
     with tempfile.TemporaryDirectory() as scratch:
         print("$ adverbs " + " ".join(COMMAND), flush=True)
-        server = subprocess.Popen([ADVERBS, *COMMAND], cwd=scratch, stdout=subprocess.PIPE,
-                                  stdin=subprocess.DEVNULL, text=True)
+        server = subprocess.Popen(
+            [ADVERBS, *COMMAND],
+            cwd=scratch,
+            stdout=subprocess.PIPE,
+            stdin=subprocess.DEVNULL,
+            text=True,
+        )
         try:
             url = next(line.split()[1] for line in server.stdout if line.startswith("open "))
             with sync_playwright() as playwright:
-                browser = playwright.chromium.launch(executable_path=chromium,
-                                                     args=CHROMIUM_ARGS)
+                browser = playwright.chromium.launch(executable_path=chromium, args=CHROMIUM_ARGS)
                 page = browser.new_page(viewport={"width": 1100, "height": 800})
                 page.goto(url)
-                page.wait_for_function(
-                    "() => document.getElementById('picture').naturalWidth > 0")
+                page.wait_for_function("() => document.getElementById('picture').naturalWidth > 0")
                 page.keyboard.type(TYPED, delay=20)
                 expect(page.locator("#reading")).to_contain_text("reads as:")
                 shot = Path(scratch) / "page.png"

@@ -61,31 +61,39 @@ def not_the_installed_copy() -> str | None:
     """Why the imported ``adverbs`` is not the installed distribution, or ``None`` when it is."""
     distribution = _installed_distribution()
     if distribution is None:
-        return ("adverbs is not installed: install it first, e.g. "
-                "'python3 -m venv .venv && .venv/bin/pip install \".[test]\"'")
+        return (
+            "adverbs is not installed: install it first, e.g. "
+            "'python3 -m venv .venv && .venv/bin/pip install \".[test]\"'"
+        )
     import adverbs
 
     imported = Path(adverbs.__file__).resolve().parent
     editable = _editable_source(distribution)
     if editable is not None:
         if imported != editable / "adverbs":
-            return (f"adverbs is installed editable from {editable}, but imported from "
-                    f"{imported}")
+            return f"adverbs is installed editable from {editable}, but imported from {imported}"
         return None
     installed = Path(distribution.locate_file("adverbs")).resolve()
     if imported != installed:
-        how = (" (python -m pytest puts the working folder first on sys.path; run "
-               "'.venv/bin/pytest -q' instead)" if CHECKOUT in imported.parents else "")
-        return (f"adverbs is imported from {imported}, not from its installed copy in "
-                f"{installed}{how}")
+        how = (
+            " (python -m pytest puts the working folder first on sys.path; run "
+            "'.venv/bin/pytest -q' instead)"
+            if CHECKOUT in imported.parents
+            else ""
+        )
+        return (
+            f"adverbs is imported from {imported}, not from its installed copy in {installed}{how}"
+        )
     return None
 
 
 def pytest_configure(config):
     problem = not_the_installed_copy()
     if problem:
-        pytest.exit(f"these tests test the installed package: {problem}",
-                    returncode=pytest.ExitCode.USAGE_ERROR)
+        pytest.exit(
+            f"these tests test the installed package: {problem}",
+            returncode=pytest.ExitCode.USAGE_ERROR,
+        )
 
 
 class Run(NamedTuple):

@@ -55,11 +55,11 @@ ALGORITHM_1_CASES = [
     # time: later arrival is slower (erratum 2: the sign flip applies to the time)
     ([2.0, 0.0], [2.5, 0.0], (-1, 0)),
     ([2.0, 0.0], [1.5, 0.0], (1, 0)),
-    ([2.0, 0.0], [3.0, 0.0], (-2, 0)),   # 1.0 > 0.6 + 0.3, <= 1.2 + 0.34
-    ([2.0, 0.0], [3.6, 0.0], (-3, 0)),   # 1.6 > 1.54
+    ([2.0, 0.0], [3.0, 0.0], (-2, 0)),  # 1.0 > 0.6 + 0.3, <= 1.2 + 0.34
+    ([2.0, 0.0], [3.6, 0.0], (-3, 0)),  # 1.6 > 1.54
     # height: the middle test compares |δy| with 6 + 0.15 (y + 15) (erratum 1)
-    ([2.0, 0.0], [2.0, 5.0], (0, 1)),    # 2.75 < 5 <= 8.25
-    ([2.0, 0.0], [2.0, 10.0], (0, 2)),   # 8.25 < 10 <= 14.55
+    ([2.0, 0.0], [2.0, 5.0], (0, 1)),  # 2.75 < 5 <= 8.25
+    ([2.0, 0.0], [2.0, 10.0], (0, 2)),  # 8.25 < 10 <= 14.55
     ([2.0, 0.0], [2.0, -15.0], (0, -3)),  # 15 > 14.55
     # erratum 1 bites: a large time difference must not lift a small height difference to 2
     ([2.0, 0.0], [3.0, 5.0], (-2, 1)),
@@ -94,12 +94,18 @@ def test_canonical_words(grammar):
 
 
 def test_noise_is_seedable_and_synonyms_keep_the_meaning(grammar):
-    pairs = [(TASK_SPACE.sample(np.random.default_rng(i)), TASK_SPACE.sample(np.random.default_rng(100 + i)))
-             for i in range(60)]
+    pairs = [
+        (
+            TASK_SPACE.sample(np.random.default_rng(i)),
+            TASK_SPACE.sample(np.random.default_rng(100 + i)),
+        )
+        for i in range(60)
+    ]
 
     def phrases(seed):
-        labeller = BallThrowLabeller(grammar, misjudge=0.3, skip=0.3, synonyms=1.0,
-                                     rng=np.random.default_rng(seed))
+        labeller = BallThrowLabeller(
+            grammar, misjudge=0.3, skip=0.3, synonyms=1.0, rng=np.random.default_rng(seed)
+        )
         return [labeller.describe(a, b) for a, b in pairs]
 
     assert phrases(5) == phrases(5)

@@ -29,8 +29,9 @@ PAPER = "A little higher and much more to the left"
 
 def adverbs_process(*arguments: str, stdin: str | None = None) -> subprocess.CompletedProcess:
     """The command run as its own process, the way other tools call it."""
-    return subprocess.run([ADVERBS, *arguments], input=stdin,
-                          capture_output=True, text=True, timeout=60, cwd=CHECKOUT)
+    return subprocess.run(
+        [ADVERBS, *arguments], input=stdin, capture_output=True, text=True, timeout=60, cwd=CHECKOUT
+    )
 
 
 def adverbs(*arguments: str, stdin: str | None = None) -> subprocess.CompletedProcess:
@@ -53,13 +54,15 @@ def test_parse_shows_tokens_derivation_meaning_and_both_vectors():
     result = adverbs("parse", "--grammar", "fetch-slide", PAPER)
     assert result.returncode == 0, result.stderr
     out = result.stdout
-    for token, category in [("A little", r"(S\S)/(S\S)"), ("to the left", r"S\S"),
-                            ("and", "conj")]:
+    for token, category in [("A little", r"(S\S)/(S\S)"), ("to the left", r"S\S"), ("and", "conj")]:
         assert any(token in line and category in line for line in out.splitlines()), token
     assert "<Φ>" in out and ">" in out
     assert "meaning: 1·higher + 3·left" in out
-    rows = {line.split()[0]: line.split()[1:] for line in out.splitlines()
-            if line.strip().startswith(("vertical", "horizontal"))}
+    rows = {
+        line.split()[0]: line.split()[1:]
+        for line in out.splitlines()
+        if line.strip().startswith(("vertical", "horizontal"))
+    }
     assert rows["vertical"][:2] == ["1", "1/3"]
     assert rows["horizontal"][:2] == ["-3", "-1"]
 
@@ -78,8 +81,14 @@ def test_parse_json_gives_one_object_with_the_contracts_fields():
     assert answer["meaning"] == "1·higher + 3·left"
     derivation = answer["derivation"]
     assert derivation["category"] == r"(S\S)[conj]" and derivation["rule"] == "<Φ>"
-    assert [t["text"] for t in answer["tokens"]] == ["A little", "higher", "and", "much", "more",
-                                                     "to the left"]
+    assert [t["text"] for t in answer["tokens"]] == [
+        "A little",
+        "higher",
+        "and",
+        "much",
+        "more",
+        "to the left",
+    ]
 
 
 def test_a_fractional_raw_value_is_a_float_with_its_exact_text_beside_it():
@@ -90,8 +99,9 @@ def test_a_fractional_raw_value_is_a_float_with_its_exact_text_beside_it():
 
 
 def test_a_phrase_given_as_several_arguments_is_joined_with_spaces():
-    answer = json.loads(adverbs("parse", "-g", "ball-throw", "--json", "a", "little",
-                                "faster").stdout)
+    answer = json.loads(
+        adverbs("parse", "-g", "ball-throw", "--json", "a", "little", "faster").stdout
+    )
     assert answer["phrase"] == "a little faster" and answer["raw"] == [1, 0]
 
 
@@ -144,18 +154,23 @@ def test_the_text_output_can_leave_the_derivation_out():
 
 
 def test_an_axis_file_by_path_and_as_an_extra():
-    alone = json.loads(adverbs("parse", "-g", str(GRIPPER), "--json", "grip it a little tighter")
-                       .stdout)
+    alone = json.loads(
+        adverbs("parse", "-g", str(GRIPPER), "--json", "grip it a little tighter").stdout
+    )
     assert alone["axes"] == ["force"] and alone["raw"] == [1]
-    extra = json.loads(adverbs("parse", "-g", "ball-throw", "--extra", str(GRIPPER), "--json",
-                               "faster and much looser").stdout)
+    extra = json.loads(
+        adverbs(
+            "parse", "-g", "ball-throw", "--extra", str(GRIPPER), "--json", "faster and much looser"
+        ).stdout
+    )
     assert extra["axes"] == ["speed", "height", "force"] and extra["raw"] == [2, 0, -3]
 
 
 def test_a_malformed_grammar_file_gives_file_line_column_and_exit_status_2(tmp_path):
     broken = tmp_path / "broken.ccg"
-    broken.write_text("grammar broken\ninclude core\naxis force: harder / softer\n"
-                      "harder := S\\S {force +2\n")
+    broken.write_text(
+        "grammar broken\ninclude core\naxis force: harder / softer\nharder := S\\S {force +2\n"
+    )
     result = adverbs_process("parse", "-g", str(broken), "harder")
     assert result.returncode == 2
     assert f"{broken}:4:" in result.stderr
@@ -224,8 +239,9 @@ def test_a_plug_in_command_that_cannot_load_leaves_the_others_working(monkeypatc
 
     import adverbs.cli.main as cli
 
-    broken = EntryPoint(name="broken", value="no_such_module.commands:register",
-                        group="adverbs.commands")
+    broken = EntryPoint(
+        name="broken", value="no_such_module.commands:register", group="adverbs.commands"
+    )
     monkeypatch.setattr(cli, "entry_points", lambda group: [broken])
     assert adverbs("parse", "-g", "ball-throw", "--json", "higher").returncode == 0
     result = adverbs("broken")
@@ -239,10 +255,16 @@ def test_main_returns_the_status_of_a_usage_error_instead_of_exiting(capsys):
     assert main(["grammars", "--help"]) == 0
 
 
-@pytest.mark.parametrize("arguments, message", [
-    (["build-skill", "fetch-slide", "--seed", "-1"], "argument --seed: a seed is a whole number"),
-    (["experiment", "ball-throw", "--jobs", "0"], "argument --jobs: must be at least 1, got 0"),
-])
+@pytest.mark.parametrize(
+    "arguments, message",
+    [
+        (
+            ["build-skill", "fetch-slide", "--seed", "-1"],
+            "argument --seed: a seed is a whole number",
+        ),
+        (["experiment", "ball-throw", "--jobs", "0"], "argument --jobs: must be at least 1, got 0"),
+    ],
+)
 def test_a_bad_number_is_refused_by_the_real_process(arguments, message):
     result = adverbs_process(*arguments)
     assert result.returncode == 2
@@ -252,16 +274,24 @@ def test_a_bad_number_is_refused_by_the_real_process(arguments, message):
 def test_the_argument_types_say_what_was_expected():
     import argparse
 
-    from adverbs.cli.options import (MAX_SEED, non_negative_float, non_negative_int, positive_int,
-                                 seed)
+    from adverbs.cli.options import (
+        MAX_SEED,
+        non_negative_float,
+        non_negative_int,
+        positive_int,
+        seed,
+    )
 
     assert positive_int("3") == 3 and non_negative_int("0") == 0 and seed(str(MAX_SEED)) == MAX_SEED
     assert non_negative_float("0.25") == 0.25
-    for parse, text, message in [(positive_int, "0", "at least 1"),
-                                 (positive_int, "1.5", "whole number"),
-                                 (non_negative_int, "-1", "negative"),
-                                 (seed, "-1", "from 0 to"), (seed, str(MAX_SEED + 1), "from 0 to"),
-                                 (non_negative_float, "-0.5", "at least 0"),
-                                 (non_negative_float, "inf", "finite")]:
+    for parse, text, message in [
+        (positive_int, "0", "at least 1"),
+        (positive_int, "1.5", "whole number"),
+        (non_negative_int, "-1", "negative"),
+        (seed, "-1", "from 0 to"),
+        (seed, str(MAX_SEED + 1), "from 0 to"),
+        (non_negative_float, "-0.5", "at least 0"),
+        (non_negative_float, "inf", "finite"),
+    ]:
         with pytest.raises(argparse.ArgumentTypeError, match=message):
             parse(text)

@@ -29,8 +29,9 @@ def run(capsys, monkeypatch, tmp_path):
 
 def error_lines(err: str) -> list[str]:
     """Stderr without argparse's usage block."""
-    return [line for line in err.splitlines()
-            if line.strip() and not line.startswith(("usage:", " "))]
+    return [
+        line for line in err.splitlines() if line.strip() and not line.startswith(("usage:", " "))
+    ]
 
 
 def assert_refused(status: int, err: str, *names: str) -> None:
@@ -45,8 +46,16 @@ def assert_refused(status: int, err: str, *names: str) -> None:
 COMMANDS = {
     "experiment": ["experiment", "ball-throw", "--trials", "1", "--no-plots", "--out", "out"],
     "teach": ["teach", "ball-throw", "--no-pictures", "--out", "session"],
-    "label": ["label", "ball-throw", "--pairs", "2", "--simulated", "--no-pictures",
-              "--out", LABELS],
+    "label": [
+        "label",
+        "ball-throw",
+        "--pairs",
+        "2",
+        "--simulated",
+        "--no-pictures",
+        "--out",
+        LABELS,
+    ],
     "fit": ["fit", "ball-throw", "--labels", LABELS, "--out", "model.json"],
     "build-skill": ["build-skill", "fetch-slide", "--out", "skill.json"],
 }
@@ -60,20 +69,22 @@ def test_a_seed_out_of_range_is_refused_naming_the_option(run, tmp_path, command
     assert list(tmp_path.iterdir()) == []
 
 
-@pytest.mark.parametrize("command, option, value", [
-    ("experiment", "--jobs", "0"),
-    ("experiment", "--jobs", "-1"),
-    ("experiment", "--trials", "0"),
-    ("build-skill", "--jobs", "0"),
-    ("build-skill", "--goals", "-5"),
-    ("build-skill", "--budget", "0"),
-    ("teach", "--max-steps", "0"),
-    ("label", "--pairs", "0"),
-    ("label", "--noise", "-0.1"),
-    ("experiment", "--noise", "nan"),
-])
-def test_a_count_out_of_range_is_refused_naming_the_option(run, tmp_path, command, option,
-                                                           value):
+@pytest.mark.parametrize(
+    "command, option, value",
+    [
+        ("experiment", "--jobs", "0"),
+        ("experiment", "--jobs", "-1"),
+        ("experiment", "--trials", "0"),
+        ("build-skill", "--jobs", "0"),
+        ("build-skill", "--goals", "-5"),
+        ("build-skill", "--budget", "0"),
+        ("teach", "--max-steps", "0"),
+        ("label", "--pairs", "0"),
+        ("label", "--noise", "-0.1"),
+        ("experiment", "--noise", "nan"),
+    ],
+)
+def test_a_count_out_of_range_is_refused_naming_the_option(run, tmp_path, command, option, value):
     status, err = run(*COMMANDS[command], option, value)
     assert_refused(status, err, option, value)
     # build-skill --jobs 0 used to leave its checkpoint behind
@@ -120,14 +131,26 @@ def test_an_unwritable_checkpoint_is_refused(run, tmp_path, not_a_folder):
 
 
 def test_an_experiment_out_folder_made_only_when_written(run, tmp_path):
-    status, err = run("experiment", "ball-throw", "--trials", "1", "--methods", "pi2cma",
-                      "--noise", "0", "--no-plots", "--out", "deep/er/out")
+    status, err = run(
+        "experiment",
+        "ball-throw",
+        "--trials",
+        "1",
+        "--methods",
+        "pi2cma",
+        "--noise",
+        "0",
+        "--no-plots",
+        "--out",
+        "deep/er/out",
+    )
     assert status == 0, err
     assert (tmp_path / "deep" / "er" / "out" / "results.json").is_file()
 
 
 def test_a_failed_write_after_the_run_names_the_file_and_keeps_the_table(
-        run, tmp_path, monkeypatch, capsys):
+    run, tmp_path, monkeypatch, capsys
+):
     import adverbs.skills.experiment
 
     def full_disk(out_dir, results):
@@ -136,8 +159,21 @@ def test_a_failed_write_after_the_run_names_the_file_and_keeps_the_table(
 
     monkeypatch.setattr(adverbs.skills.experiment, "write_results", full_disk)
     monkeypatch.setattr(sys, "stdin", io.StringIO(""))
-    status = main(["experiment", "ball-throw", "--trials", "1", "--methods", "pi2cma",
-                   "--noise", "0", "--no-plots", "--out", "out"])
+    status = main(
+        [
+            "experiment",
+            "ball-throw",
+            "--trials",
+            "1",
+            "--methods",
+            "pi2cma",
+            "--noise",
+            "0",
+            "--no-plots",
+            "--out",
+            "out",
+        ]
+    )
     out, err = capsys.readouterr()
     assert status == 2 and "Traceback" not in err
     last = err.splitlines()[-1]  # after the run's progress lines
@@ -146,6 +182,7 @@ def test_a_failed_write_after_the_run_names_the_file_and_keeps_the_table(
 
 
 # A bug is not bad input: it must surface as a traceback, not as a one-word message.
+
 
 def test_a_bug_in_a_human_command_is_not_reported_as_bad_input(run, monkeypatch):
     import adverbs.skills.commands.human
@@ -190,24 +227,29 @@ def test_bad_input_still_gets_its_message(run, tmp_path):
 def test_every_error_of_the_skills_derives_from_one_base():
     from adverbs.errors import AdverbError
     from adverbs.skills.ball_throw.physics import NoImpactError
-    from adverbs.skills.core.protocols import TaskParameterError
     from adverbs.skills.core.errors import SkillError
+    from adverbs.skills.core.protocols import TaskParameterError
     from adverbs.skills.fetch_slide.checkpoint import CheckpointError
     from adverbs.skills.fetch_slide.skill import SkillFileError
-    from adverbs.skills.storage.journal import JournalError
     from adverbs.skills.labels.labelled import LabelFileError
+    from adverbs.skills.storage.journal import JournalError
     from adverbs.skills.tasks.registry import UnknownTaskError
 
     assert issubclass(SkillError, AdverbError)
-    for error in (NoImpactError, TaskParameterError, CheckpointError, SkillFileError,
-                  JournalError, LabelFileError):
+    for error in (
+        NoImpactError,
+        TaskParameterError,
+        CheckpointError,
+        SkillFileError,
+        JournalError,
+        LabelFileError,
+    ):
         assert issubclass(error, SkillError) and issubclass(error, ValueError), error
     assert issubclass(UnknownTaskError, SkillError) and issubclass(UnknownTaskError, LookupError)
 
 
 @pytest.mark.parametrize("command", ["teach", "label", "fit"])
-def test_the_command_line_reports_any_skill_error_in_one_line(run, monkeypatch, tmp_path,
-                                                              command):
+def test_the_command_line_reports_any_skill_error_in_one_line(run, monkeypatch, tmp_path, command):
     import adverbs.skills.commands.human
     from adverbs.skills.core.errors import SkillError
 

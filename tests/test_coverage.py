@@ -49,16 +49,26 @@ def test_json_holds_the_same_figures(tmp_path):
     status, out, _ = run("-g", "fetch-slide", phrases(tmp_path, LINES), "--json")
     report = json.loads(out)
     assert status == 1
-    assert (report["phrases"], report["parsed"], report["expected"], report["matched"]) == (7, 4, 4, 3)
+    assert (report["phrases"], report["parsed"], report["expected"], report["matched"]) == (
+        7,
+        4,
+        4,
+        3,
+    )
     assert [m["line"] for m in report["mismatches"]] == [4]
-    assert report["mismatches"][0]["expected"] == [0, -2] and report["mismatches"][0]["raw"] == [0, -3]
+    assert report["mismatches"][0]["expected"] == [0, -2] and report["mismatches"][0]["raw"] == [
+        0,
+        -3,
+    ]
     assert report["rejections"] == {"UnknownWordError": 3}
     assert report["unknown_words"] == [["blorp", 2], ["higer", 1]]
     assert all(1 <= r["error"]["column"] <= len(r["phrase"]) for r in report["rejected"])
 
 
 def test_every_expectation_met_exits_0(tmp_path):
-    status, out, _ = run("-g", "ball-throw", phrases(tmp_path, ["too fast\t-2,0", "higer\tERR", "faster"]))
+    status, out, _ = run(
+        "-g", "ball-throw", phrases(tmp_path, ["too fast\t-2,0", "higer\tERR", "faster"])
+    )
     assert status == 0 and "matches:  2/2 (100.0%)" in out
 
 

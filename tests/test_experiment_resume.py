@@ -41,14 +41,27 @@ def uninterrupted(tmp_path_factory) -> dict:
     return _results(folder)
 
 
-def _stopped(folder: Path, how: signal.Signals, jobs: int, after: int = 3,
-             backend: str = "local"):
+def _stopped(folder: Path, how: signal.Signals, jobs: int, after: int = 3, backend: str = "local"):
     """Run the experiment in a child process and send it ``how`` once ``after`` trials are
     in its journal; return the child's exit status and stderr."""
-    child = subprocess.Popen([sys.executable, "-m", "adverbs", *COMMAND, "--jobs", str(jobs),
-                              "--backend", backend, "--out", str(folder)], cwd=folder.parent,
-                             stdout=subprocess.PIPE,
-                             stderr=subprocess.PIPE, text=True)
+    child = subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "adverbs",
+            *COMMAND,
+            "--jobs",
+            str(jobs),
+            "--backend",
+            backend,
+            "--out",
+            str(folder),
+        ],
+        cwd=folder.parent,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
     journal = folder / "trials.jsonl"
     deadline = time.monotonic() + 120
     while _trials_in(journal) < after and child.poll() is None and time.monotonic() < deadline:
@@ -60,7 +73,8 @@ def _stopped(folder: Path, how: signal.Signals, jobs: int, after: int = 3,
 
 @pytest.mark.parametrize("jobs, backend", [(1, "local"), (2, "local"), (2, "dask")])
 def test_ctrl_c_keeps_the_finished_trials_and_the_rerun_ends_as_an_uninterrupted_run(
-        tmp_path, capsys, uninterrupted, jobs, backend):
+    tmp_path, capsys, uninterrupted, jobs, backend
+):
     status, err = _stopped(tmp_path, signal.SIGINT, jobs, backend=backend)
     kept = _trials_in(tmp_path / "trials.jsonl")
     assert status == 130, err
@@ -83,8 +97,13 @@ def test_a_killed_run_resumes_to_the_same_results(tmp_path, uninterrupted):
     with open(tmp_path / "trials.jsonl", "a") as journal:
         journal.write('{"trial": {"index": 9, "sta')
     # Run from elsewhere than the checkout, whose adverbs/ folder would shadow the package.
-    rerun = subprocess.run([sys.executable, "-m", "adverbs", *COMMAND, "--out", str(tmp_path)],
-                           capture_output=True, text=True, timeout=300, cwd=tmp_path.parent)
+    rerun = subprocess.run(
+        [sys.executable, "-m", "adverbs", *COMMAND, "--out", str(tmp_path)],
+        capture_output=True,
+        text=True,
+        timeout=300,
+        cwd=tmp_path.parent,
+    )
     assert rerun.returncode == 0, rerun.stderr
     assert "dropped a partially written last line" in rerun.stderr
     assert f"{kept} done before" in rerun.stderr
@@ -149,8 +168,13 @@ def test_a_lost_worker_keeps_the_finished_trials_of_a_task_registered_in_main(tm
     marker.touch()
 
     def run(folder):
-        return subprocess.run([sys.executable, str(script), str(folder), str(marker)],
-                              capture_output=True, text=True, timeout=300, cwd=tmp_path)
+        return subprocess.run(
+            [sys.executable, str(script), str(folder), str(marker)],
+            capture_output=True,
+            text=True,
+            timeout=300,
+            cwd=tmp_path,
+        )
 
     lost = run(tmp_path / "run")
     assert lost.returncode == 3, lost.stderr
@@ -169,8 +193,18 @@ def test_a_lost_worker_keeps_the_finished_trials_of_a_task_registered_in_main(tm
 
 
 def test_another_run_into_the_folder_is_refused_naming_what_differs(tmp_path, capsys):
-    small = ["experiment", "ball-throw", "--trials", "2", "--noise", "0", "--methods", "pi2cma",
-             "--out", str(tmp_path)]
+    small = [
+        "experiment",
+        "ball-throw",
+        "--trials",
+        "2",
+        "--noise",
+        "0",
+        "--methods",
+        "pi2cma",
+        "--out",
+        str(tmp_path),
+    ]
     assert main(small) == 0
     first = _results(tmp_path)
     capsys.readouterr()
@@ -181,11 +215,12 @@ def test_another_run_into_the_folder_is_refused_naming_what_differs(tmp_path, ca
     assert _results(tmp_path) == first  # nothing touched
 
     labels = tmp_path / "labels.jsonl"
-    assert main(["label", "ball-throw", "--simulated", "--pairs", "30", "--out",
-                 str(labels)]) == 0
+    assert main(["label", "ball-throw", "--simulated", "--pairs", "30", "--out", str(labels)]) == 0
     capsys.readouterr()
-    assert main([*small[:-2], "--methods", "asg", "--labels", str(labels), "--out",
-                 str(tmp_path)]) == 2
+    assert (
+        main([*small[:-2], "--methods", "asg", "--labels", str(labels), "--out", str(tmp_path)])
+        == 2
+    )
     err = capsys.readouterr().err
     assert 'methods ["pi2cma"] there, ["asg"] now; labels none there' in err
 
@@ -195,8 +230,17 @@ def test_another_run_into_the_folder_is_refused_naming_what_differs(tmp_path, ca
 
 
 def test_the_folder_holds_one_run_and_only_its_own_files_are_removed(tmp_path, capsys):
-    run = ["experiment", "ball-throw", "--trials", "2", "--noise", "0", "0.2", "--out",
-           str(tmp_path)]
+    run = [
+        "experiment",
+        "ball-throw",
+        "--trials",
+        "2",
+        "--noise",
+        "0",
+        "0.2",
+        "--out",
+        str(tmp_path),
+    ]
     assert main(run) == 0
     plots = {"error_curves.png", "search.png", "episodes_vs_noise.png"}
     assert plots <= {p.name for p in tmp_path.iterdir()}
@@ -219,10 +263,21 @@ def test_the_folder_holds_one_run_and_only_its_own_files_are_removed(tmp_path, c
 
 def test_a_results_file_without_a_journal_is_refused(tmp_path, capsys):
     # results.json as a run before the journals wrote it
-    (tmp_path / "results.json").write_text(json.dumps(
-        {"task": "ball-throw", "trials": 2, "methods": {}, "per_trial": []}, indent=1))
-    command = ["experiment", "ball-throw", "--trials", "1", "--methods", "pi2cma", "--noise",
-               "0", "--out", str(tmp_path)]
+    (tmp_path / "results.json").write_text(
+        json.dumps({"task": "ball-throw", "trials": 2, "methods": {}, "per_trial": []}, indent=1)
+    )
+    command = [
+        "experiment",
+        "ball-throw",
+        "--trials",
+        "1",
+        "--methods",
+        "pi2cma",
+        "--noise",
+        "0",
+        "--out",
+        str(tmp_path),
+    ]
     assert main(command) == 2
     assert "holds results.json but no trials.jsonl" in capsys.readouterr().err
     assert main([*command, "--force"]) == 0
@@ -237,8 +292,18 @@ def test_two_runs_never_write_into_one_folder_at_once(tmp_path, capsys):
     from adverbs.skills.experiment.folder import ExperimentFolder
     from adverbs.skills.storage.journal import read_journal
 
-    command = ["experiment", "ball-throw", "--trials", "1", "--methods", "pi2cma", "--noise",
-               "0", "--out", str(tmp_path)]
+    command = [
+        "experiment",
+        "ball-throw",
+        "--trials",
+        "1",
+        "--methods",
+        "pi2cma",
+        "--noise",
+        "0",
+        "--out",
+        str(tmp_path),
+    ]
     assert main(command) == 0
     settings = read_journal(tmp_path / "trials.jsonl", non_finite=True)[0].record["experiment"]
     running = ExperimentFolder(tmp_path, settings, trials=1)
@@ -246,8 +311,9 @@ def test_two_runs_never_write_into_one_folder_at_once(tmp_path, capsys):
     capsys.readouterr()
     assert main(command) == 2
     err = capsys.readouterr().err
-    assert (f"{tmp_path / 'trials.jsonl'} is being written by another process "
-            f"(pid {os.getpid()}") in err
+    assert (
+        f"{tmp_path / 'trials.jsonl'} is being written by another process (pid {os.getpid()}"
+    ) in err
     assert "wait for that run to end, or choose another --out" in err
     running.release()
     assert main(command) == 0
@@ -255,15 +321,26 @@ def test_two_runs_never_write_into_one_folder_at_once(tmp_path, capsys):
 
 def test_a_file_of_another_kind_is_never_taken_for_the_journal(tmp_path, capsys):
     labels = tmp_path / "trials.jsonl"
-    assert main(["label", "ball-throw", "--simulated", "--pairs", "2", "--out",
-                 str(labels)]) == 0
+    assert main(["label", "ball-throw", "--simulated", "--pairs", "2", "--out", str(labels)]) == 0
     before = labels.read_bytes()
     capsys.readouterr()
-    command = ["experiment", "ball-throw", "--trials", "1", "--methods", "pi2cma", "--noise",
-               "0", "--out", str(tmp_path)]
+    command = [
+        "experiment",
+        "ball-throw",
+        "--trials",
+        "1",
+        "--methods",
+        "pi2cma",
+        "--noise",
+        "0",
+        "--out",
+        str(tmp_path),
+    ]
     assert main([*command, "--force"]) == 2
-    assert "this is a label file (labelled pairs, JSON Lines), not the trial journal" in \
-        capsys.readouterr().err
+    assert (
+        "this is a label file (labelled pairs, JSON Lines), not the trial journal"
+        in capsys.readouterr().err
+    )
     assert labels.read_bytes() == before
 
 
@@ -277,10 +354,15 @@ def test_a_run_that_fails_before_its_first_trial_leaves_no_folder(tmp_path):
     def no_simulator():
         raise RuntimeError("the simulator is not installed")
 
-    register_task("unsimulated-throw", lambda: dataclasses.replace(
-        make_task(), name="unsimulated-throw", make_skill=no_simulator))
+    register_task(
+        "unsimulated-throw",
+        lambda: dataclasses.replace(make_task(), name="unsimulated-throw", make_skill=no_simulator),
+    )
     out = tmp_path / "run"
     with pytest.raises(RuntimeError, match="the simulator is not installed"):
-        run_experiment(ExperimentConfig(task="unsimulated-throw", trials=2, noise=(0.0,),
-                                        methods=("pi2cma",)), progress=None, out=out)
+        run_experiment(
+            ExperimentConfig(task="unsimulated-throw", trials=2, noise=(0.0,), methods=("pi2cma",)),
+            progress=None,
+            out=out,
+        )
     assert not out.exists()

@@ -107,8 +107,14 @@ def _python(code: str, path: str | None = None):
     # From elsewhere than the checkout: "python -c" puts the working folder first on sys.path,
     # and the checkout's adverbs/ folder is not the installed package.
     with tempfile.TemporaryDirectory() as elsewhere:
-        return subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                              env=env, timeout=120, cwd=elsewhere)
+        return subprocess.run(
+            [sys.executable, "-c", code],
+            capture_output=True,
+            text=True,
+            env=env,
+            timeout=120,
+            cwd=elsewhere,
+        )
 
 
 def test_building_the_env_prints_no_adroit_notice():
@@ -126,8 +132,12 @@ def test_only_the_adroit_notice_is_silenced(tmp_path):
     (package / "__init__.py").write_text(
         "import sys\n__version__ = '0'\n"
         f"print({ADROIT_NOTICE + ' in v1.2.1 ... for more details'!r}, file=sys.stderr)\n"
-        "print('a warning of its own', file=sys.stderr)\n")
-    run = _python("from adverbs.skills.fetch_slide.env import import_gymnasium_robotics as i\n"
-                  "print(i().__version__)", path=str(tmp_path))
+        "print('a warning of its own', file=sys.stderr)\n"
+    )
+    run = _python(
+        "from adverbs.skills.fetch_slide.env import import_gymnasium_robotics as i\n"
+        "print(i().__version__)",
+        path=str(tmp_path),
+    )
     assert run.returncode == 0, run.stderr
     assert (run.stdout, run.stderr) == ("0\n", "a warning of its own\n")

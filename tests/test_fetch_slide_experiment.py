@@ -28,12 +28,18 @@ def test_the_task_states_the_papers_setting():
 def test_a_two_trial_experiment_keeps_its_promises(tmp_path):
     from adverbs.skills.tasks.registry import register_task
 
-    small = dataclasses.replace(make_task(), name="fetch-slide-small", training_pairs=12,
-                                max_episodes=16, max_corrections=3)
+    small = dataclasses.replace(
+        make_task(), name="fetch-slide-small", training_pairs=12, max_episodes=16, max_corrections=3
+    )
     register_task("fetch-slide-small", lambda: small)
-    config = experiment.ExperimentConfig(task="fetch-slide-small", trials=2, seed=5,
-                                         noise=(0.0,), methods=("asg", "asg-projected", "pi2cma"),
-                                         jobs=1)
+    config = experiment.ExperimentConfig(
+        task="fetch-slide-small",
+        trials=2,
+        seed=5,
+        noise=(0.0,),
+        methods=("asg", "asg-projected", "pi2cma"),
+        jobs=1,
+    )
     results = experiment.run_experiment(config, progress=None)
     assert results["task"] == "fetch-slide-small" and results["trials"] == 2
     assert set(results["methods"]) == {"asg", "asg-projected", "pi2cma"}
@@ -60,7 +66,9 @@ def test_a_two_trial_experiment_keeps_its_promises(tmp_path):
     for name in ("asg", "asg-projected"):
         run = first["adverb"][0][name]
         outcome = skill.execute(np.asarray(run["taus"][-1]))
-        assert error(outcome.result, np.asarray(first["target"])) == pytest.approx(run["final_error"], abs=1e-6)
+        assert error(outcome.result, np.asarray(first["target"])) == pytest.approx(
+            run["final_error"], abs=1e-6
+        )
         assert converged(outcome.result, np.asarray(first["target"])) == run["converged"]
 
     # the same seed gives the same numbers (and a trial's do not depend on how many run)

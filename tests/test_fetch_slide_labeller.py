@@ -30,7 +30,9 @@ def _raw(grammar, phrase):
         ((1.45, 1.00), +2, -3),
     ],
 )
-def test_noiseless_worker_names_each_direction_as_the_picture_shows_it(grammar, second, vertical, horizontal):
+def test_noiseless_worker_names_each_direction_as_the_picture_shows_it(
+    grammar, second, vertical, horizontal
+):
     worker = CrowdWorker(grammar)
     phrase = worker.describe((1.30, 0.75), second)
     assert _raw(grammar, phrase) == {"vertical": vertical, "horizontal": horizontal}
@@ -62,10 +64,13 @@ def test_signs_agree_with_the_displacement_for_random_pairs(grammar):
 def test_noisy_workers_write_parseable_varied_phrases_reproducibly(grammar):
     def phrases(seed):
         rng = np.random.default_rng(seed)
-        worker = CrowdWorker(grammar, perception=0.02, threshold_spread=0.3, omission=0.3,
-                             synonyms=1.0, rng=rng)
+        worker = CrowdWorker(
+            grammar, perception=0.02, threshold_spread=0.3, omission=0.3, synonyms=1.0, rng=rng
+        )
         pairs = np.random.default_rng(7)
-        return [worker.describe(TASK_SPACE.sample(pairs), TASK_SPACE.sample(pairs)) for _ in range(150)]
+        return [
+            worker.describe(TASK_SPACE.sample(pairs), TASK_SPACE.sample(pairs)) for _ in range(150)
+        ]
 
     said = phrases(0)
     assert said == phrases(0)

@@ -19,7 +19,7 @@ def _puck_centre(path):
     box = fig.axes[0].get_window_extent()
     assert image.shape[:2] == (round(fig.bbox.height), round(fig.bbox.width))
     top = int(image.shape[0] - box.y1)
-    panel = image[top:int(image.shape[0] - box.y0), int(box.x0):int(box.x1)]
+    panel = image[top : int(image.shape[0] - box.y0), int(box.x0) : int(box.x1)]
     colour = np.array([int(render.PUCK_COLOUR[i : i + 2], 16) for i in (1, 3, 5)]) / 255.0
     rows, cols = np.nonzero(np.all(np.abs(panel - colour) < 0.02, axis=-1))
     assert rows.size > 10, "the puck is not in the picture"
@@ -43,8 +43,12 @@ def test_farther_from_the_robot_is_higher_and_the_robots_left_is_left(tmp_path):
 
 def test_the_labellers_view_and_the_search_figure_are_pngs(tmp_path):
     pair = render.pair_picture(tmp_path / "pair.png", (1.3, 0.7), (1.5, 0.9))
-    search = render.search_picture(tmp_path / "search.png", [(1.3, 0.7), (1.5, 0.9)], (1.55, 0.95),
-                                   ["much higher and to the left", None])
+    search = render.search_picture(
+        tmp_path / "search.png",
+        [(1.3, 0.7), (1.5, 0.9)],
+        (1.55, 0.95),
+        ["much higher and to the left", None],
+    )
     for path in (pair, search):
         assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert not list(tmp_path.glob(".*tmp*"))

@@ -129,8 +129,13 @@ def test_a_checkpoint_without_a_header_is_refused_where_it_goes_wrong(tmp_path):
         build.build(config, tmp_path / "a.npz", checkpoint, progress=lambda m: None)
 
 
-@pytest.mark.parametrize("option, value, message", [("--budget", "5", "--budget must be at least"),
-                                                    ("--goals", "2", "--goals must be at least 4")])
+@pytest.mark.parametrize(
+    "option, value, message",
+    [
+        ("--budget", "5", "--budget must be at least"),
+        ("--goals", "2", "--goals must be at least 4"),
+    ],
+)
 def test_build_skill_refuses_settings_that_cannot_build(tmp_path, capsys, option, value, message):
     from adverbs.cli.main import main
 

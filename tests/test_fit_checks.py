@@ -48,16 +48,20 @@ def test_the_words_move_the_task_as_the_tasks_own_person_uses_them():
 
 
 def test_fit_warns_about_an_axis_whose_words_were_swapped(simulated, tmp_path, cli):
-    code, out, err = cli("fit", "ball-throw", "--labels", str(simulated),
-                         "--out", str(tmp_path / "right.model"))
+    code, out, err = cli(
+        "fit", "ball-throw", "--labels", str(simulated), "--out", str(tmp_path / "right.model")
+    )
     assert code == 0 and "warning" not in err
     flipped = _swap(simulated, tmp_path / "flipped.jsonl", ["higher", "lower"])
-    code, out, err = cli("fit", "ball-throw", "--labels", str(flipped),
-                         "--out", str(tmp_path / "flipped.model"))
+    code, out, err = cli(
+        "fit", "ball-throw", "--labels", str(flipped), "--out", str(tmp_path / "flipped.model")
+    )
     assert code == 0, err
     warnings = [line for line in err.splitlines() if line.startswith("warning:")]
     assert len(warnings) == 1
-    assert warnings[0].startswith("warning: axis height: in this grounding 'higher' moves y_goal by -")
+    assert warnings[0].startswith(
+        "warning: axis height: in this grounding 'higher' moves y_goal by -"
+    )
     assert "'higher' should raise y_goal" in warnings[0] and "speed" not in warnings[0]
     assert (tmp_path / "flipped.model").exists()  # a warning, not a refusal
 
@@ -73,12 +77,23 @@ def test_every_regressor_fitted_on_the_simulated_labels_passes_the_check(simulat
 def test_fit_says_why_it_gives_no_held_out_score(simulated, tmp_path, cli):
     few = tmp_path / "few.jsonl"
     few.write_text("\n".join(simulated.read_text().splitlines()[:7]) + "\n")
-    code, out, err = cli("fit", "ball-throw", "--labels", str(few), "--regressor", "linear",
-                         "--out", str(tmp_path / "few.model"))
+    code, out, err = cli(
+        "fit",
+        "ball-throw",
+        "--labels",
+        str(few),
+        "--regressor",
+        "linear",
+        "--out",
+        str(tmp_path / "few.model"),
+    )
     assert code == 0, err
     assert "held-out mean" not in out
-    assert ("note: no held-out score: 7 labelled pairs are too few for 5-fold "
-            "cross-validation, which needs at least 10 (2 per fold)") in err
-    code, out, err = cli("fit", "ball-throw", "--labels", str(simulated),
-                         "--out", str(tmp_path / "all.model"))
+    assert (
+        "note: no held-out score: 7 labelled pairs are too few for 5-fold "
+        "cross-validation, which needs at least 10 (2 per fold)"
+    ) in err
+    code, out, err = cli(
+        "fit", "ball-throw", "--labels", str(simulated), "--out", str(tmp_path / "all.model")
+    )
     assert "5-fold held-out mean" in out and "no held-out score" not in err

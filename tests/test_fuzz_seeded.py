@@ -18,9 +18,43 @@ import adverbs
 from adverbs import PhraseError
 from adverbs.parsing.reference import meanings as reference_meanings
 
-JUNK = ["higer", "not", "no", "very", "too", "less", "but", ",", ", not", ".", "!", "?", "&", "+",
-        "it was", "the", "to", "a", "bit", "3", "cm", "please", "again", "and then", "closer",
-        "é", "😀", "'", "-", "rather than", "instead of", "don't", "as", "far", "so"]
+JUNK = [
+    "higer",
+    "not",
+    "no",
+    "very",
+    "too",
+    "less",
+    "but",
+    ",",
+    ", not",
+    ".",
+    "!",
+    "?",
+    "&",
+    "+",
+    "it was",
+    "the",
+    "to",
+    "a",
+    "bit",
+    "3",
+    "cm",
+    "please",
+    "again",
+    "and then",
+    "closer",
+    "é",
+    "😀",
+    "'",
+    "-",
+    "rather than",
+    "instead of",
+    "don't",
+    "as",
+    "far",
+    "so",
+]
 
 
 def _vocabulary(grammar):

@@ -57,8 +57,14 @@ def test_every_named_regressor_fits_and_keeps_tau_in_the_task_space(setting, nam
     grounding = fit_grounding(pairs, grammar, task.task_space, name, random_state=0)
     rng = np.random.default_rng(2)
     space = task.task_space
-    corners = np.array([[space.low[0], space.low[1]], [space.high[0], space.high[1]],
-                        [space.low[0], space.high[1]], [space.high[0], space.low[1]]])
+    corners = np.array(
+        [
+            [space.low[0], space.low[1]],
+            [space.high[0], space.high[1]],
+            [space.low[0], space.high[1]],
+            [space.high[0], space.low[1]],
+        ]
+    )
     taus = np.vstack([corners, space.sample(rng, 40)])
     vectors = rng.choice([-1.0, -2 / 3, -1 / 3, 0.0, 1 / 3, 2 / 3, 1.0], size=(len(taus), 2))
     deltas = grounding.predict(np.hstack([taus, vectors]))
@@ -69,7 +75,9 @@ def test_every_named_regressor_fits_and_keeps_tau_in_the_task_space(setting, nam
 
 def test_unknown_regressor_names_the_known_ones(setting):
     task, grammar, pairs = setting
-    with pytest.raises(GroundingError, match="unknown regressor 'forest'.*gp, knn, linear, mlp, svr"):
+    with pytest.raises(
+        GroundingError, match="unknown regressor 'forest'.*gp, knn, linear, mlp, svr"
+    ):
         make_regressor("forest")
     with pytest.raises(GroundingError, match="unknown regressor"):
         fit_grounding(pairs, grammar, task.task_space, "forest")
@@ -97,7 +105,9 @@ def test_fit_and_predict_reject_bad_shapes(setting, fitted):
         AdverbGrounding().step([2.0, 0.0], [1.0, 0.0])
     with pytest.raises(GroundingError, match="phrase columns"):
         AdverbGrounding(axes=("speed", "height")).fit(np.zeros((5, 5)), np.zeros((5, 2)))
-    with pytest.raises(GroundingError, match="X has 3 features, but AdverbGrounding is expecting 4"):
+    with pytest.raises(
+        GroundingError, match="X has 3 features, but AdverbGrounding is expecting 4"
+    ):
         fitted.predict(np.zeros((1, 3)))
     with pytest.raises(GroundingError, match="2 task coordinates and 2 phrase values, got 2 and 1"):
         fitted.step([2.0, 0.0], [1.0])
@@ -147,8 +157,14 @@ def test_parameters_are_kept_as_given_and_set_params_changes_the_fit(setting):
     task, grammar, pairs = setting
     X, y = training_arrays(pairs, grammar)
     grounding = AdverbGrounding("linear", axes=grammar.axes)
-    assert grounding.get_params() == {"regressor": "linear", "low": None, "high": None,
-                                      "axes": grammar.axes, "grammar": None, "random_state": None}
+    assert grounding.get_params() == {
+        "regressor": "linear",
+        "low": None,
+        "high": None,
+        "axes": grammar.axes,
+        "grammar": None,
+        "random_state": None,
+    }
     assert grounding.set_params(regressor="knn", grammar="ball-throw") is grounding
     assert grounding.get_params()["regressor"] == "knn"
     knn = grounding.fit(X, y).predict(X)
@@ -166,24 +182,30 @@ def test_predict_turns_a_regressor_failure_into_a_grounding_error(setting):
     X, y = training_arrays(pairs, grammar)
     grounding = AdverbGrounding("knn", axes=grammar.axes).fit(X[:5], y[:5])
     grounding.model_.regressor_[-1].n_neighbors = 6
-    with pytest.raises(GroundingError,
-                       match="knn regressor fitted on 5 tuples cannot predict .*n_neighbors"):
+    with pytest.raises(
+        GroundingError, match="knn regressor fitted on 5 tuples cannot predict .*n_neighbors"
+    ):
         grounding.step([2.0, 0.0], grammar.embed("higher"))
 
 
 def test_the_language_package_does_not_import_skills(tmp_path):
-    code = ("import sys, adverbs.grounding.estimator; "
-            "sys.exit(any(m == 'adverbs.skills' or m.startswith('adverbs.skills.') "
-            "for m in sys.modules))")
+    code = (
+        "import sys, adverbs.grounding.estimator; "
+        "sys.exit(any(m == 'adverbs.skills' or m.startswith('adverbs.skills.') "
+        "for m in sys.modules))"
+    )
     # Run outside the checkout, so the installed package is the one imported.
     assert subprocess.run([sys.executable, "-c", code], cwd=tmp_path).returncode == 0
 
 
 def test_the_grounding_is_exported_by_the_package_but_imported_only_when_used():
-    code = ("import sys, adverbs; assert 'sklearn' not in sys.modules; "
-            "from adverbs import AdverbGrounding; from adverbs.grounding.estimator import AdverbGrounding as A; "
-            "assert AdverbGrounding is A and 'AdverbGrounding' in adverbs.__all__; "
-            "assert 'sklearn' in sys.modules")
+    code = (
+        "import sys, adverbs; assert 'sklearn' not in sys.modules; "
+        "from adverbs import AdverbGrounding; "
+        "from adverbs.grounding.estimator import AdverbGrounding as A; "
+        "assert AdverbGrounding is A and 'AdverbGrounding' in adverbs.__all__; "
+        "assert 'sklearn' in sys.modules"
+    )
     run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert run.returncode == 0, run.stderr
     import adverbs
@@ -228,9 +250,11 @@ def test_fit_turns_a_regressor_failure_into_a_grounding_error(setting):
     task, grammar, pairs = setting
     X, y = training_arrays(pairs, grammar)
     grounding = AdverbGrounding(_FitsButCannotPredict(n_neighbors=1), axes=grammar.axes)
-    with pytest.raises(GroundingError,
-                       match="_FitsButCannotPredict regressor cannot predict after fitting on 30 "
-                             "tuples .*no prediction from this data"):
+    with pytest.raises(
+        GroundingError,
+        match="_FitsButCannotPredict regressor cannot predict after fitting on 30 "
+        "tuples .*no prediction from this data",
+    ):
         grounding.fit(X, y)
     assert not hasattr(grounding, "model_")
     with pytest.raises(GroundingError, match="_CannotFit regressor cannot be fitted on 30 tuples"):

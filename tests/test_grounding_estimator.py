@@ -16,8 +16,12 @@ from adverbs.grounding.estimator import AdverbGrounding
 SLOW = os.environ.get("ADVERBS_SLOW_CHECKS") == "1"
 
 ESTIMATORS = [AdverbGrounding(name, random_state=0) for name in ("linear", "knn", "svr", "gp")]
-ESTIMATORS.append(AdverbGrounding(MLPRegressor(hidden_layer_sizes=(10,), solver="lbfgs",
-                                               max_iter=200, random_state=0), random_state=0))
+ESTIMATORS.append(
+    AdverbGrounding(
+        MLPRegressor(hidden_layer_sizes=(10,), solver="lbfgs", max_iter=200, random_state=0),
+        random_state=0,
+    )
+)
 if SLOW:
     ESTIMATORS.append(AdverbGrounding("mlp", random_state=0))
 

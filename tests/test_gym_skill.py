@@ -14,8 +14,8 @@ import gymnasium
 import numpy as np
 
 from adverbs.skills.core.protocols import Skill, TaskSpace
-from adverbs.skills.runtime.gym_skill import GymnasiumSkill
 from adverbs.skills.core.search import run_search
+from adverbs.skills.runtime.gym_skill import GymnasiumSkill
 from adverbs.skills.searchers import PI2CMA
 
 ANGLES = TaskSpace(names=("angle",), low=(-0.25,), high=(0.25,), units=("rad",))
@@ -71,8 +71,14 @@ def test_a_search_over_the_task_space_makes_up_for_the_skills_miss():
     def converged(result, goal):
         return error(result, goal) < 0.005
 
-    searcher = PI2CMA(target, std=0.05, rollouts=6, min_std=0.005, bounds=(ANGLES.lower,
-                      ANGLES.upper), seed=np.random.default_rng(0))
+    searcher = PI2CMA(
+        target,
+        std=0.05,
+        rollouts=6,
+        min_std=0.005,
+        bounds=(ANGLES.lower, ANGLES.upper),
+        seed=np.random.default_rng(0),
+    )
     result = run_search(searcher, skill, target, error, converged, max_episodes=200)
     assert result.converged
     assert result.trace[-1][1] < 0.005

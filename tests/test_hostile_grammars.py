@@ -43,8 +43,10 @@ def included(tmp_path: Path, depth: int = 1200) -> Path:
 
 def many_categories(tmp_path: Path) -> Path:
     path = tmp_path / "many.ccg"
-    path.write_text(f"grammar many\n{AXIS}" + "".join(f"w{i} := (S\\S)/(S\\S)[f{i}] {{scale 2}}\n"
-                                                  for i in range(100)))
+    path.write_text(
+        f"grammar many\n{AXIS}"
+        + "".join(f"w{i} := (S\\S)/(S\\S)[f{i}] {{scale 2}}\n" for i in range(100))
+    )
     return path
 
 
@@ -94,11 +96,18 @@ def test_a_short_include_chain_loads(tmp_path):
 def test_a_lexicon_of_too_many_categories_is_refused(tmp_path):
     path = many_categories(tmp_path)
     error = refusal(path)
-    assert "categories" in error.message and (Path(error.path), error.column) == (path, 1) and error.line > 5
+    assert (
+        "categories" in error.message
+        and (Path(error.path), error.column) == (path, 1)
+        and error.line > 5
+    )
 
 
-@pytest.mark.parametrize("make", [lambda p: overlapping(p, 24), nested, chained, included, many_categories],
-                         ids=["overlapping", "nested", "chained", "included", "many categories"])
+@pytest.mark.parametrize(
+    "make",
+    [lambda p: overlapping(p, 24), nested, chained, included, many_categories],
+    ids=["overlapping", "nested", "chained", "included", "many categories"],
+)
 def test_the_repl_survives_extend_with_a_hostile_file(tmp_path, make):
     shell = PhraseShell(adverbs.load_grammar("fetch-slide"), grammar_spec="fetch-slide")
     answer = shell.handle(f":extend {make(tmp_path)}")

@@ -6,8 +6,8 @@ from __future__ import annotations
 import io
 import json
 import os
-import signal
 import shutil
+import signal
 import subprocess
 import sysconfig
 import time
@@ -17,10 +17,10 @@ import numpy as np
 import pytest
 
 from adverbs import load_grammar
-from adverbs.skills.storage.journal import JournalError, JsonLinesJournal
 from adverbs.skills.human.label import pair_sequence
 from adverbs.skills.human.transcript import read_transcript
 from adverbs.skills.labels.labelled import generate_pairs, load_labels
+from adverbs.skills.storage.journal import JournalError, JsonLinesJournal
 from adverbs.skills.tasks.registry import get_task
 
 # The installed command, as a user runs it: ``python -m adverbs`` started in the repository would
@@ -33,24 +33,42 @@ ENV = {**os.environ, "OMP_NUM_THREADS": "1", "ADVERBS_HISTORY": "", "PYTHONUNBUF
 
 def adverbs(*args: str, input: str = "", cwd: Path | None = None, timeout: float = 120):
     """Run ``adverbs ARGS`` in a fresh process, as a user would, with ``input`` piped in."""
-    return subprocess.run([ADVERBS, *args], input=input, text=True,
-                          capture_output=True, env=ENV, cwd=cwd, timeout=timeout)
+    return subprocess.run(
+        [ADVERBS, *args],
+        input=input,
+        text=True,
+        capture_output=True,
+        env=ENV,
+        cwd=cwd,
+        timeout=timeout,
+    )
 
 
 def spawn(*args: str, cwd: Path | None = None) -> subprocess.Popen:
-    return subprocess.Popen([ADVERBS, *args], stdin=subprocess.PIPE,
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                            bufsize=1, env=ENV, cwd=cwd)
+    return subprocess.Popen(
+        [ADVERBS, *args],
+        stdin=subprocess.PIPE,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        bufsize=1,
+        env=ENV,
+        cwd=cwd,
+    )
 
 
 def label_lines(path: Path) -> list[dict]:
-    return [json.loads(line) for line in path.read_text().splitlines()
-            if line.strip() and not line.startswith("#")]
+    return [
+        json.loads(line)
+        for line in path.read_text().splitlines()
+        if line.strip() and not line.startswith("#")
+    ]
 
 
 def comment_lines(path: Path, kind: str) -> list[dict]:
-    records = [json.loads(line[1:]) for line in path.read_text().splitlines()
-               if line.startswith("# {")]
+    records = [
+        json.loads(line[1:]) for line in path.read_text().splitlines() if line.startswith("# {")
+    ]
     return [record for record in records if record.get("kind") == kind]
 
 
@@ -59,6 +77,7 @@ def same_lines(path: Path) -> list[dict]:
 
 
 # teach ----------------------------------------------------------------------------------------
+
 
 def test_a_scripted_person_teaches_ball_throw_until_the_target_is_reached(tmp_path):
     """The person reads each step from the transcript (written before the prompt) and answers
@@ -107,14 +126,46 @@ def test_a_scripted_person_teaches_ball_throw_until_the_target_is_reached(tmp_pa
 
 def test_teach_ends_on_good_and_keeps_everything_said_when_input_ends(tmp_path, cli):
     model = tmp_path / "model.json"
-    assert cli("label", "ball-throw", "--simulated", "--pairs", "30",
-               "--out", str(tmp_path / "sim.jsonl")).returncode == 0
-    assert cli("fit", "ball-throw", "--labels", str(tmp_path / "sim.jsonl"),
-               "--regressor", "svr", "--out", str(model)).returncode == 0
+    assert (
+        cli(
+            "label",
+            "ball-throw",
+            "--simulated",
+            "--pairs",
+            "30",
+            "--out",
+            str(tmp_path / "sim.jsonl"),
+        ).returncode
+        == 0
+    )
+    assert (
+        cli(
+            "fit",
+            "ball-throw",
+            "--labels",
+            str(tmp_path / "sim.jsonl"),
+            "--regressor",
+            "svr",
+            "--out",
+            str(model),
+        ).returncode
+        == 0
+    )
 
-    good = adverbs("teach", "ball-throw", "--model", str(model), "--no-target", "--no-pictures",
-                   "--start", "2", "0", "--out", str(tmp_path / "good"),
-                   input="much higher\nnot a phrase\n\na little faster\ngood\n")
+    good = adverbs(
+        "teach",
+        "ball-throw",
+        "--model",
+        str(model),
+        "--no-target",
+        "--no-pictures",
+        "--start",
+        "2",
+        "0",
+        "--out",
+        str(tmp_path / "good"),
+        input="much higher\nnot a phrase\n\na little faster\ngood\n",
+    )
     assert good.returncode == 0, good.stderr
     transcript = read_transcript(tmp_path / "good")
     assert transcript["status"] == "good" and transcript["target"] is None
@@ -125,8 +176,18 @@ def test_teach_ends_on_good_and_keeps_everything_said_when_input_ends(tmp_path, 
     assert transcript["steps"][-1]["verdict"] == "good"
     assert "error:" in good.stdout and "phrase>" not in good.stdout
 
-    cut = adverbs("teach", "ball-throw", "--model", str(model), "--no-pictures", "--seed", "1",
-                  "--out", str(tmp_path / "cut"), input="much lower\n")
+    cut = adverbs(
+        "teach",
+        "ball-throw",
+        "--model",
+        str(model),
+        "--no-pictures",
+        "--seed",
+        "1",
+        "--out",
+        str(tmp_path / "cut"),
+        input="much lower\n",
+    )
     assert cut.returncode == 1
     transcript = read_transcript(tmp_path / "cut")
     assert transcript["status"] == "end of input"
@@ -166,17 +227,40 @@ def test_teach_reports_a_corrupt_model_file_and_a_bad_target(tmp_path, cli):
 
 # label ----------------------------------------------------------------------------------------
 
+
 def test_label_stopped_by_end_of_input_loses_nothing_and_a_rerun_resumes(tmp_path, cli):
     labels = tmp_path / "labels.jsonl"
-    first = adverbs("label", "ball-throw", "--pairs", "4", "--out", str(labels), "--seed", "7",
-                    "--order", "seed", "--no-pictures", input="a little faster\nfaster and hihger\nsame\nmuch lower\n")
+    first = adverbs(
+        "label",
+        "ball-throw",
+        "--pairs",
+        "4",
+        "--out",
+        str(labels),
+        "--seed",
+        "7",
+        "--order",
+        "seed",
+        "--no-pictures",
+        input="a little faster\nfaster and hihger\nsame\nmuch lower\n",
+    )
     assert first.returncode == 1, first.stderr
     assert "unknown word 'hihger'" in first.stdout
     assert [r["phrase"] for r in label_lines(labels)] == ["a little faster", "much lower"]
     assert [r["pair"] for r in same_lines(labels)] == [1]
 
-    second = cli("label", "ball-throw", "--pairs", "4", "--out", str(labels), "--seed", "7",
-                 "--no-pictures", input="higher\n\nslower\nlower\n")
+    second = cli(
+        "label",
+        "ball-throw",
+        "--pairs",
+        "4",
+        "--out",
+        str(labels),
+        "--seed",
+        "7",
+        "--no-pictures",
+        input="higher\n\nslower\nlower\n",
+    )
     assert second.returncode == 0, second.stderr
     assert "resuming" in second.stdout and "holds 4 labels" in second.stdout
     records = label_lines(labels)
@@ -200,8 +284,17 @@ def test_label_stopped_by_end_of_input_loses_nothing_and_a_rerun_resumes(tmp_pat
 
 def test_label_interrupted_by_ctrl_c_keeps_every_label_given(tmp_path, cli):
     labels = tmp_path / "labels.jsonl"
-    process = spawn("label", "ball-throw", "--pairs", "5", "--out", str(labels), "--no-pictures",
-                    "--order", "seed")
+    process = spawn(
+        "label",
+        "ball-throw",
+        "--pairs",
+        "5",
+        "--out",
+        str(labels),
+        "--no-pictures",
+        "--order",
+        "seed",
+    )
     for phrase in ("a little higher", "much slower"):
         process.stdin.write(phrase + "\n")
         process.stdin.flush()
@@ -217,20 +310,47 @@ def test_label_interrupted_by_ctrl_c_keeps_every_label_given(tmp_path, cli):
     assert [r["phrase"] for r in label_lines(labels)] == ["a little higher", "much slower"]
     assert labels.read_text().endswith("\n")
 
-    rerun = cli("label", "ball-throw", "--pairs", "3", "--out", str(labels), "--no-pictures",
-                input="faster\n")
+    rerun = cli(
+        "label",
+        "ball-throw",
+        "--pairs",
+        "3",
+        "--out",
+        str(labels),
+        "--no-pictures",
+        input="faster\n",
+    )
     assert rerun.returncode == 0
     assert [r["pair"] for r in label_lines(labels)] == [0, 1, 2]
 
 
 def test_a_label_cut_short_by_a_crash_is_dropped_with_a_warning(tmp_path, cli):
     labels = tmp_path / "labels.jsonl"
-    assert cli("label", "ball-throw", "--pairs", "2", "--out", str(labels), "--no-pictures",
-               input="higher\n").returncode == 1
+    assert (
+        cli(
+            "label",
+            "ball-throw",
+            "--pairs",
+            "2",
+            "--out",
+            str(labels),
+            "--no-pictures",
+            input="higher\n",
+        ).returncode
+        == 1
+    )
     whole = labels.read_bytes()
     labels.write_bytes(whole + b'{"phrase": "much low')
-    rerun = cli("label", "ball-throw", "--pairs", "2", "--out", str(labels), "--no-pictures",
-                input="lower\n")
+    rerun = cli(
+        "label",
+        "ball-throw",
+        "--pairs",
+        "2",
+        "--out",
+        str(labels),
+        "--no-pictures",
+        input="lower\n",
+    )
     assert rerun.returncode == 0
     assert "dropped a partially written last line" in rerun.stderr
     assert f"{labels}:3" in rerun.stderr  # after the study record and the first label
@@ -239,43 +359,95 @@ def test_a_label_cut_short_by_a_crash_is_dropped_with_a_warning(tmp_path, cli):
 
 def test_simulated_labels_of_a_seed_are_the_pairs_the_experiments_draw(tmp_path, cli):
     labels = tmp_path / "sim.jsonl"
-    assert cli("label", "ball-throw", "--simulated", "--pairs", "10", "--seed", "3",
-               "--out", str(labels)).returncode == 0
+    assert (
+        cli(
+            "label",
+            "ball-throw",
+            "--simulated",
+            "--pairs",
+            "10",
+            "--seed",
+            "3",
+            "--out",
+            str(labels),
+        ).returncode
+        == 0
+    )
     task = get_task("ball-throw")
     expected = generate_pairs(task, 10, rng=np.random.default_rng(3))
     records = label_lines(labels)
     assert [(r["phrase"], tuple(r["tau"]), tuple(r["tau_prime"])) for r in records] == [
-        (p.phrase, p.tau, p.tau_prime) for p in expected]
+        (p.phrase, p.tau, p.tau_prime) for p in expected
+    ]
     assert all(r["labeller"] == "simulated (noise 0)" for r in records)
 
 
 # fit ------------------------------------------------------------------------------------------
 
+
 def test_fit_on_labels_then_experiment_with_the_model(tmp_path, cli):
     labels, model = tmp_path / "labels.jsonl", tmp_path / "model.json"
-    assert cli("label", "ball-throw", "--simulated", "--pairs", "30",
-               "--out", str(labels)).returncode == 0
-    fit = cli("fit", "ball-throw", "--labels", str(labels), "--regressor", "svr",
-              "--out", str(model))
+    assert (
+        cli("label", "ball-throw", "--simulated", "--pairs", "30", "--out", str(labels)).returncode
+        == 0
+    )
+    fit = cli(
+        "fit", "ball-throw", "--labels", str(labels), "--regressor", "svr", "--out", str(model)
+    )
     assert fit.returncode == 0, fit.stderr
     assert "on 30 labelled pairs" in fit.stdout and "held-out" in fit.stdout
-    run = cli("experiment", "ball-throw", "--model", str(model), "--trials", "3",
-              "--methods", "asg", "--noise", "0", "--no-plots", "--out", str(tmp_path / "x"))
+    run = cli(
+        "experiment",
+        "ball-throw",
+        "--model",
+        str(model),
+        "--trials",
+        "3",
+        "--methods",
+        "asg",
+        "--noise",
+        "0",
+        "--no-plots",
+        "--out",
+        str(tmp_path / "x"),
+    )
     assert run.returncode == 0, run.stderr
     results = json.loads((tmp_path / "x" / "results.json").read_text())
     assert results["model"] == str(model) and results["trials"] == 3
     assert "asg" in results["methods"]
-    run = cli("experiment", "ball-throw", "--labels", str(labels), "--trials", "2",
-              "--methods", "asg", "--noise", "0", "--no-plots", "--out", str(tmp_path / "y"))
+    run = cli(
+        "experiment",
+        "ball-throw",
+        "--labels",
+        str(labels),
+        "--trials",
+        "2",
+        "--methods",
+        "asg",
+        "--noise",
+        "0",
+        "--no-plots",
+        "--out",
+        str(tmp_path / "y"),
+    )
     assert run.returncode == 0, run.stderr
     assert json.loads((tmp_path / "y" / "results.json").read_text())["labels"] == str(labels)
 
 
 def test_fit_refuses_labels_of_another_grammar_and_malformed_lines(tmp_path, cli):
     foreign = tmp_path / "fetch.jsonl"
-    foreign.write_text(json.dumps({"phrase": "to the left", "tau": [1.3, 0.7],
-                                   "tau_prime": [1.2, 0.8], "grammar": "fetch-slide",
-                                   "axes": ["vertical", "lateral"]}) + "\n")
+    foreign.write_text(
+        json.dumps(
+            {
+                "phrase": "to the left",
+                "tau": [1.3, 0.7],
+                "tau_prime": [1.2, 0.8],
+                "grammar": "fetch-slide",
+                "axes": ["vertical", "lateral"],
+            }
+        )
+        + "\n"
+    )
     result = cli("fit", "ball-throw", "--labels", str(foreign), "--out", str(tmp_path / "m"))
     assert result.returncode == 2 and "Traceback" not in result.stderr
     assert f"{foreign}:1" in result.stderr and "axes" in result.stderr
@@ -291,6 +463,7 @@ def test_fit_refuses_labels_of_another_grammar_and_malformed_lines(tmp_path, cli
 
 # the journal ----------------------------------------------------------------------------------
 
+
 def test_the_journal_keeps_comments_and_refuses_a_corrupt_middle_line(tmp_path):
     journal = JsonLinesJournal(tmp_path / "j.jsonl")
     journal.append({"a": 1})
@@ -299,7 +472,10 @@ def test_the_journal_keeps_comments_and_refuses_a_corrupt_middle_line(tmp_path):
         handle.write("# a note in words\n")
     entries, warnings = journal.recover()
     assert [(e.record, e.comment) for e in entries] == [
-        ({"a": 1}, False), ({"same": True}, True), ({}, True)]
+        ({"a": 1}, False),
+        ({"same": True}, True),
+        ({}, True),
+    ]
     assert warnings == []
     with open(journal.path, "a") as handle:
         handle.write('{"a": 2}')  # complete, only the newline missing
@@ -315,6 +491,7 @@ def test_the_journal_keeps_comments_and_refuses_a_corrupt_middle_line(tmp_path):
 
 
 # pictures -------------------------------------------------------------------------------------
+
 
 def test_a_drawn_throw_is_the_flight_that_meets_the_wall_where_and_when_it_hit(tmp_path):
     from adverbs.skills.ball_throw.physics import trajectory
@@ -335,22 +512,33 @@ def test_a_drawn_throw_is_the_flight_that_meets_the_wall_where_and_when_it_hit(t
 
 # the REPL -------------------------------------------------------------------------------------
 
+
 def test_repl_apply_shows_the_step_a_saved_grounding_gives(tmp_path, cli):
     from adverbs.grounding.estimator import load_grounding
 
     labels, model = tmp_path / "labels.jsonl", tmp_path / "model.json"
-    assert cli("label", "ball-throw", "--simulated", "--pairs", "30",
-               "--out", str(labels)).returncode == 0
-    assert cli("fit", "ball-throw", "--labels", str(labels), "--regressor", "svr",
-               "--out", str(model)).returncode == 0
-    lines = (":apply much higher at 2.5, 0\n:apply a little fastr at 2 0\n"
-             ":apply higher at 9 0\n:load fetch-slide\n:apply higher at 1.3 0.7\n")
+    assert (
+        cli("label", "ball-throw", "--simulated", "--pairs", "30", "--out", str(labels)).returncode
+        == 0
+    )
+    assert (
+        cli(
+            "fit", "ball-throw", "--labels", str(labels), "--regressor", "svr", "--out", str(model)
+        ).returncode
+        == 0
+    )
+    lines = (
+        ":apply much higher at 2.5, 0\n:apply a little fastr at 2 0\n"
+        ":apply higher at 9 0\n:load fetch-slide\n:apply higher at 1.3 0.7\n"
+    )
     run = cli("repl", "-g", "ball-throw", "--model", str(model), input=lines)
     assert run.returncode == 0, run.stderr
     answers = run.stdout.splitlines()
     step = load_grounding(model).step([2.5, 0.0], load_grammar("ball-throw").embed("much higher"))
-    assert answers[0] == (f"3·higher at τ = [2.5, 0]: δτ = [{step[0]:+.4g}, {step[1]:+.4g}], "
-                          f"τ' = [{2.5 + step[0]:.4g}, {step[1]:.4g}]")
+    assert answers[0] == (
+        f"3·higher at τ = [2.5, 0]: δτ = [{step[0]:+.4g}, {step[1]:+.4g}], "
+        f"τ' = [{2.5 + step[0]:.4g}, {step[1]:.4g}]"
+    )
     assert step[1] > 0
     assert "unknown word 'fastr'" in run.stdout and "lies outside [1, 4]" in run.stdout
     assert "fitted for the axes speed, height" in answers[-1]
@@ -360,19 +548,47 @@ def test_repl_apply_shows_the_step_a_saved_grounding_gives(tmp_path, cli):
 
 def test_a_note_added_to_a_label_file_decides_nothing_on_a_rerun(tmp_path, cli):
     labels = tmp_path / "labels.jsonl"
-    assert cli("label", "ball-throw", "--pairs", "3", "--out", str(labels), "--seed", "5",
-               "--order", "seed", "--no-pictures", input="higher\nsame\n").returncode == 1
+    assert (
+        cli(
+            "label",
+            "ball-throw",
+            "--pairs",
+            "3",
+            "--out",
+            str(labels),
+            "--seed",
+            "5",
+            "--order",
+            "seed",
+            "--no-pictures",
+            input="higher\nsame\n",
+        ).returncode
+        == 1
+    )
     with open(labels, "a") as handle:
         handle.write('# {"pair": 40, "note": "skip this one"}\n')
         handle.write('# {"pair": 2, "note": "looked odd"}\n')
         handle.write('# {"pair": 3, "same": "maybe"}\n')
-    rerun = cli("label", "ball-throw", "--pairs", "3", "--out", str(labels), "--seed", "5",
-                "--no-pictures", input="lower\nmuch faster\n")
+    rerun = cli(
+        "label",
+        "ball-throw",
+        "--pairs",
+        "3",
+        "--out",
+        str(labels),
+        "--seed",
+        "5",
+        "--no-pictures",
+        input="lower\nmuch faster\n",
+    )
     assert rerun.returncode == 0, rerun.stderr
     assert "resuming" in rerun.stdout and "holds 3 labels" in rerun.stdout
     records = label_lines(labels)
     assert [(r["pair"], r["phrase"]) for r in records] == [
-        (0, "higher"), (2, "lower"), (3, "much faster")]
+        (0, "higher"),
+        (2, "lower"),
+        (3, "much faster"),
+    ]
     assert '# {"pair": 40, "note": "skip this one"}' in labels.read_text()
 
 
@@ -433,11 +649,22 @@ def _taught(tmp_path, task, grammar, grounding, lines, update):
     from adverbs.console.lines import LineReader
     from adverbs.skills.human.teach import teach
 
-    reader = LineReader(stdin=io.StringIO("".join(line + "\n" for line in lines)),
-                        stdout=io.StringIO())
-    return teach(task, grammar, grounding, tmp_path / update, None, np.array([2.5, 0.0]),
-                 reader, pictures=False, stdout=io.StringIO(), stderr=io.StringIO(),
-                 update=update)
+    reader = LineReader(
+        stdin=io.StringIO("".join(line + "\n" for line in lines)), stdout=io.StringIO()
+    )
+    return teach(
+        task,
+        grammar,
+        grounding,
+        tmp_path / update,
+        None,
+        np.array([2.5, 0.0]),
+        reader,
+        pictures=False,
+        stdout=io.StringIO(),
+        stderr=io.StringIO(),
+        update=update,
+    )
 
 
 def test_teach_steps_as_the_adverb_search_it_is_given(tmp_path, ball_throw_grounding):
@@ -454,17 +681,20 @@ def test_teach_steps_as_the_adverb_search_it_is_given(tmp_path, ball_throw_groun
             plain = grounding.step(step["tau"], grammar.embed(phrase["text"]))
             assert phrase["delta_tau"] == pytest.approx(
                 plain if update == "asg" or phrase["text"] == "much higher" else 0.5 * plain,
-                abs=1e-9)
+                abs=1e-9,
+            )
         assert steps[0]["phrases"][-1]["delta_tau"][1] > 0 > steps[1]["phrases"][-1]["delta_tau"][1]
 
 
 def test_teach_by_default_reads_every_phrase_as_evidence_about_the_target(
-        tmp_path, ball_throw_grounding):
+    tmp_path, ball_throw_grounding
+):
     """The default update keeps a belief over the target: "much higher" then "a little lower"
     lands between the two executions, never back below the first."""
     task, grammar, grounding = ball_throw_grounding
-    status, transcript = _taught(tmp_path, task, grammar, grounding,
-                                 ["much higher", "a little lower", "good"], "posterior")
+    status, transcript = _taught(
+        tmp_path, task, grammar, grounding, ["much higher", "a little lower", "good"], "posterior"
+    )
     assert status == "good" and transcript.document["update"] == "posterior"
     first, second, third = (step["tau"][1] for step in transcript.steps)
     assert first < third < second
@@ -472,33 +702,56 @@ def test_teach_by_default_reads_every_phrase_as_evidence_about_the_target(
 
 def test_fit_refuses_too_few_labels_for_the_regressor_and_saves_nothing(tmp_path, cli):
     labels, model = tmp_path / "two.jsonl", tmp_path / "model.json"
-    assert cli("label", "ball-throw", "--simulated", "--pairs", "2",
-               "--out", str(labels)).returncode == 0
-    fit = cli("fit", "ball-throw", "--labels", str(labels), "--regressor", "knn",
-              "--out", str(model))
+    assert (
+        cli("label", "ball-throw", "--simulated", "--pairs", "2", "--out", str(labels)).returncode
+        == 0
+    )
+    fit = cli(
+        "fit", "ball-throw", "--labels", str(labels), "--regressor", "knn", "--out", str(model)
+    )
     assert fit.returncode == 2 and "Traceback" not in fit.stderr
     assert "knn regressor" in fit.stderr and "at least 3 tuples; got 2" in fit.stderr
     assert not model.exists() and "fitted a" not in fit.stdout
 
 
 def test_teach_with_a_model_that_cannot_predict_fails_cleanly_and_closes_the_transcript(
-        tmp_path, cli, ball_throw_grounding, monkeypatch):
+    tmp_path, cli, ball_throw_grounding, monkeypatch
+):
     from adverbs.grounding.estimator import AdverbGrounding
     from adverbs.skills.labels.labelled import training_arrays
 
     task, grammar, _ = ball_throw_grounding
     X, y = training_arrays(generate_pairs(task, 5, rng=np.random.default_rng(1)), grammar)
-    broken = AdverbGrounding("knn", low=task.task_space.low, high=task.task_space.high,
-                             axes=grammar.axes, grammar=grammar.name).fit(X, y)
+    broken = AdverbGrounding(
+        "knn",
+        low=task.task_space.low,
+        high=task.task_space.high,
+        axes=grammar.axes,
+        grammar=grammar.name,
+    ).fit(X, y)
     broken.model_.regressor_[-1].n_neighbors = 6  # a regressor that stops predicting after fit
     # No model file can hold it (loading fits the recipe again, and fit checks the regressor),
     # so it reaches teach as a loaded grounding.
     model = tmp_path / "broken.model"
-    monkeypatch.setattr("adverbs.grounding.estimator.load_grounding", lambda path, grammar=None: broken)
+    monkeypatch.setattr(
+        "adverbs.grounding.estimator.load_grounding", lambda path, grammar=None: broken
+    )
     out = tmp_path / "session"
-    # The paper's update asks the grounding for every step (the default update reads only its pairs).
-    run = cli("teach", "ball-throw", "--model", str(model), "--no-pictures", "--no-target",
-              "--update", "asg", "--out", str(out), input="much higher\n")
+    # The paper's update asks the grounding for every step (the default update reads only its
+    # pairs).
+    run = cli(
+        "teach",
+        "ball-throw",
+        "--model",
+        str(model),
+        "--no-pictures",
+        "--no-target",
+        "--update",
+        "asg",
+        "--out",
+        str(out),
+        input="much higher\n",
+    )
     assert run.returncode == 2 and "Traceback" not in run.stderr
     assert "knn regressor fitted on 5 tuples cannot predict" in run.stderr
     transcript = read_transcript(out)

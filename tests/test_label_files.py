@@ -30,8 +30,14 @@ GRAMMAR = load_grammar("ball-throw")
 
 def adverbs(*args: str, input: str | bytes = "", timeout: float = 60, env=None):
     """``adverbs ARGS`` in a fresh process; the timeout turns a hang into a failure."""
-    return subprocess.run([ADVERBS, *args], input=input, text=isinstance(input, str),
-                          capture_output=True, env=env or ENV, timeout=timeout)
+    return subprocess.run(
+        [ADVERBS, *args],
+        input=input,
+        text=isinstance(input, str),
+        capture_output=True,
+        env=env or ENV,
+        timeout=timeout,
+    )
 
 
 def records(path: Path) -> list[dict]:
@@ -41,13 +47,23 @@ def records(path: Path) -> list[dict]:
 
 
 def simulated(path: Path, pairs: int = 12, seed: int = 0) -> Path:
-    done = adverbs("label", "ball-throw", "--simulated", "--pairs", str(pairs), "--seed",
-                   str(seed), "--out", str(path))
+    done = adverbs(
+        "label",
+        "ball-throw",
+        "--simulated",
+        "--pairs",
+        str(pairs),
+        "--seed",
+        str(seed),
+        "--out",
+        str(path),
+    )
     assert done.returncode == 0, done.stderr
     return path
 
 
 # One line definition --------------------------------------------------------------------------
+
 
 def test_what_label_writes_with_line_separators_and_escapes_fit_and_agreement_read(tmp_path):
     """U+2028 and U+0085 end a line for str.splitlines, ESC drives a terminal: in a phrase or
@@ -55,8 +71,18 @@ def test_what_label_writes_with_line_separators_and_escapes_fit_and_agreement_re
     labels = tmp_path / "odd.jsonl"
     phrases = ["much faster\u2028and lower", "a little\u0085higher", "slower"]
     who = "P\u2028\u0085\x1b]0;x\x07\u202e"
-    done = adverbs("label", "ball-throw", "--pairs", "3", "--who", who, "--no-pictures",
-                   "--out", str(labels), input="".join(p + "\n" for p in phrases))
+    done = adverbs(
+        "label",
+        "ball-throw",
+        "--pairs",
+        "3",
+        "--who",
+        who,
+        "--no-pictures",
+        "--out",
+        str(labels),
+        input="".join(p + "\n" for p in phrases),
+    )
     assert done.returncode == 0, done.stderr
     data = labels.read_bytes()
     assert data.count(b"\n") == 4  # the study record (the name drew the order), 3 labels
@@ -67,8 +93,16 @@ def test_what_label_writes_with_line_separators_and_escapes_fit_and_agreement_re
     assert {r["labeller"] for r in records(labels)} == {who}
     assert len(str(data, "utf-8").splitlines()) == 4  # even the wider definition sees 4 lines
 
-    fit = adverbs("fit", "ball-throw", "--labels", str(labels), "--regressor", "linear",
-                  "--out", str(tmp_path / "odd.model"))
+    fit = adverbs(
+        "fit",
+        "ball-throw",
+        "--labels",
+        str(labels),
+        "--regressor",
+        "linear",
+        "--out",
+        str(tmp_path / "odd.model"),
+    )
     assert fit.returncode == 0, fit.stderr
     assert "on 3 labelled pairs" in fit.stdout
     simulated(tmp_path / "sim.jsonl", pairs=3)
@@ -85,6 +119,7 @@ def test_what_label_writes_with_line_separators_and_escapes_fit_and_agreement_re
 
 # One answer per pair ----------------------------------------------------------------------------
 
+
 def doubled(source: Path, target: Path, line: int, change=None) -> Path:
     """``source`` with its line ``line`` (1-based) appended again, changed by ``change``."""
     lines = source.read_bytes().split(b"\n")[:-1]
@@ -99,15 +134,26 @@ def test_fit_experiment_and_agreement_refuse_a_pair_answered_twice_alike(tmp_pat
     source = simulated(tmp_path / "sim.jsonl")
     count = len(source.read_bytes().split(b"\n")) - 1
     twice = doubled(source, tmp_path / "twice.jsonl", 2)
-    other = doubled(source, tmp_path / "other.jsonl", 2,
-                    lambda r: {**r, "phrase": "much slower"})
+    other = doubled(source, tmp_path / "other.jsonl", 2, lambda r: {**r, "phrase": "much slower"})
     expected = {twice: "the same answer again", other: "there, 'much slower' here"}
     for path, detail in expected.items():
-        for args in (["fit", "ball-throw", "--labels", str(path), "--out",
-                      str(tmp_path / "m.model")],
-                     ["experiment", "ball-throw", "--labels", str(path), "--trials", "1",
-                      "--methods", "asg", "--no-plots", "--out", str(tmp_path / "run")],
-                     ["agreement", "ball-throw", str(source), str(path)]):
+        for args in (
+            ["fit", "ball-throw", "--labels", str(path), "--out", str(tmp_path / "m.model")],
+            [
+                "experiment",
+                "ball-throw",
+                "--labels",
+                str(path),
+                "--trials",
+                "1",
+                "--methods",
+                "asg",
+                "--no-plots",
+                "--out",
+                str(tmp_path / "run"),
+            ],
+            ["agreement", "ball-throw", str(source), str(path)],
+        ):
             run = adverbs(*args)
             assert run.returncode == 2, (args, run.stderr)
             assert f"{path}:{count + 1}: pair " in run.stderr, run.stderr
@@ -118,28 +164,49 @@ def test_fit_experiment_and_agreement_refuse_a_pair_answered_twice_alike(tmp_pat
 
 def test_a_pair_both_labelled_and_called_same_is_a_contradiction(tmp_path):
     drawn = pair_at(TASK.task_space, 0, 0)
-    base = {"tau": drawn[0].tolist(), "tau_prime": drawn[1].tolist(), "grammar": "ball-throw",
-            "axes": ["speed", "height"], "pair": 0, "seed": 0}
+    base = {
+        "tau": drawn[0].tolist(),
+        "tau_prime": drawn[1].tolist(),
+        "grammar": "ball-throw",
+        "axes": ["speed", "height"],
+        "pair": 0,
+        "seed": 0,
+    }
     path = tmp_path / "both.jsonl"
-    path.write_text(json.dumps({"phrase": "much faster and lower", **base}) + "\n# "
-                    + json.dumps({"kind": "same", "same": True, **base}) + "\n")
-    with pytest.raises(LabelFileError, match=r"both.jsonl:2: pair 0 is answered a second time "
-                                             r"\(first on line 1\): 'much faster and lower' "
-                                             r"there, called 'same' here"):
+    path.write_text(
+        json.dumps({"phrase": "much faster and lower", **base})
+        + "\n# "
+        + json.dumps({"kind": "same", "same": True, **base})
+        + "\n"
+    )
+    with pytest.raises(
+        LabelFileError,
+        match=r"both.jsonl:2: pair 0 is answered a second time "
+        r"\(first on line 1\): 'much faster and lower' "
+        r"there, called 'same' here",
+    ):
         load_labels(path, GRAMMAR, TASK.task_space)
 
 
 def test_hand_written_pairs_without_numbers_are_compared_by_tau(tmp_path):
-    line = {"phrase": "faster", "tau": [2.0, 0.0], "tau_prime": [1.0, 0.0],
-            "axes": ["speed", "height"]}
+    line = {
+        "phrase": "faster",
+        "tau": [2.0, 0.0],
+        "tau_prime": [1.0, 0.0],
+        "axes": ["speed", "height"],
+    }
     path = tmp_path / "hand.jsonl"
     path.write_text(json.dumps(line) + "\n" + json.dumps({**line, "phrase": "slower"}) + "\n")
-    with pytest.raises(LabelFileError, match=r"hand.jsonl:2: the pair tau \[2.0, 0.0\], "
-                                             r"tau_prime \[1.0, 0.0\] is answered a second time"):
+    with pytest.raises(
+        LabelFileError,
+        match=r"hand.jsonl:2: the pair tau \[2.0, 0.0\], "
+        r"tau_prime \[1.0, 0.0\] is answered a second time",
+    ):
         load_labels(path, GRAMMAR, TASK.task_space)
 
 
 # Pair numbers -------------------------------------------------------------------------------
+
 
 def test_any_pair_of_a_seed_is_found_without_drawing_those_before_it():
     space = TASK.task_space
@@ -149,12 +216,9 @@ def test_any_pair_of_a_seed_is_found_without_drawing_those_before_it():
         for index, tau, tau_prime in drawn:
             jumped = pair_at(space, seed, index)
             assert np.array_equal(jumped[0], tau) and np.array_equal(jumped[1], tau_prime)
-    sequence = pair_sequence(space, 3)
-    for index, tau, tau_prime in sequence:
-        if index == 20_000:
-            break
+    _, far, far_prime = next(pair for pair in pair_sequence(space, 3) if pair[0] == 20_000)
     jumped = pair_at(space, 3, 20_000)
-    assert np.array_equal(jumped[0], tau) and np.array_equal(jumped[1], tau_prime)
+    assert np.array_equal(jumped[0], far) and np.array_equal(jumped[1], far_prime)
 
 
 def test_a_pair_that_is_not_the_seeds_is_refused(tmp_path):
@@ -165,12 +229,16 @@ def test_a_pair_that_is_not_the_seeds_is_refused(tmp_path):
     record["pair"] = 100
     lines[0] = json.dumps(record).encode()
     path.write_bytes(b"\n".join(lines))
-    with pytest.raises(LabelFileError, match=r"sim.jsonl:1: pair 100 is not the pair seed 0 "
-                                             r"draws for this task"):
+    with pytest.raises(
+        LabelFileError,
+        match=r"sim.jsonl:1: pair 100 is not the pair seed 0 "
+        r"draws for this task",
+    ):
         read_label_file(path, GRAMMAR, TASK.task_space)
 
 
 # Hostile files ------------------------------------------------------------------------------
+
 
 def hostile(tmp_path: Path, name: str, good: bytes) -> Path:
     """A label file whose second line is the hostile one of ``name``."""
@@ -185,9 +253,11 @@ def hostile(tmp_path: Path, name: str, good: bytes) -> Path:
     return path
 
 
-MESSAGES = {"deep": ":2:27: JSON nested more than 16 deep",
-            "digits": ":2: 'pair' holds an integer of 5001 digits (more than 20)",
-            "billion": ":2: pair 1000000000 is not the pair seed 0 draws for this task"}
+MESSAGES = {
+    "deep": ":2:27: JSON nested more than 16 deep",
+    "digits": ":2: 'pair' holds an integer of 5001 digits (more than 20)",
+    "billion": ":2: pair 1000000000 is not the pair seed 0 draws for this task",
+}
 
 
 @pytest.mark.parametrize("name", sorted(MESSAGES))
@@ -198,8 +268,19 @@ def test_hostile_label_files_end_in_clear_errors_through_every_reader(tmp_path, 
     commands = [
         ["fit", "ball-throw", "--labels", str(path), "--out", str(tmp_path / "m.model")],
         ["agreement", "ball-throw", str(tmp_path / "sim.jsonl"), str(path)],
-        ["experiment", "ball-throw", "--labels", str(path), "--trials", "1", "--methods", "asg",
-         "--no-plots", "--out", str(tmp_path / "run")],
+        [
+            "experiment",
+            "ball-throw",
+            "--labels",
+            str(path),
+            "--trials",
+            "1",
+            "--methods",
+            "asg",
+            "--no-plots",
+            "--out",
+            str(tmp_path / "run"),
+        ],
         ["label", "ball-throw", "--pairs", "3", "--simulated", "--out", str(path)],
     ]
     for args in commands:
@@ -211,25 +292,44 @@ def test_hostile_label_files_end_in_clear_errors_through_every_reader(tmp_path, 
 
 
 def test_a_hostile_build_checkpoint_ends_in_a_clear_error(tmp_path):
-    config = ('{"config": {"goals": 4, "seed": 0, "budget": 40, "rollouts": 8, '
-              '"tolerance": 0.05, "version": 1}}\n').encode()
+    config = (
+        b'{"config": {"goals": 4, "seed": 0, "budget": 40, "rollouts": 8, '
+        b'"tolerance": 0.05, "version": 1}}\n'
+    )
     for name, text, message in [
-        ("deep", config + b'{"index": ' + b"[" * 100_000 + b"]" * 100_000 + b"}\n",
-         ":2:26: JSON nested more than 16 deep"),
-        ("digits", config + b'{"index": 1' + b"0" * 5000 + b', "samples": []}\n',
-         ":2: 'index' holds an integer of 5001 digits (more than 20)"),
+        (
+            "deep",
+            config + b'{"index": ' + b"[" * 100_000 + b"]" * 100_000 + b"}\n",
+            ":2:26: JSON nested more than 16 deep",
+        ),
+        (
+            "digits",
+            config + b'{"index": 1' + b"0" * 5000 + b', "samples": []}\n',
+            ":2: 'index' holds an integer of 5001 digits (more than 20)",
+        ),
     ]:
         checkpoint = tmp_path / f"{name}.jsonl"
         checkpoint.write_bytes(text)
-        run = adverbs("build-skill", "fetch-slide", "--goals", "4", "--budget", "40",
-                      "--checkpoint", str(checkpoint), "--out", str(tmp_path / "s.npz"),
-                      timeout=60)
+        run = adverbs(
+            "build-skill",
+            "fetch-slide",
+            "--goals",
+            "4",
+            "--budget",
+            "40",
+            "--checkpoint",
+            str(checkpoint),
+            "--out",
+            str(tmp_path / "s.npz"),
+            timeout=60,
+        )
         assert run.returncode == 2, run.stderr
         assert f"{checkpoint}{message}" in run.stderr and "Traceback" not in run.stderr
         assert checkpoint.read_bytes() == text
 
 
 # The last line ------------------------------------------------------------------------------
+
 
 def test_only_a_record_the_toolkit_began_is_dropped_from_the_end(tmp_path, cli):
     labels = simulated(tmp_path / "sim.jsonl", pairs=2)
@@ -251,15 +351,20 @@ def test_only_a_record_the_toolkit_began_is_dropped_from_the_end(tmp_path, cli):
     assert labels.read_bytes() == whole
 
 
-@pytest.mark.parametrize("content, looks_like", [
-    (b"buy milk", "a one-line text file"),
-    (b"first\nsecond\nthird\n", "a text file of 3 lines"),
-    (b'{\n "format": "adverbs-grounding",\n "version": 2\n}\n', "a model file"),
-    (b'{"kind": "session", "format": "adverbs-teach-journal", "version": 2}\n',
-     "a teaching transcript"),
-    (b"\x80\x04\x95 pickled", "a pickle"),
-    (b"\xff\xfe\x00binary\x00data", "binary data"),
-])
+@pytest.mark.parametrize(
+    "content, looks_like",
+    [
+        (b"buy milk", "a one-line text file"),
+        (b"first\nsecond\nthird\n", "a text file of 3 lines"),
+        (b'{\n "format": "adverbs-grounding",\n "version": 2\n}\n', "a model file"),
+        (
+            b'{"kind": "session", "format": "adverbs-teach-journal", "version": 2}\n',
+            "a teaching transcript",
+        ),
+        (b"\x80\x04\x95 pickled", "a pickle"),
+        (b"\xff\xfe\x00binary\x00data", "binary data"),
+    ],
+)
 def test_label_out_refuses_a_file_that_is_not_a_label_file(tmp_path, cli, content, looks_like):
     path = tmp_path / "notes.txt"
     path.write_bytes(content)
@@ -271,6 +376,7 @@ def test_label_out_refuses_a_file_that_is_not_a_label_file(tmp_path, cli, conten
 
 # One writer ---------------------------------------------------------------------------------
 
+
 def wait_for(predicate, seconds: float = 60) -> None:
     deadline = time.monotonic() + seconds
     while not predicate():
@@ -281,21 +387,53 @@ def wait_for(predicate, seconds: float = 60) -> None:
 def test_two_label_processes_on_one_file_leave_no_pair_twice(tmp_path):
     labels = tmp_path / "shared.jsonl"
     # In the seed's order without repeats, so that another labeller may go on with the file.
-    first = subprocess.Popen([ADVERBS, "label", "ball-throw", "--pairs", "6", "--no-pictures",
-                              "--order", "seed", "--repeat-every", "0",
-                              "--out", str(labels)], stdin=subprocess.PIPE,
-                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=ENV)
+    first = subprocess.Popen(
+        [
+            ADVERBS,
+            "label",
+            "ball-throw",
+            "--pairs",
+            "6",
+            "--no-pictures",
+            "--order",
+            "seed",
+            "--repeat-every",
+            "0",
+            "--out",
+            str(labels),
+        ],
+        stdin=subprocess.PIPE,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        env=ENV,
+    )
     try:
         assert first.stdout.readline().startswith("How does the SECOND")  # it holds the lock
-        refused = adverbs("label", "ball-throw", "--pairs", "6", "--simulated",
-                          "--out", str(labels))
+        refused = adverbs(
+            "label", "ball-throw", "--pairs", "6", "--simulated", "--out", str(labels)
+        )
         assert refused.returncode == 2
         assert f"{labels} is being written by another process (pid {first.pid}:" in refused.stderr
         assert "adverbs label ball-throw --pairs 6" in refused.stderr
         assert "--wait" in refused.stderr
-        waiting = subprocess.Popen([ADVERBS, "label", "ball-throw", "--pairs", "6", "--simulated",
-                                    "--wait", "--out", str(labels)], stdout=subprocess.PIPE,
-                                   stderr=subprocess.PIPE, text=True, env=ENV)
+        waiting = subprocess.Popen(
+            [
+                ADVERBS,
+                "label",
+                "ball-throw",
+                "--pairs",
+                "6",
+                "--simulated",
+                "--wait",
+                "--out",
+                str(labels),
+            ],
+            stdout=subprocess.PIPE,
+            stderr=subprocess.PIPE,
+            text=True,
+            env=ENV,
+        )
         wait_for(lambda: waiting.poll() is not None or _said_waiting(waiting))
         first.stdin.write("higher\nmuch lower\n")
         first.stdin.close()
@@ -323,15 +461,28 @@ def _said_waiting(process) -> bool:
 
 def test_a_lock_is_released_by_a_killed_writer_and_an_unused_new_file_is_removed(tmp_path):
     labels = tmp_path / "new.jsonl"
-    writer = subprocess.Popen([ADVERBS, "label", "ball-throw", "--pairs", "3", "--no-pictures",
-                               "--out", str(labels)], stdin=subprocess.PIPE,
-                              stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=ENV)
+    writer = subprocess.Popen(
+        [ADVERBS, "label", "ball-throw", "--pairs", "3", "--no-pictures", "--out", str(labels)],
+        stdin=subprocess.PIPE,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        env=ENV,
+    )
     assert writer.stdout.readline().startswith("How does the SECOND")
     writer.kill()
     writer.wait(timeout=30)
     writer.stdout.close(), writer.stderr.close(), writer.stdin.close()
     done = adverbs("label", "ball-throw", "--pairs", "3", "--simulated", "--out", str(labels))
     assert done.returncode == 0, done.stderr
-    quit = adverbs("label", "ball-throw", "--pairs", "3", "--no-pictures",
-                   "--out", str(tmp_path / "unused.jsonl"), input="quit\n")
+    quit = adverbs(
+        "label",
+        "ball-throw",
+        "--pairs",
+        "3",
+        "--no-pictures",
+        "--out",
+        str(tmp_path / "unused.jsonl"),
+        input="quit\n",
+    )
     assert quit.returncode == 1 and not (tmp_path / "unused.jsonl").exists()

@@ -10,8 +10,13 @@ import pytest
 from adverbs import load_grammar
 from adverbs.skills.ball_throw.labeller import algorithm1
 from adverbs.skills.ball_throw.task import make_task
-from adverbs.skills.labels.labelled import (LabelFileError, LabelledPair, generate_pairs, load_labels,
-                                   save_labels)
+from adverbs.skills.labels.labelled import (
+    LabelFileError,
+    LabelledPair,
+    generate_pairs,
+    load_labels,
+    save_labels,
+)
 
 
 @pytest.fixture(scope="module")
@@ -65,22 +70,33 @@ def test_hand_written_labels_drop_in(tmp_path, grammar):
     assert pair == LabelledPair("A bit slower and way higher!", (2.0, -3.0), (2.4, 12.0))
 
 
-GOOD = {"phrase": "faster", "tau": [2.0, 0.0], "tau_prime": [1.0, 0.0], "delta": [-1.0, 0.0],
-        "grammar": "ball-throw", "axes": ["speed", "height"]}
+GOOD = {
+    "phrase": "faster",
+    "tau": [2.0, 0.0],
+    "tau_prime": [1.0, 0.0],
+    "delta": [-1.0, 0.0],
+    "grammar": "ball-throw",
+    "axes": ["speed", "height"],
+}
 
 
-@pytest.mark.parametrize("bad_line, message", [
-    ('{"phrase": "faster", "tau": [2.0, 0.0]', "not a JSON object"),
-    ('[1, 2, 3]', "must be a JSON object"),
-    (json.dumps({**GOOD, "axes": ["height", "side"], "grammar": "fetch-slide"}),
-     "axes \\['height', 'side'\\] \\(grammar 'fetch-slide'\\)"),
-    (json.dumps({k: v for k, v in GOOD.items() if k != "tau_prime"}), "missing field"),
-    (json.dumps({**GOOD, "tau": [2.0, "zero"]}), "'tau' must be a list of numbers"),
-    (json.dumps({**GOOD, "delta": [1.0, 0.0]}), "'delta' .* is not tau_prime - tau"),
-    (json.dumps({**GOOD, "tau": [9.0, 0.0], "delta": [-8.0, 0.0]}), "outside the task space"),
-    (json.dumps({**GOOD, "phrase": "to the left"}), "phrase 'to the left'"),
-    (json.dumps({**GOOD, "phrase": "fastr"}), "phrase 'fastr'.*column 1"),
-])
+@pytest.mark.parametrize(
+    "bad_line, message",
+    [
+        ('{"phrase": "faster", "tau": [2.0, 0.0]', "not a JSON object"),
+        ("[1, 2, 3]", "must be a JSON object"),
+        (
+            json.dumps({**GOOD, "axes": ["height", "side"], "grammar": "fetch-slide"}),
+            "axes \\['height', 'side'\\] \\(grammar 'fetch-slide'\\)",
+        ),
+        (json.dumps({k: v for k, v in GOOD.items() if k != "tau_prime"}), "missing field"),
+        (json.dumps({**GOOD, "tau": [2.0, "zero"]}), "'tau' must be a list of numbers"),
+        (json.dumps({**GOOD, "delta": [1.0, 0.0]}), "'delta' .* is not tau_prime - tau"),
+        (json.dumps({**GOOD, "tau": [9.0, 0.0], "delta": [-8.0, 0.0]}), "outside the task space"),
+        (json.dumps({**GOOD, "phrase": "to the left"}), "phrase 'to the left'"),
+        (json.dumps({**GOOD, "phrase": "fastr"}), "phrase 'fastr'.*column 1"),
+    ],
+)
 def test_a_bad_line_names_the_file_and_line(tmp_path, task, grammar, bad_line, message):
     path = tmp_path / "labels.jsonl"
     path.write_text(json.dumps(GOOD) + "\n" + bad_line + "\n")

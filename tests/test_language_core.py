@@ -10,10 +10,10 @@ import numpy as np
 import pytest
 
 import adverbs
-from adverbs.language import categories, semantics
-from adverbs.language.categories import CONJ, Atom, Category, Functor, S
 from adverbs.errors import CategorySyntaxError
 from adverbs.grammar.files import parse_grammar_text
+from adverbs.language import categories, semantics
+from adverbs.language.categories import CONJ, Atom, Category, Functor, S
 
 ADVERB = Category.parse(r"S\S")
 DEGREE = Category.parse(r"(S\S)/(S\S)")
@@ -44,8 +44,19 @@ looser := S\\S {grip -2}
 
 
 # ----------------------------------------------------------------------------- categories
-@pytest.mark.parametrize("text", ["S", "conj", r"S\S", r"(S\S)/(S\S)", r"((S\S)/(S\S))/((S\S)/(S\S))",
-                                  r"(S\S)[conj]", r"S[dcl]\NP", r"(S/S)\(S/S)"])
+@pytest.mark.parametrize(
+    "text",
+    [
+        "S",
+        "conj",
+        r"S\S",
+        r"(S\S)/(S\S)",
+        r"((S\S)/(S\S))/((S\S)/(S\S))",
+        r"(S\S)[conj]",
+        r"S[dcl]\NP",
+        r"(S/S)\(S/S)",
+    ],
+)
 def test_category_prints_what_it_parses(text):
     category = Category.parse(text)
     assert str(category) == text
@@ -62,7 +73,9 @@ def test_category_structure_and_operators():
     assert Atom("S", "dcl") != S
 
 
-@pytest.mark.parametrize("text, offset", [("", 0), ("(S\\S", 4), ("S\\", 2), ("S)", 1), ("S[", 2), ("(S\\S)[x", 7)])
+@pytest.mark.parametrize(
+    "text, offset", [("", 0), ("(S\\S", 4), ("S\\", 2), ("S)", 1), ("S[", 2), ("(S\\S)[x", 7)]
+)
 def test_malformed_category_names_the_offset(text, offset):
     with pytest.raises(CategorySyntaxError) as caught:
         Category.parse(text)
@@ -126,8 +139,16 @@ def test_shipped_grammars(fetch, ball):
     # Both share one core file.
     core = [s for s in fetch.sources if s.endswith("core.ccg")]
     assert core and core == [s for s in ball.sources if s.endswith("core.ccg")]
-    assert set(map(str, fetch.start_categories)) == {"S", "S[d]", r"S\S", r"(S\S)[conj]", r"(S\S)[m]",
-                                                     r"(S\S)[d]", r"(S\S)[dconj]", r"(S\S)[dmix]"}
+    assert set(map(str, fetch.start_categories)) == {
+        "S",
+        "S[d]",
+        r"S\S",
+        r"(S\S)[conj]",
+        r"(S\S)[m]",
+        r"(S\S)[d]",
+        r"(S\S)[dconj]",
+        r"(S\S)[dmix]",
+    }
 
 
 def test_reading_of_the_papers_example(fetch):
@@ -136,15 +157,21 @@ def test_reading_of_the_papers_example(fetch):
     assert reading.normalized == (Fraction(1, 3), Fraction(-1))
     assert isinstance(reading.vector, np.ndarray) and reading.vector.dtype == np.float64
     np.testing.assert_array_equal(reading.vector, [1 / 3, -1.0])
-    np.testing.assert_array_equal(fetch.embed("A little higher and much more to the left"), reading.vector)
+    np.testing.assert_array_equal(
+        fetch.embed("A little higher and much more to the left"), reading.vector
+    )
     assert reading.meaning == "1·higher + 3·left"
     text = reading.derivation.to_text()
     assert "<Φ>" in text and ">" in text and r"(S\S)/(S\S)" in text and '"to the left"' in text
     tree = reading.derivation.to_json()
     assert tree["rule"] == "<Φ>" and tree["category"] == r"(S\S)[conj]"
     assert [child["category"] for child in tree["children"]] == [r"S\S", "conj", r"S\S"]
-    assert tree["children"][0]["children"][0] == {"category": r"(S\S)/(S\S)", "word": "A little", "column": 1,
-                                                  "meaning": "×1/2"}
+    assert tree["children"][0]["children"][0] == {
+        "category": r"(S\S)/(S\S)",
+        "word": "A little",
+        "column": 1,
+        "meaning": "×1/2",
+    }
 
 
 def test_verb_derivation_uses_backward_application(ball):
@@ -186,7 +213,14 @@ def test_lexicon_entries_name_their_source(fetch):
 
 def test_tokens_have_categories_and_columns(fetch):
     tokens = fetch.tokenize("Hit the puck  a LITTLE bit higher, and left!")
-    assert [t.text for t in tokens] == ["Hit the puck", "a LITTLE bit", "higher", ", and", "left", "!"]
+    assert [t.text for t in tokens] == [
+        "Hit the puck",
+        "a LITTLE bit",
+        "higher",
+        ", and",
+        "left",
+        "!",
+    ]
     assert [t.column for t in tokens] == [1, 15, 28, 34, 40, 44]
     assert [str(t.category) for t in tokens[:5]] == ["S", r"(S\S)/(S\S)", r"S\S", "conj", r"S\S"]
     assert tokens[-1].kind == "trailing"
@@ -257,18 +291,48 @@ def test_ambiguous_phrase_error_carries_readings(fetch):
 
 
 def test_error_hierarchy():
-    for name in ["EmptyPhraseError", "UnknownWordError", "UnexpectedWordError", "IncompletePhraseError",
-                 "ForeignWordError", "WrongSkillError", "CancelledPhraseError", "AmbiguousPhraseError"]:
+    for name in [
+        "EmptyPhraseError",
+        "UnknownWordError",
+        "UnexpectedWordError",
+        "IncompletePhraseError",
+        "ForeignWordError",
+        "WrongSkillError",
+        "CancelledPhraseError",
+        "AmbiguousPhraseError",
+    ]:
         assert issubclass(getattr(adverbs, name), adverbs.PhraseError)
     assert issubclass(adverbs.PhraseError, adverbs.AdverbError)
     assert issubclass(adverbs.GrammarFileError, adverbs.AdverbError)
 
 
 WEIRD_INPUTS = [
-    None, 3, b"higher", bytearray(b"\xff\xfe"), ["higher"], "\x00", "\u202e higher", "higher\u0301",
-    "İ higher", "ǅ", "higher" * 5000, "higher and " * 3000 + "lower", "much " * 500 + "higher",
-    "\ud800", "a\u00a0little higher", "ＨＩＧＨＥＲ", "higher\n\nlower", ",", ", and", "and", "...higher",
-    "higher,,lower", "to the the left", "hit hit", "🙂", "higher 🙂",
+    None,
+    3,
+    b"higher",
+    bytearray(b"\xff\xfe"),
+    ["higher"],
+    "\x00",
+    "\u202e higher",
+    "higher\u0301",
+    "İ higher",
+    "ǅ",
+    "higher" * 5000,
+    "higher and " * 3000 + "lower",
+    "much " * 500 + "higher",
+    "\ud800",
+    "a\u00a0little higher",
+    "ＨＩＧＨＥＲ",
+    "higher\n\nlower",
+    ",",
+    ", and",
+    "and",
+    "...higher",
+    "higher,,lower",
+    "to the the left",
+    "hit hit",
+    "🙂",
+    "higher 🙂",
 ]
 
 
@@ -299,8 +363,13 @@ def test_load_by_path_and_extra_axis_file(tmp_path, ball):
     for phrase in ["a little faster and much higher", "slower, lower", "throw it faster"]:
         assert extended.parse(phrase).raw[:2] == ball.parse(phrase).raw
         assert extended.parse(phrase).raw[2] == 0
-    own = write(tmp_path, "gripper.ccg", "grammar gripper\ninclude core\n" + GRIP.split("\n", 1)[1]
-                + "squeeze, \"squeeze it\" := S {verb}\n")
+    own = write(
+        tmp_path,
+        "gripper.ccg",
+        "grammar gripper\ninclude core\n"
+        + GRIP.split("\n", 1)[1]
+        + 'squeeze, "squeeze it" := S {verb}\n',
+    )
     gripper = adverbs.load_grammar(str(own))
     assert gripper.name == "gripper" and gripper.axes == ("grip",)
     assert gripper.parse("squeeze it a little looser").raw == (-1,)
@@ -318,8 +387,14 @@ MALFORMED = [
     ("grammar g\naxis grip: harder / softer\nharder := S\\S {grp +2}\n", 3, 16, "grip"),
     ("grammar g\naxis grip: harder / softer\nharder := S\\S {grip}\n", 3, 20, "number"),
     ("grammar g\n\n  include nowhere-at-all\n", 3, 11, "shipped"),
-    ("grammar g\naxis grip: harder / softer\nharder := S\\S {grip +2}\nsofter := S\\S {grip -2}\n"
-     "much := S\\S {scale 3/2}\n", 5, 1, "S\\S"),
+    (
+        "grammar g\naxis grip: harder / softer\n"
+        "harder := S\\S {grip +2}\nsofter := S\\S {grip -2}\n"
+        "much := S\\S {scale 3/2}\n",
+        5,
+        1,
+        "S\\S",
+    ),
     ("grammar g\naxis grip: harder / softer\nharder := S\\S {grip +2}\n@\n", 4, 1, "word"),
 ]
 
@@ -359,8 +434,11 @@ def test_conflicting_entries_are_refused_with_both_named(tmp_path):
 
 
 def test_conflict_across_files_is_refused(tmp_path):
-    extra = write(tmp_path, "clash.ccg", "grammar clash\naxis up: rise / sink\nrise, higher := S\\S {up +2}\n"
-                                         "sink := S\\S {up -2}\n")
+    extra = write(
+        tmp_path,
+        "clash.ccg",
+        "grammar clash\naxis up: rise / sink\nrise, higher := S\\S {up +2}\nsink := S\\S {up -2}\n",
+    )
     with pytest.raises(adverbs.GrammarFileError) as caught:
         adverbs.load_grammar("ball-throw", extra=[extra])
     assert "'higher'" in str(caught.value) and "ball-throw.ccg" in str(caught.value)
@@ -369,22 +447,37 @@ def test_conflict_across_files_is_refused(tmp_path):
 def test_lexicon_that_makes_the_grammar_ambiguous_is_refused(tmp_path):
     # A post-modifying degree word next to the core's pre-modifying ones: "much tighter still"
     # could be (much tighter) still or much (tighter still).
-    path = write(tmp_path, "still.ccg", "grammar still\ninclude core\n" + GRIP.split("\n", 1)[1]
-                 + "still := (S\\S)\\(S\\S) {scale 3/2}\n")
+    path = write(
+        tmp_path,
+        "still.ccg",
+        "grammar still\ninclude core\n"
+        + GRIP.split("\n", 1)[1]
+        + "still := (S\\S)\\(S\\S) {scale 3/2}\n",
+    )
     with pytest.raises(adverbs.GrammarFileError) as caught:
         adverbs.load_grammar(str(path))
     message = str(caught.value)
     assert "ambiguous" in message and "'still'" in message and "'a little'" in message
     assert (caught.value.line, caught.value.column) == (6, 1)
     # Without the core's pre-modifiers the same entry is fine.
-    alone = write(tmp_path, "alone.ccg", "grammar alone\nstart S\\S\n" + GRIP.split("\n", 1)[1]
-                  + "still := (S\\S)\\(S\\S) {scale 3/2}\n")
+    alone = write(
+        tmp_path,
+        "alone.ccg",
+        "grammar alone\nstart S\\S\n"
+        + GRIP.split("\n", 1)[1]
+        + "still := (S\\S)\\(S\\S) {scale 3/2}\n",
+    )
     assert adverbs.load_grammar(str(alone)).parse("tighter still still").raw == (Fraction(9, 2),)
 
 
 def test_multiword_entry_hiding_a_reading_is_refused(tmp_path):
-    path = write(tmp_path, "hidden.ccg", "grammar hidden\ninclude core\n" + GRIP.split("\n", 1)[1]
-                 + "\"a lot tighter\" := S\\S {grip +4}\n")
+    path = write(
+        tmp_path,
+        "hidden.ccg",
+        "grammar hidden\ninclude core\n"
+        + GRIP.split("\n", 1)[1]
+        + '"a lot tighter" := S\\S {grip +4}\n',
+    )
     with pytest.raises(adverbs.GrammarFileError) as caught:
         adverbs.load_grammar(str(path))
     message = str(caught.value)
@@ -393,15 +486,21 @@ def test_multiword_entry_hiding_a_reading_is_refused(tmp_path):
 
 
 def test_pole_word_must_be_an_adverb_of_its_axis(tmp_path):
-    path = write(tmp_path, "poles.ccg", "grammar poles\naxis grip: harder / softer\nharder := S\\S {grip +2}\n"
-                                        "softer := S\\S {grip +2}\n")
+    path = write(
+        tmp_path,
+        "poles.ccg",
+        "grammar poles\naxis grip: harder / softer\nharder := S\\S {grip +2}\n"
+        "softer := S\\S {grip +2}\n",
+    )
     with pytest.raises(adverbs.GrammarFileError) as caught:
         adverbs.load_grammar(str(path))
     assert "'softer'" in str(caught.value) and caught.value.line == 2
 
 
 def test_grammar_text_statements():
-    statements = parse_grammar_text('grammar g  # name\n\ntrailing ".", "!"\nhigher, "way up" := S\\S {up +2}\n')
+    statements = parse_grammar_text(
+        'grammar g  # name\n\ntrailing ".", "!"\nhigher, "way up" := S\\S {up +2}\n'
+    )
     assert [s.kind for s in statements] == ["grammar", "trailing", "entry"]
     entry = statements[-1]
     assert entry.values[0] == ("higher", "way up") and entry.line == 4

@@ -18,7 +18,7 @@ from hypothesis import strategies as st
 
 from adverbs import AdverbError, PhraseError, UnknownWordError, load_grammar
 from adverbs.parsing.reference import meanings as reference_meanings
-from adverbs.testing import Conjunct, Vocabulary, conjuncts, phrases, render, sum_raw, word_soup
+from adverbs.testing import Vocabulary, conjuncts, phrases, render, sum_raw, word_soup
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
 GRAMMARS = {name: load_grammar(name) for name in ("ball-throw", "fetch-slide")}
@@ -43,6 +43,7 @@ def grammar_and_phrase(draw, **options):
 
 
 # The generator itself ---------------------------------------------------------------------
+
 
 @some
 @given(grammar_and_phrase())
@@ -69,6 +70,7 @@ def test_the_papers_example():
 
 # Magnitudes and degree words --------------------------------------------------------------
 
+
 def _degree_words(grammar, value):
     vocabulary = Vocabulary.from_grammar(grammar)
     return [text for text, scale in vocabulary.degrees if scale == value]
@@ -80,8 +82,15 @@ def test_the_papers_scale_bare_two_small_one_large_three(name):
     small, large = _degree_words(grammar, Fraction(1, 2)), _degree_words(grammar, Fraction(3, 2))
     assert {"a little", "a bit", "a little bit", "slightly", "a tad"} <= set(small)
     assert {"much", "a lot", "way", "far"} <= set(large)
-    magnitudes = {"": 2, "more": 2, "further": 2, "farther": 2, "much more": 3,
-                  "a little more": 1, "a lot further": 3}
+    magnitudes = {
+        "": 2,
+        "more": 2,
+        "further": 2,
+        "farther": 2,
+        "much more": 3,
+        "a little more": 1,
+        "a lot further": 3,
+    }
     magnitudes.update({word: 1 for word in small})
     magnitudes.update({word: 3 for word in large})
     for index, axis in enumerate(grammar.axes):
@@ -94,10 +103,15 @@ def test_the_papers_scale_bare_two_small_one_large_three(name):
 
 
 @some
-@given(grammar_names.flatmap(lambda n: st.tuples(st.just(GRAMMARS[n]),
-                                                  conjuncts(GRAMMARS[n]),
-                                                  st.sampled_from(Vocabulary.from_grammar(
-                                                      GRAMMARS[n]).degrees))))
+@given(
+    grammar_names.flatmap(
+        lambda n: st.tuples(
+            st.just(GRAMMARS[n]),
+            conjuncts(GRAMMARS[n]),
+            st.sampled_from(Vocabulary.from_grammar(GRAMMARS[n]).degrees),
+        )
+    )
+)
 def test_a_degree_word_scales_what_follows_it(case):
     grammar, conjunct, (degree, scale) = case
     scaled = raw_of(grammar, f"{degree} {conjunct.text}")
@@ -105,10 +119,19 @@ def test_a_degree_word_scales_what_follows_it(case):
 
 
 @few
-@given(grammar_names.flatmap(lambda n: st.tuples(
-    st.just(GRAMMARS[n]), st.lists(st.sampled_from(Vocabulary.from_grammar(GRAMMARS[n]).degrees),
-                                   min_size=2, max_size=4),
-    st.sampled_from(Vocabulary.from_grammar(GRAMMARS[n]).adverbs))))
+@given(
+    grammar_names.flatmap(
+        lambda n: st.tuples(
+            st.just(GRAMMARS[n]),
+            st.lists(
+                st.sampled_from(Vocabulary.from_grammar(GRAMMARS[n]).degrees),
+                min_size=2,
+                max_size=4,
+            ),
+            st.sampled_from(Vocabulary.from_grammar(GRAMMARS[n]).adverbs),
+        )
+    )
+)
 def test_stacked_degree_words_multiply(case):
     grammar, degrees, (adverb, shift) = case
     factor = Fraction(1)
@@ -121,14 +144,15 @@ def test_stacked_degree_words_multiply(case):
 
 
 @few
-@given(grammar_and_phrase(max_conjuncts=3, verbs=False, endings=False),
-       st.data())
+@given(grammar_and_phrase(max_conjuncts=3, verbs=False, endings=False), st.data())
 def test_a_degree_word_binds_tighter_than_and(pair, data):
     grammar, phrase = pair
     assume(len(phrase.conjuncts) >= 2)
     degree, scale = data.draw(st.sampled_from(Vocabulary.from_grammar(grammar).degrees))
     first = phrase.conjuncts[0]
-    scaled_first = replace(first, degrees=(degree, *first.degrees), raw=tuple(scale * v for v in first.raw))
+    scaled_first = replace(
+        first, degrees=(degree, *first.degrees), raw=tuple(scale * v for v in first.raw)
+    )
     rest = sum_raw(phrase.conjuncts[1:], len(grammar.axes))
     expected = tuple(a + b for a, b in zip(scaled_first.raw, rest))
     assume(any(expected))
@@ -144,6 +168,7 @@ def test_a_degree_word_before_a_coordination_scales_only_its_own_adverb():
 
 # Antonyms, coordination, order ------------------------------------------------------------
 
+
 def _antonyms(grammar, positive: bool = False) -> dict[str, str]:
     """Each adverb (or positive form) -> the first of the lexicon with the opposite displacement."""
     vocabulary = Vocabulary.from_grammar(grammar)
@@ -151,8 +176,11 @@ def _antonyms(grammar, positive: bool = False) -> dict[str, str]:
     by_shift: dict[tuple, list[str]] = {}
     for text, shift in words:
         by_shift.setdefault(shift, []).append(text)
-    return {text: by_shift[tuple(-v for v in shift)][0]
-            for text, shift in words if tuple(-v for v in shift) in by_shift}
+    return {
+        text: by_shift[tuple(-v for v in shift)][0]
+        for text, shift in words
+        if tuple(-v for v in shift) in by_shift
+    }
 
 
 @pytest.mark.parametrize("name", sorted(GRAMMARS))
@@ -170,24 +198,37 @@ def test_antonyms_negate(pair):
     grammar, phrase = pair
     antonyms = {False: _antonyms(grammar), True: _antonyms(grammar, positive=True)}
     assume(all(c.adverb in antonyms[c.flip is not None] for c in phrase.conjuncts))
-    flipped = tuple(replace(c, adverb=antonyms[c.flip is not None][c.adverb], raw=tuple(-v for v in c.raw))
-                    for c in phrase.conjuncts)
-    assume(not Vocabulary.from_grammar(grammar).run_together(replace(phrase, conjuncts=flipped).pieces))
+    flipped = tuple(
+        replace(c, adverb=antonyms[c.flip is not None][c.adverb], raw=tuple(-v for v in c.raw))
+        for c in phrase.conjuncts
+    )
+    assume(
+        not Vocabulary.from_grammar(grammar).run_together(replace(phrase, conjuncts=flipped).pieces)
+    )
     text = render(phrase.verb, flipped, phrase.coordinators, phrase.ending)
     assert raw_of(grammar, text) == tuple(-v for v in raw_of(grammar, phrase.text))
 
 
 @some
-@given(grammar_names.flatmap(lambda n: st.tuples(
-    st.just(GRAMMARS[n]), phrases(GRAMMARS[n], endings=False),
-    phrases(GRAMMARS[n], verbs=False, endings=False),
-    st.sampled_from(Vocabulary.from_grammar(GRAMMARS[n]).coordinators))))
+@given(
+    grammar_names.flatmap(
+        lambda n: st.tuples(
+            st.just(GRAMMARS[n]),
+            phrases(GRAMMARS[n], endings=False),
+            phrases(GRAMMARS[n], verbs=False, endings=False),
+            st.sampled_from(Vocabulary.from_grammar(GRAMMARS[n]).coordinators),
+        )
+    )
+)
 def test_coordination_adds(case):
     grammar, left, right, coordinator = case
     total = tuple(a + b for a, b in zip(left.raw, right.raw))
     assume(any(total))
-    joined = render(left.verb, (*left.conjuncts, *right.conjuncts),
-                    (*left.coordinators, coordinator, *right.coordinators))
+    joined = render(
+        left.verb,
+        (*left.conjuncts, *right.conjuncts),
+        (*left.coordinators, coordinator, *right.coordinators),
+    )
     assert raw_of(grammar, joined) == total
 
 
@@ -202,6 +243,7 @@ def test_any_order_of_conjuncts_means_the_same(pair, random):
 
 # Surface form ----------------------------------------------------------------------------
 
+
 @st.composite
 def respelled(draw, text: str, trailing: tuple[str, ...]) -> str:
     """``text`` with random case, runs of spaces and tabs, spaced commas, trailing punctuation."""
@@ -212,8 +254,13 @@ def respelled(draw, text: str, trailing: tuple[str, ...]) -> str:
     spaced = words[0] + "".join(draw(gaps) + word for word in words[1:])
     before = draw(st.sampled_from(["", " ", "  "]))
     after = draw(st.lists(st.sampled_from(list(trailing)), max_size=2)) if trailing else []
-    return before + spaced + draw(st.sampled_from(["", " "])) + "".join(after) + \
-        draw(st.sampled_from(["", " ", "\n"]))
+    return (
+        before
+        + spaced
+        + draw(st.sampled_from(["", " "]))
+        + "".join(after)
+        + draw(st.sampled_from(["", " ", "\n"]))
+    )
 
 
 @some
@@ -226,11 +273,18 @@ def test_case_spacing_and_trailing_punctuation_do_not_matter(pair, data):
 
 # Print, then parse again ------------------------------------------------------------------
 
+
 @some
-@given(grammar_names.flatmap(lambda n: st.tuples(
-    st.just(GRAMMARS[n]),
-    st.lists(st.integers(-3, 3), min_size=len(GRAMMARS[n].axes),
-             max_size=len(GRAMMARS[n].axes)).filter(any))))
+@given(
+    grammar_names.flatmap(
+        lambda n: st.tuples(
+            st.just(GRAMMARS[n]),
+            st.lists(
+                st.integers(-3, 3), min_size=len(GRAMMARS[n].axes), max_size=len(GRAMMARS[n].axes)
+            ).filter(any),
+        )
+    )
+)
 def test_realise_then_parse_gives_the_vector_back(case):
     grammar, raw = case
     assert raw_of(grammar, grammar.realise(raw)) == tuple(raw)
@@ -248,14 +302,18 @@ def test_the_printed_derivation_parses_to_the_same_meaning(pair):
     grammar, phrase = pair
     reading = grammar.parse(phrase.text)
     from_json = " ".join(_leaf_words(reading.derivation.to_json()))
-    from_text = " ".join(line.split('"')[1] for line in reading.derivation.to_text().splitlines()
-                         if line.count('"') >= 2)
+    from_text = " ".join(
+        line.split('"')[1]
+        for line in reading.derivation.to_text().splitlines()
+        if line.count('"') >= 2
+    )
     assert from_json == from_text
     again = grammar.parse(from_json)
     assert again.raw == reading.raw and again.meaning == reading.meaning
 
 
 # Extension, normalisation ------------------------------------------------------------------
+
 
 @pytest.fixture(scope="module")
 def extended():
@@ -286,14 +344,17 @@ def test_normalised_values_stay_in_the_unit_interval(pair):
     grammar, phrase = pair
     reading = grammar.parse(phrase.text)
     assert all(-1 <= value <= 1 for value in reading.normalized)
-    assert reading.normalized == tuple(max(Fraction(-1), min(Fraction(1), v / 3))
-                                       for v in reading.raw)
-    np.testing.assert_allclose(reading.vector, [float(v) for v in reading.normalized],
-                               rtol=0, atol=1e-15)
+    assert reading.normalized == tuple(
+        max(Fraction(-1), min(Fraction(1), v / 3)) for v in reading.raw
+    )
+    np.testing.assert_allclose(
+        reading.vector, [float(v) for v in reading.normalized], rtol=0, atol=1e-15
+    )
     np.testing.assert_array_equal(grammar.embed(phrase.text), reading.vector)
 
 
 # The reference parser -------------------------------------------------------------------------
+
 
 @some
 @given(grammar_and_phrase())
@@ -317,23 +378,58 @@ def test_the_reference_cky_parser_agrees_on_any_sequence_of_lexicon_words(case):
 
 # Fuzzing ------------------------------------------------------------------------------------
 
+
 def _words(grammar):
     return sorted({" ".join(entry.words) for entry in grammar.lexicon} | {"it", "the", "to"})
 
 
 junk = st.one_of(
     st.text(max_size=6),
-    st.sampled_from(["higer", "not", "very", "!", "?", ",", ".", ";", "…", "'", "-", "  ",
-                     "\t", "\n", "\x00", "é", "ß", "İ", "ﬁ", "😀", "\u200b", "\u0301",
-                     "a_little", "alittle", "higherand", "to the", "a", "bit"]),
+    st.sampled_from(
+        [
+            "higer",
+            "not",
+            "very",
+            "!",
+            "?",
+            ",",
+            ".",
+            ";",
+            "…",
+            "'",
+            "-",
+            "  ",
+            "\t",
+            "\n",
+            "\x00",
+            "é",
+            "ß",
+            "İ",
+            "ﬁ",
+            "😀",
+            "\u200b",
+            "\u0301",
+            "a_little",
+            "alittle",
+            "higherand",
+            "to the",
+            "a",
+            "bit",
+        ]
+    ),
 )
 
 
 @settings(max_examples=300)
-@given(grammar_names.flatmap(lambda n: st.tuples(
-    st.just(GRAMMARS[n]),
-    st.lists(st.one_of(st.sampled_from(_words(GRAMMARS[n])), junk), max_size=8),
-    st.lists(st.sampled_from(["", " ", "  ", "\t"]), min_size=8, max_size=8))))
+@given(
+    grammar_names.flatmap(
+        lambda n: st.tuples(
+            st.just(GRAMMARS[n]),
+            st.lists(st.one_of(st.sampled_from(_words(GRAMMARS[n])), junk), max_size=8),
+            st.lists(st.sampled_from(["", " ", "  ", "\t"]), min_size=8, max_size=8),
+        )
+    )
+)
 def test_arbitrary_text_raises_only_phrase_errors_with_a_column_inside_it(case):
     grammar, pieces, gaps = case
     text = "".join(piece + gap for piece, gap in zip(pieces, gaps))
@@ -349,8 +445,12 @@ def test_arbitrary_text_raises_only_phrase_errors_with_a_column_inside_it(case):
 
 
 @settings(max_examples=100)
-@given(grammar_names, st.one_of(st.binary(max_size=20), st.integers(), st.none(),
-                                st.lists(st.text(max_size=3), max_size=3)))
+@given(
+    grammar_names,
+    st.one_of(
+        st.binary(max_size=20), st.integers(), st.none(), st.lists(st.text(max_size=3), max_size=3)
+    ),
+)
 def test_input_that_is_not_text_raises_only_the_toolkits_errors(name, value):
     try:
         GRAMMARS[name].parse(value)
@@ -358,8 +458,9 @@ def test_input_that_is_not_text_raises_only_the_toolkits_errors(name, value):
         pass
 
 
-@pytest.mark.parametrize("text", ["higher and " * 150 + "lower", "higher " * 3000, "x" * 20000,
-                                  "higher" + " " * 20000])
+@pytest.mark.parametrize(
+    "text", ["higher and " * 150 + "lower", "higher " * 3000, "x" * 20000, "higher" + " " * 20000]
+)
 def test_very_long_input_raises_a_phrase_error_with_a_column_inside_it(text):
     try:
         FETCH.parse(text)

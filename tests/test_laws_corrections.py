@@ -41,9 +41,17 @@ def both_ways(vocabulary: Vocabulary) -> list[tuple[str, Fraction]]:
 
 # Degree words after the direction --------------------------------------------------------
 
+
 @some
-@given(names.flatmap(lambda n: st.tuples(
-    st.just(n), conjuncts(GRAMMARS[n], after=False), st.sampled_from(both_ways(VOCABULARIES[n])))))
+@given(
+    names.flatmap(
+        lambda n: st.tuples(
+            st.just(n),
+            conjuncts(GRAMMARS[n], after=False),
+            st.sampled_from(both_ways(VOCABULARIES[n])),
+        )
+    )
+)
 def test_a_degree_word_after_the_direction_means_what_it_means_before_it(case):
     name, conjunct, (word, scale) = case
     grammar, vocabulary = GRAMMARS[name], VOCABULARIES[name]
@@ -55,9 +63,15 @@ def test_a_degree_word_after_the_direction_means_what_it_means_before_it(case):
 
 
 @some
-@given(names.flatmap(lambda n: st.tuples(
-    st.just(n), phrases(GRAMMARS[n], max_conjuncts=3, verbs=False, endings=False, after=False),
-    st.sampled_from(both_ways(VOCABULARIES[n])))))
+@given(
+    names.flatmap(
+        lambda n: st.tuples(
+            st.just(n),
+            phrases(GRAMMARS[n], max_conjuncts=3, verbs=False, endings=False, after=False),
+            st.sampled_from(both_ways(VOCABULARIES[n])),
+        )
+    )
+)
 def test_a_degree_word_after_the_direction_binds_tighter_than_and(case):
     name, phrase, (word, scale) = case
     grammar, vocabulary = GRAMMARS[name], VOCABULARIES[name]
@@ -71,18 +85,27 @@ def test_a_degree_word_after_the_direction_binds_tighter_than_and(case):
 
 # "too", "less", "not as", "very" ---------------------------------------------------------
 
+
 def _commands_for_positives(vocabulary: Vocabulary) -> list[tuple[str, str, tuple]]:
     """(positive form, command with the same displacement, displacement)."""
     commands = {}
     for text, shift in vocabulary.adverbs:
         commands.setdefault(shift, text)
-    return [(text, commands[shift], shift) for text, shift in vocabulary.positives if shift in commands]
+    return [
+        (text, commands[shift], shift) for text, shift in vocabulary.positives if shift in commands
+    ]
 
 
 @some
-@given(names.flatmap(lambda n: st.tuples(
-    st.just(n), st.sampled_from(_commands_for_positives(VOCABULARIES[n])),
-    st.sampled_from([("", Fraction(1))] + list(VOCABULARIES[n].degrees)))))
+@given(
+    names.flatmap(
+        lambda n: st.tuples(
+            st.just(n),
+            st.sampled_from(_commands_for_positives(VOCABULARIES[n])),
+            st.sampled_from([("", Fraction(1))] + list(VOCABULARIES[n].degrees)),
+        )
+    )
+)
 def test_too_x_is_minus_x_at_the_same_degree(case):
     name, (positive, command, shift), (degree, scale) = case
     grammar, vocabulary = GRAMMARS[name], VOCABULARIES[name]
@@ -91,8 +114,11 @@ def test_too_x_is_minus_x_at_the_same_degree(case):
     commanded = " ".join(p for p in (degree, command) if p)
     assume(not vocabulary.run_together([p for p in (degree, too[0], positive) if p]))
     assume(not vocabulary.run_together([p for p in (degree, command) if p]))
-    assert raw(grammar, described) == negated(raw(grammar, commanded)) == negated(
-        tuple(scale * value for value in shift))
+    assert (
+        raw(grammar, described)
+        == negated(raw(grammar, commanded))
+        == negated(tuple(scale * value for value in shift))
+    )
 
 
 def _both_forms(vocabulary: Vocabulary) -> list[str]:
@@ -102,9 +128,15 @@ def _both_forms(vocabulary: Vocabulary) -> list[str]:
 
 
 @some
-@given(names.flatmap(lambda n: st.tuples(
-    st.just(n), st.sampled_from(_both_forms(VOCABULARIES[n])),
-    st.sampled_from([("", Fraction(1))] + list(VOCABULARIES[n].degrees)))))
+@given(
+    names.flatmap(
+        lambda n: st.tuples(
+            st.just(n),
+            st.sampled_from(_both_forms(VOCABULARIES[n])),
+            st.sampled_from([("", Fraction(1))] + list(VOCABULARIES[n].degrees)),
+        )
+    )
+)
 def test_less_x_is_minus_more_x(case):
     name, word, (degree, _) = case
     grammar, vocabulary = GRAMMARS[name], VOCABULARIES[name]
@@ -117,21 +149,32 @@ def test_less_x_is_minus_more_x(case):
 @pytest.mark.parametrize("name", sorted(GRAMMARS))
 def test_not_as_and_not_quite_as_flip_bare_and_small(name):
     grammar = GRAMMARS[name]
-    for positive, command, shift in _commands_for_positives(VOCABULARIES[name]):
+    for positive, _command, shift in _commands_for_positives(VOCABULARIES[name]):
         assert raw(grammar, f"not as {positive}") == negated(shift), positive
-        assert raw(grammar, f"not quite as {positive}") == negated(tuple(v / 2 for v in shift)), positive
+        assert raw(grammar, f"not quite as {positive}") == negated(tuple(v / 2 for v in shift)), (
+            positive
+        )
 
 
 @some
-@given(names.flatmap(lambda n: st.tuples(
-    st.just(n), conjuncts(GRAMMARS[n], after=False, flips=False),
-    st.sampled_from(VOCABULARIES[n].intensifiers), st.sampled_from(VOCABULARIES[n].degrees))))
+@given(
+    names.flatmap(
+        lambda n: st.tuples(
+            st.just(n),
+            conjuncts(GRAMMARS[n], after=False, flips=False),
+            st.sampled_from(VOCABULARIES[n].intensifiers),
+            st.sampled_from(VOCABULARIES[n].degrees),
+        )
+    )
+)
 def test_very_leaves_a_degree_word_as_it_is(case):
     name, conjunct, (very, _), (degree, _) = case
     grammar, vocabulary = GRAMMARS[name], VOCABULARIES[name]
     plain = replace(conjunct, degrees=(degree, *conjunct.degrees))
     stressed = replace(conjunct, degrees=(very, degree, *conjunct.degrees))
-    assume(not vocabulary.run_together(stressed.pieces) and not vocabulary.run_together(plain.pieces))
+    assume(
+        not vocabulary.run_together(stressed.pieces) and not vocabulary.run_together(plain.pieces)
+    )
     assert raw(grammar, stressed.text) == raw(grammar, plain.text)
 
 
@@ -143,10 +186,18 @@ def test_very_slightly_is_small_and_very_much_is_large():
 
 # Fillers and frames ------------------------------------------------------------------------
 
+
 @some
-@given(names.flatmap(lambda n: st.tuples(
-    st.just(n), phrases(GRAMMARS[n], endings=False), st.sampled_from(VOCABULARIES[n].fillers),
-    st.sampled_from(["start", "start,", "end", "end,", "after coordinator"]))))
+@given(
+    names.flatmap(
+        lambda n: st.tuples(
+            st.just(n),
+            phrases(GRAMMARS[n], endings=False),
+            st.sampled_from(VOCABULARIES[n].fillers),
+            st.sampled_from(["start", "start,", "end", "end,", "after coordinator"]),
+        )
+    )
+)
 def test_fillers_never_change_a_vector(case):
     name, phrase, filler, where = case
     grammar, vocabulary = GRAMMARS[name], VOCABULARIES[name]
@@ -160,9 +211,12 @@ def test_fillers_never_change_a_vector(case):
     else:
         assume(len(phrase.conjuncts) > 1)
         first = replace(phrase, conjuncts=phrase.conjuncts[:1], coordinators=())
-        rest = replace(phrase, verb=None, conjuncts=phrase.conjuncts[1:], coordinators=phrase.coordinators[1:])
+        rest = replace(
+            phrase, verb=None, conjuncts=phrase.conjuncts[1:], coordinators=phrase.coordinators[1:]
+        )
         coordinator = phrase.coordinators[0]
-        text = f"{first.text}{coordinator if coordinator.startswith(',') else ' ' + coordinator} {filler} {rest.text}"
+        joined = coordinator if coordinator.startswith(",") else " " + coordinator
+        text = f"{first.text}{joined} {filler} {rest.text}"
         pieces = [*first.pieces, coordinator, filler, *rest.pieces]
     assume(not vocabulary.run_together(pieces))
     assume(filler.lower().split()[0] not in {"no", "not"} or where.startswith("start"))
@@ -182,18 +236,29 @@ def test_descriptions_denote_their_fix_and_a_frame_adds_nothing(case):
 
 # Contrast, and commands after descriptions --------------------------------------------------
 
+
 def _opposites(vocabulary: Vocabulary) -> list[tuple[str, str]]:
     by_shift = {}
     for text, shift in vocabulary.adverbs:
         by_shift.setdefault(shift, text)
-    return [(text, by_shift[negated(shift)]) for text, shift in vocabulary.adverbs if negated(shift) in by_shift]
+    return [
+        (text, by_shift[negated(shift)])
+        for text, shift in vocabulary.adverbs
+        if negated(shift) in by_shift
+    ]
 
 
 @some
-@given(names.flatmap(lambda n: st.tuples(
-    st.just(n), st.sampled_from(_opposites(VOCABULARIES[n])),
-    st.sampled_from([", not", " not", ", but not", " rather than", " instead of"]),
-    st.sampled_from([("", Fraction(1))] + list(VOCABULARIES[n].degrees)))))
+@given(
+    names.flatmap(
+        lambda n: st.tuples(
+            st.just(n),
+            st.sampled_from(_opposites(VOCABULARIES[n])),
+            st.sampled_from([", not", " not", ", but not", " rather than", " instead of"]),
+            st.sampled_from([("", Fraction(1))] + list(VOCABULARIES[n].degrees)),
+        )
+    )
+)
 def test_contrast_with_the_opposite_is_the_assertion_alone(case):
     name, (word, opposite), contrast, (degree, _) = case
     grammar, vocabulary = GRAMMARS[name], VOCABULARIES[name]
@@ -202,8 +267,14 @@ def test_contrast_with_the_opposite_is_the_assertion_alone(case):
     assert raw(grammar, f"{asserted}{contrast} {opposite}") == raw(grammar, asserted)
 
 
-@pytest.mark.parametrize("text, column", [("higher, not to the left", 13), ("a little higher, not higher", 22),
-                                          ("left not higher and up", 10)])
+@pytest.mark.parametrize(
+    "text, column",
+    [
+        ("higher, not to the left", 13),
+        ("a little higher, not higher", 22),
+        ("left not higher and up", 10),
+    ],
+)
 def test_contrast_with_anything_but_the_opposite_is_refused_with_a_column(text, column):
     with pytest.raises(ContradictionError) as caught:
         GRAMMARS["fetch-slide"].parse(text)
@@ -211,8 +282,15 @@ def test_contrast_with_anything_but_the_opposite_is_refused_with_a_column(text, 
 
 
 @some
-@given(names.flatmap(lambda n: st.tuples(st.just(n), descriptions(GRAMMARS[n], max_conjuncts=1),
-                                         conjuncts(GRAMMARS[n], flips=False))))
+@given(
+    names.flatmap(
+        lambda n: st.tuples(
+            st.just(n),
+            descriptions(GRAMMARS[n], max_conjuncts=1),
+            conjuncts(GRAMMARS[n], flips=False),
+        )
+    )
+)
 def test_a_command_after_a_description_wins_where_they_agree_and_is_refused_where_they_do_not(case):
     name, described, command = case
     grammar, vocabulary = GRAMMARS[name], VOCABULARIES[name]
@@ -228,14 +306,24 @@ def test_a_command_after_a_description_wins_where_they_agree_and_is_refused_wher
 
 # The shortcut for plain text and the typed tokens agree ----------------------------------------
 
+
 @some
-@given(names.flatmap(lambda n: st.tuples(
-    st.just(n), st.one_of(phrases(GRAMMARS[n]), descriptions(GRAMMARS[n])),
-    st.lists(st.sampled_from(VOCABULARIES[n].fillers), max_size=2), st.sampled_from(["", ",", ", ,"]))))
+@given(
+    names.flatmap(
+        lambda n: st.tuples(
+            st.just(n),
+            st.one_of(phrases(GRAMMARS[n]), descriptions(GRAMMARS[n])),
+            st.lists(st.sampled_from(VOCABULARIES[n].fillers), max_size=2),
+            st.sampled_from(["", ",", ", ,"]),
+        )
+    )
+)
 def test_the_shortcut_for_plain_text_gives_what_the_typed_tokens_give(case):
     name, phrase, fillers, comma = case
     grammar = GRAMMARS[name]
-    text = " ".join([*fillers, phrase.text]).replace(" ", f"{comma} ", 1) if fillers else phrase.text
+    text = (
+        " ".join([*fillers, phrase.text]).replace(" ", f"{comma} ", 1) if fillers else phrase.text
+    )
     try:
         checked = grammar._shift_checked(text)
     except adverbs.PhraseError as error:

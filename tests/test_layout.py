@@ -68,15 +68,19 @@ def _targets(node: ast.AST, module: str, is_package: bool):
     elif isinstance(node, ast.ImportFrom):
         if node.level:
             parts = module.split(".") if is_package else module.split(".")[:-1]
-            parts = parts[:len(parts) - (node.level - 1)]
+            parts = parts[: len(parts) - (node.level - 1)]
             base = ".".join([*parts, node.module] if node.module else parts)
         else:
             base = node.module
         yield base
         yield from (f"{base}.{alias.name}" for alias in node.names)
-    elif (isinstance(node, ast.Call) and node.args
-          and isinstance(node.args[0], ast.Constant) and isinstance(node.args[0].value, str)
-          and getattr(node.func, "attr", getattr(node.func, "id", None)) == "import_module"):
+    elif (
+        isinstance(node, ast.Call)
+        and node.args
+        and isinstance(node.args[0], ast.Constant)
+        and isinstance(node.args[0].value, str)
+        and getattr(node.func, "attr", getattr(node.func, "id", None)) == "import_module"
+    ):
         yield node.args[0].value.partition(":")[0]
 
 
@@ -96,8 +100,11 @@ def import_graph(modules: dict[str, Path]) -> list[Import]:
                 # ``from package import submodule`` imports the submodule; any other name
                 # comes from the package itself.
                 names = submodules + ([base] if len(submodules) < len(members) else [])
-            imports += [Import(module, name, node.lineno) for name in names
-                        if name in modules and name != module]
+            imports += [
+                Import(module, name, node.lineno)
+                for name in names
+                if name in modules and name != module
+            ]
     return imports
 
 
@@ -164,8 +171,9 @@ def _cycle_in(start: str, group: set[str], edges: dict[str, list[Import]]) -> li
 
 def describe(cycle: list[Import], modules: dict[str, Path]) -> str:
     steps = " -> ".join([cycle[0].source, *(edge.target for edge in cycle)])
-    where = "".join(f"\n    {modules[edge.source]}:{edge.line} imports {edge.target}"
-                    for edge in cycle)
+    where = "".join(
+        f"\n    {modules[edge.source]}:{edge.line} imports {edge.target}" for edge in cycle
+    )
     return steps + where
 
 
@@ -180,8 +188,13 @@ def imports(modules) -> list[Import]:
 
 
 def test_the_walk_finds_every_layer(modules):
-    for name in ("adverbs.cli.main", "adverbs.grammars", "adverbs.skills.core.protocols",
-                 "adverbs.skills.fetch_slide.skill", "adverbs.skills.human.teach"):
+    for name in (
+        "adverbs.cli.main",
+        "adverbs.grammars",
+        "adverbs.skills.core.protocols",
+        "adverbs.skills.fetch_slide.skill",
+        "adverbs.skills.human.teach",
+    ):
         assert name in modules
 
 
@@ -192,8 +205,7 @@ def test_the_graph_sees_function_level_and_relative_imports(tmp_path):
     (package / "a.py").write_text("def f():\n    from . import b\n")
     (package / "b.py").write_text("from loop.c import thing\n")
     (package / "c.py").write_text("import importlib\nimportlib.import_module('loop.a')\n")
-    modules = {"loop": package / "__init__.py",
-               **{f"loop.{n}": package / f"{n}.py" for n in "abc"}}
+    modules = {"loop": package / "__init__.py", **{f"loop.{n}": package / f"{n}.py" for n in "abc"}}
     (cycle,) = find_cycles(import_graph(modules))
     text = describe(cycle, modules)
     assert text.startswith("loop.a -> loop.b -> loop.c -> loop.a"), text
@@ -260,14 +272,20 @@ def contract_breaches(imports: list[Import]) -> list[str]:
         if source == target:
             continue
         if layer_of(target) < layer_of(source):
-            breaches.append(f"{edge.source}:{edge.line} imports {edge.target}: {target} is a "
-                            f"layer above {source}")
+            breaches.append(
+                f"{edge.source}:{edge.line} imports {edge.target}: {target} is a "
+                f"layer above {source}"
+            )
         elif layer_of(target) == layer_of(source):
-            breaches.append(f"{edge.source}:{edge.line} imports {edge.target}: {source} and "
-                            f"{target} share a layer and must stay independent")
+            breaches.append(
+                f"{edge.source}:{edge.line} imports {edge.target}: {source} and "
+                f"{target} share a layer and must stay independent"
+            )
         elif target == COMMAND_LINE and source not in COMMAND_LINE_USERS:
-            breaches.append(f"{edge.source}:{edge.line} imports {edge.target}: only "
-                            f"{', '.join(COMMAND_LINE_USERS)} may use the command line")
+            breaches.append(
+                f"{edge.source}:{edge.line} imports {edge.target}: only "
+                f"{', '.join(COMMAND_LINE_USERS)} may use the command line"
+            )
     return breaches
 
 
@@ -288,15 +306,26 @@ def test_the_contract_catches_a_breach():
     def edge(source, target):
         return Import(source, target, 1)
 
-    assert contract_breaches([edge("adverbs.parsing.parser", "adverbs.grammar.lexicon"),
-                              edge("adverbs.skills.human.teach", "adverbs.skills.core")]) == []
-    breaches = contract_breaches([
-        edge("adverbs.language.semantics", "adverbs.parsing.parser"),  # upward
-        edge("adverbs.skills.ball_throw.task", "adverbs.skills.fetch_slide.skill"),  # two bodies
-        edge("adverbs.skills.experiment.run", "adverbs.skills.human.teach"),  # one layer
-        edge("adverbs.skills.storage.file_kinds", "adverbs.cli.options"),  # the command line
-        edge("adverbs.cli.main", "adverbs.skills.commands.experiment"),  # upward
-    ])
+    assert (
+        contract_breaches(
+            [
+                edge("adverbs.parsing.parser", "adverbs.grammar.lexicon"),
+                edge("adverbs.skills.human.teach", "adverbs.skills.core"),
+            ]
+        )
+        == []
+    )
+    breaches = contract_breaches(
+        [
+            edge("adverbs.language.semantics", "adverbs.parsing.parser"),  # upward
+            edge(
+                "adverbs.skills.ball_throw.task", "adverbs.skills.fetch_slide.skill"
+            ),  # two bodies
+            edge("adverbs.skills.experiment.run", "adverbs.skills.human.teach"),  # one layer
+            edge("adverbs.skills.storage.file_kinds", "adverbs.cli.options"),  # the command line
+            edge("adverbs.cli.main", "adverbs.skills.commands.experiment"),  # upward
+        ]
+    )
     assert len(breaches) == 5, breaches
 
 
@@ -305,12 +334,18 @@ def test_the_command_line_options_are_a_leaf(modules, imports):
     # errors and the output-path checks below it.
     allowed = {"adverbs.errors", "adverbs.io.paths"}
     assert {e.target for e in imports if e.source == "adverbs.cli.options"} <= allowed
-    commands = {"adverbs.cli.main", "adverbs.cli.commands", "adverbs.skills.commands.experiment",
-                "adverbs.skills.commands.build_skill", "adverbs.skills.commands.human"}
+    commands = {
+        "adverbs.cli.main",
+        "adverbs.cli.commands",
+        "adverbs.skills.commands.experiment",
+        "adverbs.skills.commands.build_skill",
+        "adverbs.skills.commands.human",
+    }
     assert commands <= set(modules)
     for command in commands:
-        assert any(e.source == command and e.target == "adverbs.cli.options"
-                   for e in imports), command
+        assert any(e.source == command and e.target == "adverbs.cli.options" for e in imports), (
+            command
+        )
 
 
 def test_the_repl_imports_no_command(imports):
@@ -320,15 +355,22 @@ def test_the_repl_imports_no_command(imports):
 
 
 def test_no_module_is_longer_than_400_lines(modules):
-    long = {name: length for name, path in modules.items()
-            if (length := len(path.read_text(encoding="utf-8").splitlines())) > LONGEST_MODULE}
+    long = {
+        name: length
+        for name, path in modules.items()
+        if (length := len(path.read_text(encoding="utf-8").splitlines())) > LONGEST_MODULE
+    }
     assert not long, f"modules over {LONGEST_MODULE} lines: {long}"
 
 
 # Import names whose distribution is named otherwise, for libraries not installed here (those
 # that are installed are looked up in their own metadata).
-DISTRIBUTIONS = {"sklearn": "scikit-learn", "yaml": "PyYAML", "PIL": "Pillow",
-                 "gymnasium_robotics": "gymnasium-robotics"}
+DISTRIBUTIONS = {
+    "sklearn": "scikit-learn",
+    "yaml": "PyYAML",
+    "PIL": "Pillow",
+    "gymnasium_robotics": "gymnasium-robotics",
+}
 
 
 def _normalised(name: str) -> str:
@@ -344,8 +386,9 @@ def _guarded(tree: ast.AST) -> set[ast.AST]:
         caught = {ast.unparse(handler.type) for handler in node.handlers if handler.type}
         if caught & {"ImportError", "ModuleNotFoundError"}:
             for statement in node.body:
-                guarded |= {n for n in ast.walk(statement)
-                            if isinstance(n, (ast.Import, ast.ImportFrom))}
+                guarded |= {
+                    n for n in ast.walk(statement) if isinstance(n, (ast.Import, ast.ImportFrom))
+                }
     return guarded
 
 
@@ -395,22 +438,30 @@ def test_every_imported_library_is_a_declared_dependency(modules):
     for name, places in sorted(third_party_imports(modules).items()):
         distribution = distribution_of(name)
         if distribution is None:
-            problems.append(f"{name}: no installed distribution provides it and DISTRIBUTIONS "
-                            f"does not name one ({places})")
+            problems.append(
+                f"{name}: no installed distribution provides it and DISTRIBUTIONS "
+                f"does not name one ({places})"
+            )
         elif "required" in places and distribution not in always:
-            problems.append(f"{name} (distribution {distribution}) is imported by "
-                            f"{places['required']} but not in [project] dependencies")
+            problems.append(
+                f"{name} (distribution {distribution}) is imported by "
+                f"{places['required']} but not in [project] dependencies"
+            )
         elif distribution not in always | extras:
-            problems.append(f"{name} (distribution {distribution}), imported where its absence "
-                            f"is handled ({places['optional']}), is in no dependency or extra")
+            problems.append(
+                f"{name} (distribution {distribution}), imported where its absence "
+                f"is handled ({places['optional']}), is in no dependency or extra"
+            )
     assert not problems, "\n".join(problems)
 
 
 def test_the_dependency_check_sees_guarded_and_function_level_imports(tmp_path):
     module = tmp_path / "probe.py"
-    module.write_text("import os\n"
-                      "def f():\n    from scipy.signal import lfilter\n"
-                      "try:\n    import hypothesis\nexcept ImportError:\n    pass\n")
+    module.write_text(
+        "import os\n"
+        "def f():\n    from scipy.signal import lfilter\n"
+        "try:\n    import hypothesis\nexcept ImportError:\n    pass\n"
+    )
     found = third_party_imports({"probe": module})
     assert set(found) == {"scipy", "hypothesis"}
     assert list(found["scipy"]) == ["required"] and found["scipy"]["required"] == [f"{module}:3"]

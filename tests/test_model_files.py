@@ -19,8 +19,14 @@ import sklearn
 
 from adverbs import load_grammar
 from adverbs.errors import ModelFileError
-from adverbs.grounding.estimator import (REGRESSORS, AdverbGrounding, GroundingError, RefitWarning,
-                               load_grounding, regressor_params)
+from adverbs.grounding.estimator import (
+    REGRESSORS,
+    AdverbGrounding,
+    GroundingError,
+    RefitWarning,
+    load_grounding,
+    regressor_params,
+)
 from adverbs.skills.ball_throw.task import make_task
 from adverbs.skills.labels.labelled import fit_grounding, generate_pairs, training_arrays
 
@@ -33,8 +39,12 @@ def setting():
     pairs = generate_pairs(task, n=30, rng=np.random.default_rng(0))
     X, y = training_arrays(pairs, GRAMMAR)
     rng = np.random.default_rng(7)
-    probe = np.hstack([task.task_space.sample(rng, 200),
-                       rng.choice([-1.0, -2 / 3, -1 / 3, 0.0, 1 / 3, 2 / 3, 1.0], size=(200, 2))])
+    probe = np.hstack(
+        [
+            task.task_space.sample(rng, 200),
+            rng.choice([-1.0, -2 / 3, -1 / 3, 0.0, 1 / 3, 2 / 3, 1.0], size=(200, 2)),
+        ]
+    )
     return task, pairs, X, y, probe
 
 
@@ -50,6 +60,7 @@ def saved(setting, tmp_path_factory):
 
 # Round trips ----------------------------------------------------------------------------------
 
+
 @pytest.mark.parametrize("name", sorted(REGRESSORS))
 def test_a_loaded_model_predicts_bit_for_bit_what_the_saved_one_did(tmp_path, setting, name):
     task, pairs, X, _, probe = setting
@@ -61,10 +72,12 @@ def test_a_loaded_model_predicts_bit_for_bit_what_the_saved_one_did(tmp_path, se
     assert loaded is not grounding and loaded.get_params() == grounding.get_params()
     for rows in (X, probe):
         for clip in (True, False):
-            np.testing.assert_array_equal(loaded.predict(rows, clip=clip),
-                                          grounding.predict(rows, clip=clip))
-    np.testing.assert_array_equal(loaded.step([2.5, 3.0], [1 / 3, 0.0]),
-                                  grounding.step([2.5, 3.0], [1 / 3, 0.0]))
+            np.testing.assert_array_equal(
+                loaded.predict(rows, clip=clip), grounding.predict(rows, clip=clip)
+            )
+    np.testing.assert_array_equal(
+        loaded.step([2.5, 3.0], [1 / 3, 0.0]), grounding.step([2.5, 3.0], [1 / 3, 0.0])
+    )
     # The recipe is a fixed point: saving the loaded grounding writes the same bytes.
     assert loaded.save(tmp_path / "again.model").read_bytes() == path.read_bytes()
 
@@ -83,13 +96,24 @@ def test_the_file_is_the_documented_recipe(setting, saved):
     task, pairs, X, y, _ = setting
     grounding, path = saved
     document = json.loads(path.read_text())  # plain JSON: any reader can open it
-    assert set(document) == {"format", "version", "grammar", "axes", "task_space", "regressor",
-                             "training", "versions"}
+    assert set(document) == {
+        "format",
+        "version",
+        "grammar",
+        "axes",
+        "task_space",
+        "regressor",
+        "training",
+        "versions",
+    }
     assert (document["format"], document["version"]) == ("adverbs-grounding", 2)
     assert (document["grammar"], document["axes"]) == ("ball-throw", ["speed", "height"])
     assert document["task_space"] == {"low": [1.0, -15.0], "high": [4.0, 15.0]}
-    assert document["regressor"] == {"name": "mlp", "random_state": 0,
-                                     "params": regressor_params("mlp", 0)}
+    assert document["regressor"] == {
+        "name": "mlp",
+        "random_state": 0,
+        "params": regressor_params("mlp", 0),
+    }
     assert document["regressor"]["params"]["alpha"] == 1.0
     recorded = document["training"]["pairs"]
     assert [p["phrase"] for p in recorded] == [p.phrase for p in pairs]
@@ -97,7 +121,9 @@ def test_the_file_is_the_documented_recipe(setting, saved):
     assert [p["delta"] for p in recorded] == y.tolist()
     digest = hashlib.sha256(X.astype("<f8").tobytes() + y.astype("<f8").tobytes()).hexdigest()
     assert document["training"]["sha256"] == digest
-    np.testing.assert_array_equal(document["training"]["fitted_steps"], grounding.predict(X, clip=False))
+    np.testing.assert_array_equal(
+        document["training"]["fitted_steps"], grounding.predict(X, clip=False)
+    )
     assert document["versions"]["scikit-learn"] == sklearn.__version__
     assert document["versions"]["numpy"] == np.__version__
 
@@ -106,14 +132,30 @@ def test_fit_then_repl_apply_gives_the_steps_it_gave_before(tmp_path, cli):
     """``label --simulated`` → ``fit`` → ``repl --model … :apply``, as in the README; the
     steps are the ones the same commands printed when models were pickles."""
     labels, model = tmp_path / "simulated.jsonl", tmp_path / "simulated.model"
-    assert cli("label", "ball-throw", "--simulated", "--pairs", "30", "--seed", "0",
-               "--no-pictures", "--out", str(labels)).returncode == 0
+    assert (
+        cli(
+            "label",
+            "ball-throw",
+            "--simulated",
+            "--pairs",
+            "30",
+            "--seed",
+            "0",
+            "--no-pictures",
+            "--out",
+            str(labels),
+        ).returncode
+        == 0
+    )
     fit = cli("fit", "ball-throw", "--labels", str(labels), "--out", str(model))
     assert fit.returncode == 0, fit.stderr
-    assert fit.stdout.splitlines()[1] == ("5-fold held-out mean |δτ error|: t_goal 0.282 "
-                                          "(no step: 1.12), y_goal 2.41 (no step: 11.6)")
-    lines = (":apply a little higher at 2.5, 3\n:apply much faster and lower at 3, -10\n"
-             ":apply slightly slower and much higher at 1.5, -14\n")
+    assert fit.stdout.splitlines()[1] == (
+        "5-fold held-out mean |δτ error|: t_goal 0.282 (no step: 1.12), y_goal 2.41 (no step: 11.6)"
+    )
+    lines = (
+        ":apply a little higher at 2.5, 3\n:apply much faster and lower at 3, -10\n"
+        ":apply slightly slower and much higher at 1.5, -14\n"
+    )
     run = cli("repl", "-g", "ball-throw", "--model", str(model), input=lines)
     assert run.returncode == 0, run.stderr
     assert run.stdout.splitlines() == [
@@ -126,19 +168,28 @@ def test_fit_then_repl_apply_gives_the_steps_it_gave_before(tmp_path, cli):
     assert held["folds"] == 5
     assert [f"{v:.3g}" for v in held["mean_abs_error"]] == ["0.282", "2.41"]
     assert [f"{v:.3g}" for v in held["no_step_mean_abs_error"]] == ["1.12", "11.6"]
-    phrases = [json.loads(line)["phrase"] for line in labels.read_text().splitlines()
-               if line.startswith("{")]
+    phrases = [
+        json.loads(line)["phrase"]
+        for line in labels.read_text().splitlines()
+        if line.startswith("{")
+    ]
     assert [p["phrase"] for p in document["training"]["pairs"]] == phrases
 
     knn = tmp_path / "knn.model"
-    assert cli("fit", "ball-throw", "--labels", str(labels), "--regressor", "knn",
-               "--out", str(knn)).returncode == 0
+    assert (
+        cli(
+            "fit", "ball-throw", "--labels", str(labels), "--regressor", "knn", "--out", str(knn)
+        ).returncode
+        == 0
+    )
     run = cli("repl", "-g", "ball-throw", "--model", str(knn), input=lines)
-    assert run.stdout.splitlines()[0] == ("1·higher at τ = [2.5, 3]: δτ = [+0.2815, +8.54], "
-                                          "τ' = [2.781, 11.54]")
+    assert run.stdout.splitlines()[0] == (
+        "1·higher at τ = [2.5, 3]: δτ = [+0.2815, +8.54], τ' = [2.781, 11.54]"
+    )
 
 
 # What a model was fitted for -----------------------------------------------------------------
+
 
 def _foreign_model(tmp_path, setting) -> Path:
     """A model file of the fetch-slide grammar (its numbers are ball-throw's; only the
@@ -149,11 +200,15 @@ def _foreign_model(tmp_path, setting) -> Path:
 
 
 def test_a_model_of_another_grammar_or_other_axes_is_refused_at_load_naming_both(
-        tmp_path, setting, saved, cli):
+    tmp_path, setting, saved, cli
+):
     _, path = saved
-    with pytest.raises(ModelFileError, match=r"fitted for the grammar 'ball-throw' with axes "
-                                             r"\('speed', 'height'\), not for the grammar "
-                                             r"'fetch-slide' with axes \('vertical', 'horizontal'\)"):
+    with pytest.raises(
+        ModelFileError,
+        match=r"fitted for the grammar 'ball-throw' with axes "
+        r"\('speed', 'height'\), not for the grammar "
+        r"'fetch-slide' with axes \('vertical', 'horizontal'\)",
+    ):
         load_grounding(path, grammar=load_grammar("fetch-slide"))
     with pytest.raises(ModelFileError, match=r"not for axes \('height', 'side'\)"):
         load_grounding(path, axes=("height", "side"))
@@ -161,17 +216,43 @@ def test_a_model_of_another_grammar_or_other_axes_is_refused_at_load_naming_both
     renamed["grammar"] = "my-throw"  # same axes, another grammar
     other = tmp_path / "renamed.model"
     other.write_text(json.dumps(renamed))
-    with pytest.raises(ModelFileError, match="grammar 'my-throw' .* not for the grammar 'ball-throw'"):
+    with pytest.raises(
+        ModelFileError, match="grammar 'my-throw' .* not for the grammar 'ball-throw'"
+    ):
         load_grounding(other, grammar=GRAMMAR)
 
     foreign = _foreign_model(tmp_path, setting)
-    expected = ("fitted for the grammar 'fetch-slide' with axes ('vertical', 'horizontal'), not "
-                "for the grammar 'ball-throw' with axes ('speed', 'height')")
-    for args in (("repl", "-g", "ball-throw", "--model", str(foreign)),
-                 ("teach", "ball-throw", "--model", str(foreign), "--no-pictures",
-                  "--out", str(tmp_path / "teach")),
-                 ("experiment", "ball-throw", "--model", str(foreign), "--trials", "1",
-                  "--methods", "asg", "--noise", "0", "--no-plots", "--out", str(tmp_path / "e"))):
+    expected = (
+        "fitted for the grammar 'fetch-slide' with axes ('vertical', 'horizontal'), not "
+        "for the grammar 'ball-throw' with axes ('speed', 'height')"
+    )
+    for args in (
+        ("repl", "-g", "ball-throw", "--model", str(foreign)),
+        (
+            "teach",
+            "ball-throw",
+            "--model",
+            str(foreign),
+            "--no-pictures",
+            "--out",
+            str(tmp_path / "teach"),
+        ),
+        (
+            "experiment",
+            "ball-throw",
+            "--model",
+            str(foreign),
+            "--trials",
+            "1",
+            "--methods",
+            "asg",
+            "--noise",
+            "0",
+            "--no-plots",
+            "--out",
+            str(tmp_path / "e"),
+        ),
+    ):
         run = cli(*args, input=":apply higher at 2 0\n")
         assert run.returncode == 2, (args[0], run.stderr)
         assert str(foreign) in run.stderr and expected in run.stderr, run.stderr
@@ -185,8 +266,11 @@ def test_a_file_whose_regressor_this_version_builds_otherwise_is_refused(tmp_pat
     document["regressor"]["params"]["alpha"] = 0.5
     changed = tmp_path / "alpha.model"
     changed.write_text(json.dumps(document))
-    with pytest.raises(ModelFileError, match=r"regressor\.params\.alpha: the file's mlp regressor "
-                                             r"has alpha=0\.5, this version builds it with alpha=1\.0"):
+    with pytest.raises(
+        ModelFileError,
+        match=r"regressor\.params\.alpha: the file's mlp regressor "
+        r"has alpha=0\.5, this version builds it with alpha=1\.0",
+    ):
         load_grounding(changed)
 
 
@@ -199,16 +283,20 @@ def test_a_refit_that_differs_from_the_saved_model_is_reported(tmp_path, saved):
     document["versions"]["numpy"] = "1.26.4"
     drifted = tmp_path / "drifted.model"
     drifted.write_text(json.dumps(document))
-    with pytest.warns(RefitWarning, match=r"differ from the saved ones by up to 1e-09 "
-                                          r"\(saved with .*numpy 1\.26\.4"):
+    with pytest.warns(
+        RefitWarning,
+        match=r"differ from the saved ones by up to 1e-09 "
+        r"\(saved with .*numpy 1\.26\.4",
+    ):
         load_grounding(drifted, grammar=GRAMMAR)
 
 
 # Saving ----------------------------------------------------------------------------------------
 
+
 def test_saving_is_atomic_and_refuses_what_it_cannot_record(tmp_path, setting, saved, monkeypatch):
-    import adverbs.io.atomic
     import adverbs.grounding.regressors
+    import adverbs.io.atomic
 
     grounding, path = saved
     target = tmp_path / "keep.model"
@@ -222,12 +310,23 @@ def test_saving_is_atomic_and_refuses_what_it_cannot_record(tmp_path, setting, s
         patch.setattr(adverbs.io.atomic.os, "fsync", interrupted)
         with pytest.raises(KeyboardInterrupt):
             grounding.save(target, phrases=["higher"] * 30)
-    assert target.read_bytes() == before and sorted(p.name for p in tmp_path.iterdir()) == ["keep.model"]
+    assert target.read_bytes() == before and sorted(p.name for p in tmp_path.iterdir()) == [
+        "keep.model"
+    ]
 
-    with pytest.raises(GroundingError, match=r"cannot save this grounding: held_out\.folds: "
-                                             r"must be between 2 and 30, got 1"):
-        grounding.save(target, held_out={"folds": 1, "mean_abs_error": [0.1, 1.0],
-                                         "no_step_mean_abs_error": [1.0, 10.0]})
+    with pytest.raises(
+        GroundingError,
+        match=r"cannot save this grounding: held_out\.folds: "
+        r"must be between 2 and 30, got 1",
+    ):
+        grounding.save(
+            target,
+            held_out={
+                "folds": 1,
+                "mean_abs_error": [0.1, 1.0],
+                "no_step_mean_abs_error": [1.0, 10.0],
+            },
+        )
     assert target.read_bytes() == before and len(list(tmp_path.iterdir())) == 1
     _, _, X, y, _ = setting
     with pytest.raises(GroundingError, match="not fitted yet"):
@@ -241,13 +340,16 @@ def test_saving_is_atomic_and_refuses_what_it_cannot_record(tmp_path, setting, s
     with pytest.raises(GroundingError, match="29 phrases for 30 training tuples"):
         grounding.save(target, phrases=["higher"] * 29)
     monkeypatch.setitem(adverbs.grounding.regressors.MAX_REFIT_TUPLES, "mlp", 20)
-    with pytest.raises(GroundingError, match="a model file of the mlp regressor holds at most 20 "
-                                             "tuples .*; this grounding has 30"):
+    with pytest.raises(
+        GroundingError,
+        match="a model file of the mlp regressor holds at most 20 tuples .*; this grounding has 30",
+    ):
         grounding.save(target)
     assert target.read_bytes() == before
 
 
 # Pickles ---------------------------------------------------------------------------------------
+
 
 class _RunsCode:
     """Unpickling this runs Python code: it writes ``marker``."""
@@ -263,8 +365,14 @@ def _evil_pickles(tmp_path, grounding) -> tuple[Path, list[Path]]:
     """Pickles that run code when unpickled, each also carrying a working model in the old
     pickle format, so that an unpickling loader would go on as if nothing happened."""
     marker = tmp_path / "marker"
-    payload = {"format": "adverbs-grounding", "version": 1, "grammar": "ball-throw",
-               "axes": ("speed", "height"), "estimator": grounding, "x": _RunsCode(marker)}
+    payload = {
+        "format": "adverbs-grounding",
+        "version": 1,
+        "grammar": "ball-throw",
+        "axes": ("speed", "height"),
+        "estimator": grounding,
+        "x": _RunsCode(marker),
+    }
     files = []
     for protocol in (0, 1, 2, 4, pickle.HIGHEST_PROTOCOL):
         path = tmp_path / f"evil-{protocol}.model"
@@ -290,18 +398,40 @@ def test_a_pickle_is_refused_unread_by_load_repl_teach_and_experiment(tmp_path, 
     for path in files + [_cut_pickle(tmp_path)]:
         with pytest.raises(ModelFileError, match="this looks like a pickle"):
             load_grounding(path, grammar=GRAMMAR)
-        for args in (("repl", "-g", "ball-throw", "--model", str(path)),
-                     ("teach", "ball-throw", "--model", str(path), "--no-pictures",
-                      "--out", str(tmp_path / "teach")),
-                     ("experiment", "ball-throw", "--model", str(path), "--trials", "1",
-                      "--methods", "asg", "--noise", "0", "--no-plots",
-                      "--out", str(tmp_path / "run"))):
+        for args in (
+            ("repl", "-g", "ball-throw", "--model", str(path)),
+            (
+                "teach",
+                "ball-throw",
+                "--model",
+                str(path),
+                "--no-pictures",
+                "--out",
+                str(tmp_path / "teach"),
+            ),
+            (
+                "experiment",
+                "ball-throw",
+                "--model",
+                str(path),
+                "--trials",
+                "1",
+                "--methods",
+                "asg",
+                "--noise",
+                "0",
+                "--no-plots",
+                "--out",
+                str(tmp_path / "run"),
+            ),
+        ):
             run = cli(*args, input=":apply higher at 2 0\n")
             assert run.returncode == 2, (args[0], run.stderr)
             assert f"{path}: this looks like a pickle (protocol " in run.stderr
-            assert ("model files are JSON recipes since adverbs 0.2.0, and a pickle is never "
-                    "loaded because unpickling can run code; refit it with 'adverbs fit")\
-                in run.stderr
+            assert (
+                "model files are JSON recipes since adverbs 0.2.0, and a pickle is never "
+                "loaded because unpickling can run code; refit it with 'adverbs fit"
+            ) in run.stderr
             assert "Traceback" not in run.stderr
     assert not marker.exists()
 

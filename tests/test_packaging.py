@@ -34,14 +34,18 @@ def _copy_source(destination: Path) -> Path:
     config = tomllib.loads((CHECKOUT / "pyproject.toml").read_text())
     setuptools = config["tool"]["setuptools"]
     folders = set(setuptools.get("package-dir", {}).values())
-    folders |= {name.split(".")[0] for name in setuptools.get("packages", [])
-                if name.split(".")[0] not in setuptools.get("package-dir", {})}
+    folders |= {
+        name.split(".")[0]
+        for name in setuptools.get("packages", [])
+        if name.split(".")[0] not in setuptools.get("package-dir", {})
+    }
     ignore = shutil.ignore_patterns("__pycache__", "*.pyc", "*.egg-info")
     for folder in sorted(folders):
         shutil.copytree(CHECKOUT / folder, source / folder, ignore=ignore)
     for path in CHECKOUT.iterdir():
-        if path.is_file() and (path.name == "pyproject.toml" or path.name.startswith(
-                ("README", "LICENSE", "MANIFEST"))):
+        if path.is_file() and (
+            path.name == "pyproject.toml" or path.name.startswith(("README", "LICENSE", "MANIFEST"))
+        ):
             shutil.copy2(path, source / path.name)
     if not (source / "README.md").exists():
         pytest.fail("README.md is missing: pyproject.toml names it as the readme")
@@ -51,10 +55,18 @@ def _copy_source(destination: Path) -> Path:
 def _build_wheel(source: Path, out: Path) -> Path:
     # pip is in every venv; run it from the copy's folder so that nothing in the checkout (a
     # stray build/ folder, say) shadows the build tools.
-    command = [sys.executable, "-m", "pip", "wheel", "--no-deps", "--quiet",
-               "--wheel-dir", str(out), str(source)]
-    result = subprocess.run(command, capture_output=True, text=True, timeout=300,
-                            cwd=source.parent)
+    command = [
+        sys.executable,
+        "-m",
+        "pip",
+        "wheel",
+        "--no-deps",
+        "--quiet",
+        "--wheel-dir",
+        str(out),
+        str(source),
+    ]
+    result = subprocess.run(command, capture_output=True, text=True, timeout=300, cwd=source.parent)
     assert result.returncode == 0, f"wheel build failed:\n{result.stdout}\n{result.stderr}"
     wheels = sorted(out.glob("adverbs-*.whl"))
     assert len(wheels) == 1, wheels
@@ -91,8 +103,9 @@ def _package_dirs() -> dict[str, Path]:
 def test_the_wheel_installs_one_top_level_name(wheel):
     archive = zipfile.ZipFile(wheel)
     names = archive.namelist()
-    top_level = {name.split("/")[0] for name in names
-                 if not name.split("/")[0].endswith(".dist-info")}
+    top_level = {
+        name.split("/")[0] for name in names if not name.split("/")[0].endswith(".dist-info")
+    }
     assert top_level == {"adverbs"}, f"the wheel installs {sorted(top_level)}"
     listed = [name for name in names if name.endswith(".dist-info/top_level.txt")]
     if listed:
@@ -101,10 +114,15 @@ def test_the_wheel_installs_one_top_level_name(wheel):
 
 def test_every_package_of_the_checkout_is_in_the_wheel(wheel):
     names = set(zipfile.ZipFile(wheel).namelist())
-    missing = [package for package in _package_dirs()
-               if package.replace(".", "/") + "/__init__.py" not in names]
-    assert not missing, (f"packages missing from the wheel (add them to "
-                         f"[tool.setuptools] packages in pyproject.toml): {missing}")
+    missing = [
+        package
+        for package in _package_dirs()
+        if package.replace(".", "/") + "/__init__.py" not in names
+    ]
+    assert not missing, (
+        f"packages missing from the wheel (add them to "
+        f"[tool.setuptools] packages in pyproject.toml): {missing}"
+    )
 
 
 def _data_files(package: str, folder: Path):
@@ -112,20 +130,30 @@ def _data_files(package: str, folder: Path):
     for path in folder.rglob("*"):
         relative = path.relative_to(folder)
         inner = [folder.joinpath(*relative.parts[:i]) for i in range(1, len(relative.parts))]
-        if (not path.is_file() or path.suffix in (".py", ".pyc") or "__pycache__" in relative.parts
-                or any((part / "__init__.py").exists() for part in inner)):
+        if (
+            not path.is_file()
+            or path.suffix in (".py", ".pyc")
+            or "__pycache__" in relative.parts
+            or any((part / "__init__.py").exists() for part in inner)
+        ):
             continue
         yield path, "/".join([*package.split("."), *relative.parts])
 
 
 def test_every_grammar_file_and_data_file_is_in_the_wheel(wheel):
     names = set(zipfile.ZipFile(wheel).namelist())
-    assert any(path.suffix == ".ccg" for path in (CHECKOUT / "grammars").iterdir()), \
+    assert any(path.suffix == ".ccg" for path in (CHECKOUT / "grammars").iterdir()), (
         "the checkout ships no grammar files"
-    missing = [str(path) for package, folder in _package_dirs().items()
-               for path, name in _data_files(package, folder) if name not in names]
-    assert not missing, ("files missing from the wheel (add them to "
-                         f"[tool.setuptools.package-data]): {missing}")
+    )
+    missing = [
+        str(path)
+        for package, folder in _package_dirs().items()
+        for path, name in _data_files(package, folder)
+        if name not in names
+    ]
+    assert not missing, (
+        f"files missing from the wheel (add them to [tool.setuptools.package-data]): {missing}"
+    )
 
 
 def test_the_web_pages_and_their_scripts_and_styles_are_in_the_wheel(wheel):
@@ -144,9 +172,12 @@ def test_the_web_pages_and_their_scripts_and_styles_are_in_the_wheel(wheel):
 def test_every_package_data_glob_matches_a_file():
     config = tomllib.loads((CHECKOUT / "pyproject.toml").read_text())
     folders = _package_dirs()
-    empty = [f"{package}: {pattern}"
-             for package, patterns in config["tool"]["setuptools"]["package-data"].items()
-             for pattern in patterns if not any(folders[package].glob(pattern))]
+    empty = [
+        f"{package}: {pattern}"
+        for package, patterns in config["tool"]["setuptools"]["package-data"].items()
+        for pattern in patterns
+        if not any(folders[package].glob(pattern))
+    ]
     assert not empty, f"package-data globs that match no file: {empty}"
 
 
@@ -185,16 +216,29 @@ def test_shipped_grammars_load_from_the_unpacked_wheel(wheel, tmp_path):
         archive.extractall(site)
     elsewhere = tmp_path / "cwd"
     elsewhere.mkdir()
-    environment = {key: value for key, value in os.environ.items()
-                   if key not in ("PYTHONPATH", "PYTHONHOME")}
+    environment = {
+        key: value for key, value in os.environ.items() if key not in ("PYTHONPATH", "PYTHONHOME")
+    }
     environment["PYTHONPATH"] = str(site)
-    result = subprocess.run([sys.executable, "-c", LOAD_EVERY_GRAMMAR, str(site)],
-                            cwd=elsewhere, env=environment, capture_output=True, text=True,
-                            timeout=120)
+    result = subprocess.run(
+        [sys.executable, "-c", LOAD_EVERY_GRAMMAR, str(site)],
+        cwd=elsewhere,
+        env=environment,
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert result.returncode == 0, result.stderr
     answer = json.loads(result.stdout)
-    assert answer["commands"] == ["agreement", "build-skill", "experiment", "fit", "label",
-                                  "tasks", "teach"]
+    assert answer["commands"] == [
+        "agreement",
+        "build-skill",
+        "experiment",
+        "fit",
+        "label",
+        "tasks",
+        "teach",
+    ]
     report = answer["grammars"]
     assert {"ball-throw", "fetch-slide"} <= set(report)
     assert report["ball-throw"]["axes"] == ["speed", "height"]
@@ -207,8 +251,11 @@ README = CHECKOUT / "README.md"
 
 
 def test_ci_runs_the_readme_test_command():
-    readme_commands = [line.strip() for line in README.read_text().splitlines()
-                       if line.startswith("python3 -m venv .venv")]
+    readme_commands = [
+        line.strip()
+        for line in README.read_text().splitlines()
+        if line.startswith("python3 -m venv .venv")
+    ]
     ci = (CHECKOUT / ".ci" / "run").read_text().splitlines()
     assert len(readme_commands) == 2, readme_commands
     assert ci[-1].strip() == readme_commands[1]
@@ -221,19 +268,30 @@ def test_python_m_pytest_from_the_checkout_stops_with_a_message(wheel, tmp_path)
     site = tmp_path / "site"
     with zipfile.ZipFile(wheel) as archive:
         archive.extractall(site)
-    environment = {key: value for key, value in os.environ.items()
-                   if key not in ("PYTHONPATH", "PYTHONHOME")}
+    environment = {
+        key: value for key, value in os.environ.items() if key not in ("PYTHONPATH", "PYTHONHOME")
+    }
     environment["PYTHONPATH"] = str(site)
-    command = [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider",
-               "--collect-only", str(CHECKOUT / "tests" / "test_fetch_slide_dmp.py")]
-    shadowed = subprocess.run(command, cwd=CHECKOUT, env=environment, capture_output=True,
-                              text=True, timeout=120)
+    command = [
+        sys.executable,
+        "-m",
+        "pytest",
+        "-q",
+        "-p",
+        "no:cacheprovider",
+        "--collect-only",
+        str(CHECKOUT / "tests" / "test_fetch_slide_dmp.py"),
+    ]
+    shadowed = subprocess.run(
+        command, cwd=CHECKOUT, env=environment, capture_output=True, text=True, timeout=120
+    )
     assert shadowed.returncode == 4, shadowed.stdout + shadowed.stderr
     assert "these tests test the installed package" in shadowed.stdout + shadowed.stderr
     assert "run '.venv/bin/pytest -q' instead" in shadowed.stdout + shadowed.stderr
     # The same session started elsewhere imports the installed copy and collects.
     elsewhere = tmp_path / "cwd"
     elsewhere.mkdir()
-    installed = subprocess.run(command, cwd=elsewhere, env=environment, capture_output=True,
-                               text=True, timeout=120)
+    installed = subprocess.run(
+        command, cwd=elsewhere, env=environment, capture_output=True, text=True, timeout=120
+    )
     assert installed.returncode == 0, installed.stdout + installed.stderr

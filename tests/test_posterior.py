@@ -10,11 +10,16 @@ import pytest
 
 from adverbs import load_grammar
 from adverbs.skills.ball_throw.task import make_task
-from adverbs.skills.labels.labelled import fit_grounding, generate_pairs
 from adverbs.skills.core.search import run_search
+from adverbs.skills.labels.labelled import fit_grounding, generate_pairs
 from adverbs.skills.searchers.grid import GridBelief, default_points_per_axis, grid_points
-from adverbs.skills.searchers.levels import (PhraseLevelModel, fit_level_model, grounding_arrays,
-                                             pair_arrays, phrase_levels)
+from adverbs.skills.searchers.levels import (
+    PhraseLevelModel,
+    fit_level_model,
+    grounding_arrays,
+    pair_arrays,
+    phrase_levels,
+)
 from adverbs.skills.searchers.oracle import OracleSearch
 from adverbs.skills.searchers.posterior import PosteriorSearch
 
@@ -92,8 +97,15 @@ def test_the_posterior_concentrates_on_the_target_with_a_noiseless_person(model,
 def test_contradictory_phrases_never_empty_the_posterior(model):
     search = PosteriorSearch(model, GRAMMAR, SPACE, start=[2.5, 0.0])
     tau = np.array([[2.5, 0.0]])
-    phrases = ["much faster", "much slower", "much higher", "much lower", None,
-               "a little faster and much lower", "much slower and much higher"] * 6
+    phrases = [
+        "much faster",
+        "much slower",
+        "much higher",
+        "much lower",
+        None,
+        "a little faster and much lower",
+        "much slower and much higher",
+    ] * 6
     for phrase in phrases:
         search.tell(tau, [phrase])
         weights = search.belief.weights
@@ -109,16 +121,29 @@ def test_a_search_that_is_told_contradictions_still_converges_afterwards(model):
     search = PosteriorSearch(model, GRAMMAR, SPACE, start=[1.5, 10.0])
     for phrase in ["much faster", "much slower", "much higher"]:  # a confused start
         search.tell(search.ask(), [phrase])
-    result = run_search(search, TASK.make_skill(), target, TASK.error, TASK.converged,
-                        labeller=person, max_corrections=20)
+    result = run_search(
+        search,
+        TASK.make_skill(),
+        target,
+        TASK.error,
+        TASK.converged,
+        labeller=person,
+        max_corrections=20,
+    )
     assert result.converged
 
 
 def test_the_posterior_search_is_deterministic(model):
     def trace():
         search = PosteriorSearch(model, GRAMMAR, SPACE, start=[1.2, 12.0], choose="accept")
-        result = run_search(search, TASK.make_skill(), np.array([3.1, -2.0]), TASK.error,
-                            TASK.converged, labeller=TASK.make_labeller(0.3, np.random.default_rng(5)))
+        result = run_search(
+            search,
+            TASK.make_skill(),
+            np.array([3.1, -2.0]),
+            TASK.error,
+            TASK.converged,
+            labeller=TASK.make_labeller(0.3, np.random.default_rng(5)),
+        )
         return result.taus
 
     assert trace() == trace()
@@ -126,9 +151,15 @@ def test_the_posterior_search_is_deterministic(model):
 
 def _oracle(start, noise=0.0, seed=0):
     skill = TASK.make_skill()
-    return OracleSearch(lambda rng: TASK.make_labeller(noise, rng), GRAMMAR, SPACE, start,
-                        outcome_of=lambda tau: skill.execute(tau).result,
-                        copies=1 if noise == 0 else 32, rng=np.random.default_rng(seed))
+    return OracleSearch(
+        lambda rng: TASK.make_labeller(noise, rng),
+        GRAMMAR,
+        SPACE,
+        start,
+        outcome_of=lambda tau: skill.execute(tau).result,
+        copies=1 if noise == 0 else 32,
+        rng=np.random.default_rng(seed),
+    )
 
 
 def test_the_oracle_converges_within_five_phrases_on_a_grid_of_targets():
@@ -137,8 +168,15 @@ def test_the_oracle_converges_within_five_phrases_on_a_grid_of_targets():
     counts = []
     for target in grid_points(SPACE, 4):
         for start in ([1.0, -15.0], [4.0, 15.0], [2.5, 0.0]):
-            result = run_search(_oracle(start), skill, target, TASK.error, TASK.converged,
-                                labeller=person, max_corrections=20)
+            result = run_search(
+                _oracle(start),
+                skill,
+                target,
+                TASK.error,
+                TASK.converged,
+                labeller=person,
+                max_corrections=20,
+            )
             assert result.converged
             counts.append(result.paper_episodes)
     assert max(counts) <= 5
@@ -149,8 +187,15 @@ def test_the_oracle_finds_targets_in_a_region_thinner_than_a_grid_cell():
     # below -12.98 m: 4 cm of height, a fifth of a grid cell.
     start, target = np.array([3.8177, 1.8483]), np.array([2.97806, -13.00777])
     person = TASK.make_labeller(0.0, np.random.default_rng(0))
-    result = run_search(_oracle(start), TASK.make_skill(), target, TASK.error, TASK.converged,
-                        labeller=person, max_corrections=20)
+    result = run_search(
+        _oracle(start),
+        TASK.make_skill(),
+        target,
+        TASK.error,
+        TASK.converged,
+        labeller=person,
+        max_corrections=20,
+    )
     assert result.converged and result.paper_episodes <= 5
 
 

@@ -30,9 +30,14 @@ GRIPPER = CHECKOUT / "examples" / "gripper.ccg"
 
 def session_process(*lines: str, grammar: str = "fetch-slide") -> subprocess.CompletedProcess:
     """A session of ``adverbs repl`` as its own process, its input piped in."""
-    return subprocess.run([ADVERBS, "repl", "--grammar", grammar],
-                          input="".join(line + "\n" for line in lines), capture_output=True,
-                          text=True, timeout=60, cwd=CHECKOUT)
+    return subprocess.run(
+        [ADVERBS, "repl", "--grammar", grammar],
+        input="".join(line + "\n" for line in lines),
+        capture_output=True,
+        text=True,
+        timeout=60,
+        cwd=CHECKOUT,
+    )
 
 
 def session(*lines: str, grammar: str = "fetch-slide") -> subprocess.CompletedProcess:
@@ -51,9 +56,13 @@ def session(*lines: str, grammar: str = "fetch-slide") -> subprocess.CompletedPr
 def test_a_piped_session_answers_phrases_like_parse_without_prompt_noise():
     result = session_process("a little higher and much more to the left")
     assert result.returncode == 0, result.stderr
-    parsed = subprocess.run([ADVERBS, "parse", "-g", "fetch-slide",
-                             "a little higher and much more to the left"],
-                            capture_output=True, text=True, timeout=60, cwd=CHECKOUT)
+    parsed = subprocess.run(
+        [ADVERBS, "parse", "-g", "fetch-slide", "a little higher and much more to the left"],
+        capture_output=True,
+        text=True,
+        timeout=60,
+        cwd=CHECKOUT,
+    )
     assert result.stdout == parsed.stdout
     assert "adverbs>" not in result.stdout and result.stderr == ""
 
@@ -85,8 +94,15 @@ def test_derivations_switch_off_and_on():
 
 
 def test_load_another_grammar_file_and_an_extra_axis():
-    out = session(f":load {GRIPPER}", "much tighter", ":load ball-throw", f":extend {GRIPPER}",
-                  ":axes", ":json on", "faster and a bit looser").stdout
+    out = session(
+        f":load {GRIPPER}",
+        "much tighter",
+        ":load ball-throw",
+        f":extend {GRIPPER}",
+        ":axes",
+        ":json on",
+        "faster and a bit looser",
+    ).stdout
     assert "loaded grammar gripper" in out and "meaning: 3·tighter" in out
     assert re.search(r"3\s+force\s+\+ tighter\s+- looser", out)
     answer = json.loads(out.strip().splitlines()[-1])
@@ -122,8 +138,12 @@ def test_a_registered_command_joins_the_table():
     class Shell(PhraseShell):
         pass
 
-    Shell.register_command("count", lambda shell, argument: str(len(argument.split())),
-                           usage=":count WORDS", summary="count words")
+    Shell.register_command(
+        "count",
+        lambda shell, argument: str(len(argument.split())),
+        usage=":count WORDS",
+        summary="count words",
+    )
     shell = Shell(load_grammar("ball-throw"), interactive=False)
     assert shell.handle(":count a b c") == "3"
     assert ":count WORDS" in shell.handle(":help")
@@ -134,10 +154,19 @@ def test_tab_completion_of_lexicon_words_and_commands():
     entries = lexicon_phrases(load_grammar("fetch-slide"))
     commands = list(PhraseShell.commands)
     assert complete("much more to th", entries, commands) == [
-        "the bottom", "the far end", "the left", "the near end", "the right", "the robot's left",
-        "the robot's right", "the top"]
+        "the bottom",
+        "the far end",
+        "the left",
+        "the near end",
+        "the right",
+        "the robot's left",
+        "the robot's right",
+        "the top",
+    ]
     assert complete("a li", entries, commands) == ["lil", "lil bit", "little", "little bit"]
-    assert {"left", "right", "top", "bottom"} <= set(complete("much more to the ", entries, commands))
+    assert {"left", "right", "top", "bottom"} <= set(
+        complete("much more to the ", entries, commands)
+    )
     assert complete("to the l", entries, commands) == ["left"]
     assert "higher" in complete("Hig", entries, commands)
     assert "hit the puck" in complete("h", entries, commands)
@@ -175,9 +204,15 @@ def test_on_a_terminal_the_prompt_completes_words_and_recalls_history():
 
     leader, follower = pty.openpty()
     environment = dict(os.environ, ADVERBS_HISTORY="", TERM="xterm")
-    process = subprocess.Popen([ADVERBS, "repl", "-g", "fetch-slide"],
-                               stdin=follower, stdout=follower, stderr=follower, cwd=CHECKOUT,
-                               env=environment, close_fds=True)
+    process = subprocess.Popen(
+        [ADVERBS, "repl", "-g", "fetch-slide"],
+        stdin=follower,
+        stdout=follower,
+        stderr=follower,
+        cwd=CHECKOUT,
+        env=environment,
+        close_fds=True,
+    )
     os.close(follower)
     try:
         assert b"adverbs> " in _read_until(leader, b"adverbs> ")
@@ -209,7 +244,7 @@ class ScriptedReadline:
     def write_history_file(self, name):
         if self.fail:
             raise OSError(28, "No space left on device", name)
-        kept = self.lines[-self.length:] if self.length >= 0 else self.lines
+        kept = self.lines[-self.length :] if self.length >= 0 else self.lines
         Path(name).write_text("".join(line + "\n" for line in kept))
 
     def read_history_file(self, name):
@@ -249,8 +284,9 @@ def test_the_repl_and_the_teaching_prompt_share_one_history_file(tmp_path, monke
 
     path = tmp_path / "history"
     monkeypatch.setenv("ADVERBS_HISTORY", str(path))
-    repl = PhraseShell(load_grammar("fetch-slide"), stdin=io.StringIO(""),
-                       stdout=io.StringIO()).line_reader()
+    repl = PhraseShell(
+        load_grammar("fetch-slide"), stdin=io.StringIO(""), stdout=io.StringIO()
+    ).line_reader()
     assert isinstance(repl, LineReader) and repl.history_file == path
     repl._readline = ScriptedReadline(["to the left"])
     repl._save_history()

@@ -66,8 +66,14 @@ def test_equal_costs_give_uniform_weights():
 
 
 def test_exploration_bounds_clip_eigenvalues_and_samples_stay_in_bounds():
-    searcher = PI2CMA([0.0, 0.0], std=[0.1, 10.0], min_std=0.5, max_std=2.0,
-                      bounds=([-1.0, -1.0], [1.0, 1.0]), seed=0)
+    searcher = PI2CMA(
+        [0.0, 0.0],
+        std=[0.1, 10.0],
+        min_std=0.5,
+        max_std=2.0,
+        bounds=([-1.0, -1.0], [1.0, 1.0]),
+        seed=0,
+    )
     values = np.linalg.eigvalsh(searcher.covariance)
     assert values.min() >= 0.25 - 1e-12 and values.max() <= 4.0 + 1e-12
     samples = searcher.ask()
@@ -84,18 +90,23 @@ def test_exploration_bounds_clip_eigenvalues_and_samples_stay_in_bounds():
 
 
 def test_per_coordinate_bounds_must_share_one_scale():
-    searcher = PI2CMA([0.0, 0.0], std=[1.0, 100.0], min_std=[0.01, 1.0], max_std=[0.5, 50.0], seed=0)
+    searcher = PI2CMA(
+        [0.0, 0.0], std=[1.0, 100.0], min_std=[0.01, 1.0], max_std=[0.5, 50.0], seed=0
+    )
     np.testing.assert_allclose(searcher.std, [0.5, 50.0])
     with pytest.raises(ValueError, match="proportional"):
         PI2CMA([0.0, 0.0], min_std=[0.01, 1.0], max_std=[0.5, 0.5])
 
 
-@pytest.mark.parametrize("kwargs, match", [
-    ({"mean": [np.nan, 0.0]}, "finite"),
-    ({"mean": [0.0, 0.0], "rollouts": 0}, "rollouts"),
-    ({"mean": [0.0, 0.0], "std": -1.0}, "std"),
-    ({"mean": [0.0, 0.0], "covariance": [[1.0, 2.0], [0.0, 1.0]]}, "symmetric"),
-])
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [
+        ({"mean": [np.nan, 0.0]}, "finite"),
+        ({"mean": [0.0, 0.0], "rollouts": 0}, "rollouts"),
+        ({"mean": [0.0, 0.0], "std": -1.0}, "std"),
+        ({"mean": [0.0, 0.0], "covariance": [[1.0, 2.0], [0.0, 1.0]]}, "symmetric"),
+    ],
+)
 def test_pi2cma_rejects_bad_settings(kwargs, match):
     with pytest.raises(ValueError, match=match):
         PI2CMA(**kwargs)
@@ -162,8 +173,13 @@ def test_reward_search_counts_episodes_both_ways(ball_throw):
     assert (result.episodes, result.paper_episodes, result.converged) == (1, 0, True)
 
     start = np.array([3.5, -12.0])
-    searcher = PI2CMA(start, std=task.task_space.span / 4, min_std=task.task_space.span / 100,
-                      bounds=(task.task_space.lower, task.task_space.upper), seed=1)
+    searcher = PI2CMA(
+        start,
+        std=task.task_space.span / 4,
+        min_std=task.task_space.span / 100,
+        bounds=(task.task_space.lower, task.task_space.upper),
+        seed=1,
+    )
     result = run_search(searcher, skill, target, task.error, task.converged, max_episodes=2000)
     assert result.converged and result.paper_converged
     updates = len(result.means) - 1
@@ -177,21 +193,39 @@ def test_reward_search_counts_episodes_both_ways(ball_throw):
 
 def test_reward_search_that_runs_out_of_budget_is_not_converged(ball_throw):
     task, _ = ball_throw
-    searcher = PI2CMA([1.0, -15.0], std=1e-3, seed=0, bounds=(task.task_space.lower, task.task_space.upper))
-    result = run_search(searcher, task.make_skill(), np.array([4.0, 15.0]), task.error,
-                        task.converged, max_episodes=25)
+    searcher = PI2CMA(
+        [1.0, -15.0], std=1e-3, seed=0, bounds=(task.task_space.lower, task.task_space.upper)
+    )
+    result = run_search(
+        searcher,
+        task.make_skill(),
+        np.array([4.0, 15.0]),
+        task.error,
+        task.converged,
+        max_episodes=25,
+    )
     assert not result.converged and not result.paper_converged
     # 1 + 2 rounds of (10 rollouts + 1 mean): a third round would need 34 > 25 executions
     assert result.episodes == len(result.errors) == 23
     assert result.paper_episodes == 20 and len(result.means) == 3
 
 
-@pytest.mark.parametrize("budget, executions", [(1, 1), (11, 1), (12, 12), (22, 12), (23, 23), (24, 23)])
+@pytest.mark.parametrize(
+    "budget, executions", [(1, 1), (11, 1), (12, 12), (22, 12), (23, 23), (24, 23)]
+)
 def test_reward_search_never_runs_past_its_budget(ball_throw, budget, executions):
     task, _ = ball_throw
-    searcher = PI2CMA([1.0, -15.0], std=1e-3, seed=0, bounds=(task.task_space.lower, task.task_space.upper))
-    result = run_search(searcher, task.make_skill(), np.array([4.0, 15.0]), task.error,
-                        task.converged, max_episodes=budget)
+    searcher = PI2CMA(
+        [1.0, -15.0], std=1e-3, seed=0, bounds=(task.task_space.lower, task.task_space.upper)
+    )
+    result = run_search(
+        searcher,
+        task.make_skill(),
+        np.array([4.0, 15.0]),
+        task.error,
+        task.converged,
+        max_episodes=budget,
+    )
     assert len(result.errors) == len(result.taus) == result.episodes == executions <= budget
     assert result.trace[-1][0] == executions
 
@@ -200,8 +234,14 @@ def test_reward_search_rejects_a_budget_below_one_execution(ball_throw):
     task, _ = ball_throw
     searcher = PI2CMA([1.0, -15.0], std=1e-3, seed=0)
     with pytest.raises(ValueError, match="max_episodes"):
-        run_search(searcher, task.make_skill(), np.array([4.0, 15.0]), task.error,
-                   task.converged, max_episodes=0)
+        run_search(
+            searcher,
+            task.make_skill(),
+            np.array([4.0, 15.0]),
+            task.error,
+            task.converged,
+            max_episodes=0,
+        )
 
 
 def test_adverb_search_with_a_step_that_overshoots_halves_it(ball_throw):
@@ -211,13 +251,26 @@ def test_adverb_search_with_a_step_that_overshoots_halves_it(ball_throw):
     # "a little lower" moves 4 m down from -9.5 to -13.5, "a little higher" 4 m back up: the
     # plain update oscillates around -12 forever, while the no-adverb zone is about 1 m wide.
     grounding = FixedStep([0.0, 12.0])
-    plain = run_search(AdverbSearch(grounding, grammar, [2.0, -9.5], "asg"), skill, target,
-                       task.error, task.converged, task.make_labeller(0.0, np.random.default_rng(0)),
-                       max_corrections=10)
+    plain = run_search(
+        AdverbSearch(grounding, grammar, [2.0, -9.5], "asg"),
+        skill,
+        target,
+        task.error,
+        task.converged,
+        task.make_labeller(0.0, np.random.default_rng(0)),
+        max_corrections=10,
+    )
     assert not plain.converged and plain.paper_episodes == 10
     halving = AdverbSearch(grounding, grammar, [2.0, -9.5], "halving")
-    result = run_search(halving, skill, target, task.error, task.converged,
-                        task.make_labeller(0.0, np.random.default_rng(0)), max_corrections=10)
+    result = run_search(
+        halving,
+        skill,
+        target,
+        task.error,
+        task.converged,
+        task.make_labeller(0.0, np.random.default_rng(0)),
+        max_corrections=10,
+    )
     assert result.converged and result.paper_episodes < 10
     assert result.episodes == result.paper_episodes + 1
     assert halving.scale[1] < 1.0 and halving.scale[0] == 1.0

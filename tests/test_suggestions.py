@@ -18,15 +18,18 @@ def refused(grammar, text: str) -> adverbs.PhraseError:
     return error
 
 
-@pytest.mark.parametrize("grammar, text, column, suggestions", [
-    (FETCH, "a little higer", 10, ("higher",)),
-    (FETCH, "a tuch higher", 3, ("a touch",)),
-    (FETCH, "to the lfet", 8, ("to the left",)),
-    (FETCH, "closr to the robot", 1, ("closer to the robot",)),
-    (BALL, "lowr", 1, ("lower",)),
-    (BALL, "ltaer", 1, ("later",)),
-    (BALL, "sligthly faster", 1, ("slightly",)),
-])
+@pytest.mark.parametrize(
+    "grammar, text, column, suggestions",
+    [
+        (FETCH, "a little higer", 10, ("higher",)),
+        (FETCH, "a tuch higher", 3, ("a touch",)),
+        (FETCH, "to the lfet", 8, ("to the left",)),
+        (FETCH, "closr to the robot", 1, ("closer to the robot",)),
+        (BALL, "lowr", 1, ("lower",)),
+        (BALL, "ltaer", 1, ("later",)),
+        (BALL, "sligthly faster", 1, ("slightly",)),
+    ],
+)
 def test_a_close_whole_entry_that_fits_is_suggested(grammar, text, column, suggestions):
     error = refused(grammar, text)
     assert isinstance(error, adverbs.UnknownWordError)
@@ -34,12 +37,15 @@ def test_a_close_whole_entry_that_fits_is_suggested(grammar, text, column, sugge
     assert "did you mean" in error.message
 
 
-@pytest.mark.parametrize("text", [
-    "loger",         # 'lower' and 'longer' would move the puck opposite ways
-    "a lit higher",  # 'a bit' and 'a lot' are degree words of different sizes
-    "tooo high",     # 'too' flips the direction: a wrong guess would reverse the meaning
-    "nto lower",     # 'not' likewise
-])
+@pytest.mark.parametrize(
+    "text",
+    [
+        "loger",  # 'lower' and 'longer' would move the puck opposite ways
+        "a lit higher",  # 'a bit' and 'a lot' are degree words of different sizes
+        "tooo high",  # 'too' flips the direction: a wrong guess would reverse the meaning
+        "nto lower",  # 'not' likewise
+    ],
+)
 def test_no_suggestion_when_a_wrong_guess_could_reverse_or_rescale_the_meaning(text):
     error = refused(FETCH, text)
     assert isinstance(error, adverbs.UnknownWordError) and error.suggestions == ()
@@ -53,27 +59,37 @@ def test_suggestions_never_include_a_word_of_another_skill_or_a_part_of_an_entry
         assert text not in refused(FETCH, "to the lfet").suggestions
 
 
-@pytest.mark.parametrize("grammar, text, hint", [
-    (FETCH, "higher and a bit", "'a bit' goes before the direction, or after it"),
-    (FETCH, "much", "'much' goes before the direction"),
-    (FETCH, "by a lot higher", "'by a lot' goes after the direction"),
-    (FETCH, "it was higher", "'it was' describes what happened: follow it with 'too ...' or 'short'"),
-    (FETCH, "high", "'high' is said after 'too', 'less' or 'not as'"),
-    (BALL, "higher and too fast", "say what went wrong first"),
-])
+@pytest.mark.parametrize(
+    "grammar, text, hint",
+    [
+        (FETCH, "higher and a bit", "'a bit' goes before the direction, or after it"),
+        (FETCH, "much", "'much' goes before the direction"),
+        (FETCH, "by a lot higher", "'by a lot' goes after the direction"),
+        (
+            FETCH,
+            "it was higher",
+            "'it was' describes what happened: follow it with 'too ...' or 'short'",
+        ),
+        (FETCH, "high", "'high' is said after 'too', 'less' or 'not as'"),
+        (BALL, "higher and too fast", "say what went wrong first"),
+    ],
+)
 def test_a_refusal_says_what_kind_of_word_fits(grammar, text, hint):
     assert hint in refused(grammar, text).message
 
 
-@pytest.mark.parametrize("grammar, text, column, reason", [
-    (FETCH, "not higher", 1, "negation names no displacement"),
-    (FETCH, "higher and not lower", 12, "negation names no displacement"),
-    (FETCH, "closer", 1, "'closer to the robot'"),
-    (FETCH, "3 cm to the left", 3, "no units"),
-    (BALL, "twice as fast", 1, "no units"),
-    (FETCH, "again", 1, "add nothing"),
-    (FETCH, "the opposite way", 1, "names no direction"),
-])
+@pytest.mark.parametrize(
+    "grammar, text, column, reason",
+    [
+        (FETCH, "not higher", 1, "negation names no displacement"),
+        (FETCH, "higher and not lower", 12, "negation names no displacement"),
+        (FETCH, "closer", 1, "'closer to the robot'"),
+        (FETCH, "3 cm to the left", 3, "no units"),
+        (BALL, "twice as fast", 1, "no units"),
+        (FETCH, "again", 1, "add nothing"),
+        (FETCH, "the opposite way", 1, "names no direction"),
+    ],
+)
 def test_refused_words_give_their_reason_at_their_column(grammar, text, column, reason):
     error = refused(grammar, text)
     assert error.column == column and reason in error.message

@@ -51,11 +51,21 @@ def read_testbed(path: Path) -> list[Case]:
             grammar = stripped.split(":", 1)[1].strip()
             continue
         assert grammar is not None, f"{where}: a case before any 'grammar:' line"
-        if "!!" in stripped and (not stripped.startswith('"') or stripped.rindex('"') < stripped.index("!!")):
+        if "!!" in stripped and (
+            not stripped.startswith('"') or stripped.rindex('"') < stripped.index("!!")
+        ):
             phrase, expectation = stripped.rsplit("!!", 1)
             error, _, column = expectation.partition("@")
-            cases.append(Case(grammar, _phrase(phrase), None, error.strip(),
-                              int(column) if column.strip() else None, where))
+            cases.append(
+                Case(
+                    grammar,
+                    _phrase(phrase),
+                    None,
+                    error.strip(),
+                    int(column) if column.strip() else None,
+                    where,
+                )
+            )
         else:
             phrase, expectation = stripped.rsplit("=>", 1)
             raw = tuple(Fraction(value) for value in expectation.split())
@@ -86,19 +96,25 @@ def test_the_realistic_testbed_is_large_enough(name):
     assert sum(case.error is not None for case in cases) >= 50
 
 
-@pytest.mark.parametrize("case", [c for c in CASES if c.error is None], ids=lambda c: f"{c.where} {c.phrase!r}")
+@pytest.mark.parametrize(
+    "case", [c for c in CASES if c.error is None], ids=lambda c: f"{c.where} {c.phrase!r}"
+)
 def test_accepted_phrase_has_its_raw_vector(case):
     grammar = grammar_of(case)
     reading = grammar.parse(case.phrase)
     assert reading.raw == case.raw
     assert all(isinstance(value, Fraction) for value in reading.raw)
     assert reading.normalized == normalize(case.raw)
-    np.testing.assert_allclose(reading.vector, [float(v) for v in normalize(case.raw)], rtol=0, atol=1e-15)
+    np.testing.assert_allclose(
+        reading.vector, [float(v) for v in normalize(case.raw)], rtol=0, atol=1e-15
+    )
     np.testing.assert_array_equal(grammar.embed(case.phrase), reading.vector)
     assert [r.raw for r in grammar.parse_all(case.phrase)] == [case.raw]
 
 
-@pytest.mark.parametrize("case", [c for c in CASES if c.error is not None], ids=lambda c: f"{c.where} {c.phrase!r}")
+@pytest.mark.parametrize(
+    "case", [c for c in CASES if c.error is not None], ids=lambda c: f"{c.where} {c.phrase!r}"
+)
 def test_rejected_phrase_has_its_error(case):
     grammar = grammar_of(case)
     error_type = getattr(adverbs, case.error)

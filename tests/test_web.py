@@ -31,8 +31,14 @@ from adverbs.skills.tasks.registry import get_task
 ADVERBS = shutil.which("adverbs", path=sysconfig.get_path("scripts"))
 ENV = {**os.environ, "OMP_NUM_THREADS": "1", "ADVERBS_HISTORY": "", "PYTHONUNBUFFERED": "1"}
 CHROMIUM = shutil.which("chromium")
-CHROMIUM_ARGS = ["--no-sandbox", "--disable-gpu", "--disable-background-networking",
-                 "--disable-component-update", "--no-first-run", "--disable-sync"]
+CHROMIUM_ARGS = [
+    "--no-sandbox",
+    "--disable-gpu",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--no-first-run",
+    "--disable-sync",
+]
 TASK = get_task("ball-throw")
 GRAMMAR = load_grammar(TASK.grammar)
 
@@ -41,9 +47,15 @@ class Served:
     """``adverbs ARGS --web --port 0`` in its own process, with the address it printed."""
 
     def __init__(self, *args: str, cwd: Path | None = None, startup: float = 180) -> None:
-        self.process = subprocess.Popen([ADVERBS, *args, "--web", "--port", "0"],
-                                        stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
-                                        stderr=subprocess.PIPE, text=True, env=ENV, cwd=cwd)
+        self.process = subprocess.Popen(
+            [ADVERBS, *args, "--web", "--port", "0"],
+            stdin=subprocess.DEVNULL,
+            stdout=subprocess.PIPE,
+            stderr=subprocess.PIPE,
+            text=True,
+            env=ENV,
+            cwd=cwd,
+        )
         self.lines: queue.Queue = queue.Queue()
         self.said: list[str] = []
         threading.Thread(target=self._read, daemon=True).start()
@@ -96,8 +108,10 @@ def served():
 @pytest.fixture(scope="module")
 def browser():
     if CHROMIUM is None:
-        pytest.skip("Debian's chromium is not installed ('apt-get install -y chromium'): the "
-                    "web page tests drive a real browser")
+        pytest.skip(
+            "Debian's chromium is not installed ('apt-get install -y chromium'): the "
+            "web page tests drive a real browser"
+        )
     from playwright.sync_api import sync_playwright
 
     with sync_playwright() as playwright:
@@ -121,8 +135,7 @@ def expect(locator):
 
 
 def adverbs(*args: str):
-    return subprocess.run([ADVERBS, *args], capture_output=True, text=True, env=ENV,
-                          timeout=120)
+    return subprocess.run([ADVERBS, *args], capture_output=True, text=True, env=ENV, timeout=120)
 
 
 def retype(page, text: str) -> None:
@@ -133,20 +146,37 @@ def retype(page, text: str) -> None:
 
 
 def picture_loaded(page, selector: str) -> None:
-    page.wait_for_function("selector => document.querySelector(selector).naturalWidth > 0",
-                           arg=selector)
+    page.wait_for_function(
+        "selector => document.querySelector(selector).naturalWidth > 0", arg=selector
+    )
 
 
 # label --------------------------------------------------------------------------------------
 
+
 def test_a_person_labels_ball_throw_in_the_browser_to_the_end(tmp_path, browser, served):
     labels = tmp_path / "alice.jsonl"
-    server = served("label", "ball-throw", "--pairs", "3", "--seed", "2", "--who", "alice",
-                    "--repeat-every", "2", "--out", str(labels))
+    server = served(
+        "label",
+        "ball-throw",
+        "--pairs",
+        "3",
+        "--seed",
+        "2",
+        "--who",
+        "alice",
+        "--repeat-every",
+        "2",
+        "--out",
+        str(labels),
+    )
     page = browser.new_page()
     page.goto(server.url)
-    progress, phrase, message = page.locator("#progress"), page.locator("#phrase"), \
-        page.locator("#message")
+    progress, phrase, message = (
+        page.locator("#progress"),
+        page.locator("#phrase"),
+        page.locator("#message"),
+    )
     expect(progress).to_have_text("label 1 of 3 · alice")
     expect(page.locator("#instructions")).to_contain_text("faster / slower; higher / lower")
     picture_loaded(page, "#picture")
@@ -217,8 +247,11 @@ def test_a_person_labels_ball_throw_in_the_browser_to_the_end(tmp_path, browser,
     plan = StudyPlan("shuffled", "alice", 2, 3, 2)
     order = [plan.pair_at_position(i) for i in range(4)]
     assert [(a.pair, a.phrase) for a in records.answers] == [
-        (order[0], "much higher"), (order[1], None), (order[2], "slower"),
-        (order[3], "a little slower")]
+        (order[0], "much higher"),
+        (order[1], None),
+        (order[2], "slower"),
+        (order[3], "a little slower"),
+    ]
     assert [(a.pair, a.phrase) for a in records.repeats] == [(order[0], "lower")]
     assert records.withdrawn == 1 and records.study["labeller"] == "alice"
     (rejected,) = records.rejected
@@ -227,8 +260,16 @@ def test_a_person_labels_ball_throw_in_the_browser_to_the_end(tmp_path, browser,
     assert rejected["seconds"] > 0
     assert all(a.seconds > 0 and a.labeller == "alice" for a in records.answers + records.repeats)
 
-    fit = adverbs("fit", "ball-throw", "--labels", str(labels), "--regressor", "linear",
-                  "--out", str(tmp_path / "alice.model"))
+    fit = adverbs(
+        "fit",
+        "ball-throw",
+        "--labels",
+        str(labels),
+        "--regressor",
+        "linear",
+        "--out",
+        str(tmp_path / "alice.model"),
+    )
     assert fit.returncode == 0 and "on 3 labelled pairs" in fit.stdout, fit.stderr
     agreement = adverbs("agreement", "ball-throw", str(labels), "--csv")
     assert agreement.returncode == 0, agreement.stderr
@@ -238,8 +279,19 @@ def test_a_person_labels_ball_throw_in_the_browser_to_the_end(tmp_path, browser,
 
 def test_two_participants_label_at_once_on_a_study_server(tmp_path, browser, served):
     folder = tmp_path / "study"
-    server = served("label", "ball-throw", "--pairs", "2", "--seed", "0", "--repeat-every",
-                    "0", "--hide-numbers", "--study", str(folder))
+    server = served(
+        "label",
+        "ball-throw",
+        "--pairs",
+        "2",
+        "--seed",
+        "0",
+        "--repeat-every",
+        "0",
+        "--hide-numbers",
+        "--study",
+        str(folder),
+    )
     pages = {}
     for name in ("P01", "P02"):
         page = browser.new_context().new_page()  # a browser of their own, as two people have
@@ -274,10 +326,12 @@ def test_two_participants_label_at_once_on_a_study_server(tmp_path, browser, ser
         records = read_label_records(folder / f"{name}.jsonl", GRAMMAR, TASK.task_space)
         plan = StudyPlan("shuffled", name, 0, 2, 0)
         assert [(a.pair, a.phrase, a.labeller) for a in records.answers] == [
-            (plan.pair_at_position(i), said[name][i], name) for i in range(2)]
+            (plan.pair_at_position(i), said[name][i], name) for i in range(2)
+        ]
 
 
 # teach --------------------------------------------------------------------------------------
+
 
 def test_a_person_teaches_fetch_slide_in_the_browser_to_the_end(tmp_path, browser, served):
     out = tmp_path / "session"
@@ -313,8 +367,10 @@ def test_a_person_teaches_fetch_slide_in_the_browser_to_the_end(tmp_path, browse
 
 # the server -----------------------------------------------------------------------------------
 
-def _request(server: Served, method: str, path: str, body: bytes | None = None,
-             headers: dict | None = None) -> tuple[int, dict, bytes]:
+
+def _request(
+    server: Served, method: str, path: str, body: bytes | None = None, headers: dict | None = None
+) -> tuple[int, dict, bytes]:
     connection = http.client.HTTPConnection(server.host, server.port, timeout=30)
     headers = {"Host": f"127.0.0.1:{server.port}", **(headers or {})}
     connection.request(method, path, body=body, headers=headers)
@@ -326,8 +382,9 @@ def _request(server: Served, method: str, path: str, body: bytes | None = None,
 
 def test_the_server_answers_its_own_pages_only(tmp_path, served):
     labels = tmp_path / "bob.jsonl"
-    server = served("label", "ball-throw", "--pairs", "2", "--who", "bob", "--no-pictures",
-                    "--out", str(labels))
+    server = served(
+        "label", "ball-throw", "--pairs", "2", "--who", "bob", "--no-pictures", "--out", str(labels)
+    )
     page = server.entry
     assert server.host == "127.0.0.1" and page.startswith("/s/")
     status, headers, _ = _request(server, "GET", "/")
@@ -344,17 +401,28 @@ def test_the_server_answers_its_own_pages_only(tmp_path, served):
     # A page of another site, or a name of another site resolving here, is refused.
     status, _, body = _request(server, "GET", page + "state", headers={"Host": "evil.example"})
     assert status == 403 and b"127.0.0.1 or localhost only" in body
-    status, _, _ = _request(server, "POST", page + "answer", check,
-                            {**json_type, "Origin": "http://evil.example"})
+    status, _, _ = _request(
+        server, "POST", page + "answer", check, {**json_type, "Origin": "http://evil.example"}
+    )
     assert status == 403
-    status, _, _ = _request(server, "POST", page + "answer", check,
-                            {**json_type, "Sec-Fetch-Site": "cross-site"})
+    status, _, _ = _request(
+        server, "POST", page + "answer", check, {**json_type, "Sec-Fetch-Site": "cross-site"}
+    )
     assert status == 403
-    status, _, _ = _request(server, "POST", page + "answer", b"text=faster",
-                            {"Content-Type": "application/x-www-form-urlencoded"})
+    status, _, _ = _request(
+        server,
+        "POST",
+        page + "answer",
+        b"text=faster",
+        {"Content-Type": "application/x-www-form-urlencoded"},
+    )
     assert status == 415
-    for path in ("/s/not-a-token/state", page + "picture/..%2F..%2Fbob.jsonl",
-                 "/static/..%2Fapp.py", "/static/page.py"):
+    for path in (
+        "/s/not-a-token/state",
+        page + "picture/..%2F..%2Fbob.jsonl",
+        "/static/..%2Fapp.py",
+        "/static/page.py",
+    ):
         assert _request(server, "GET", path)[0] == 404, path
     status, headers, body = _request(server, "GET", "/static/page.js")
     assert status == 200 and headers["Content-Type"].startswith("text/javascript")

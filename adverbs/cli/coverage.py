@@ -24,7 +24,7 @@ from fractions import Fraction
 from pathlib import Path
 
 from adverbs import AdverbError, PhraseError, load_grammar
-from adverbs.cli.options import EXIT_OK, EXIT_REJECTED, EXIT_USAGE
+from adverbs.cli.options import EXIT_OK, EXIT_REJECTED
 from adverbs.console.printing import fraction_text, json_number, load_with_extras
 
 REFUSED = "ERR"
@@ -88,7 +88,9 @@ def read_lines(path: Path, axes: int) -> list[tuple[int, str, object]]:
         if not line.strip() or line.lstrip().startswith("#"):
             continue
         phrase, tab, expectation = line.partition("\t")
-        found.append((number, phrase, _expectation(expectation.strip(), axes, path, number) if tab else None))
+        found.append(
+            (number, phrase, _expectation(expectation.strip(), axes, path, number) if tab else None)
+        )
     return found
 
 
@@ -98,11 +100,15 @@ def _expectation(text: str, axes: int, path: Path, number: int):
     try:
         values = tuple(Fraction(value.strip()) for value in text.split(","))
     except (ValueError, ZeroDivisionError):
-        raise CoverageFileError(f"{path}:{number}: expected a comma-separated raw vector such as 1,-3 "
-                                f"or {REFUSED} after the tab, not {text!r}") from None
+        raise CoverageFileError(
+            f"{path}:{number}: expected a comma-separated raw vector such as 1,-3 "
+            f"or {REFUSED} after the tab, not {text!r}"
+        ) from None
     if len(values) != axes:
-        raise CoverageFileError(f"{path}:{number}: the grammar has {axes} axes, the expectation "
-                                f"{text!r} has {len(values)} values")
+        raise CoverageFileError(
+            f"{path}:{number}: the grammar has {axes} axes, the expectation "
+            f"{text!r} has {len(values)} values"
+        )
     return values
 
 
@@ -117,9 +123,13 @@ def measure(grammar, path: Path) -> Report:
             line.raw, line.meaning = reading.raw, reading.meaning
         except PhraseError as error:
             line.error = error
-            report.unknown.update(token.text.lower() for token in grammar.tokenize(phrase)
-                                  if token.kind == "unknown" and token.text.lower() not in entry_words
-                                  and not token.text.isdigit())
+            report.unknown.update(
+                token.text.lower()
+                for token in grammar.tokenize(phrase)
+                if token.kind == "unknown"
+                and token.text.lower() not in entry_words
+                and not token.text.isdigit()
+            )
         report.lines.append(line)
     return report
 
@@ -135,25 +145,36 @@ def _share(part: int, whole: int) -> str:
 def format_report(report: Report) -> str:
     total = len(report.lines)
     met = len(report.expected) - len(report.mismatches)
-    lines = [f"coverage of {report.path} with grammar {report.grammar}: {total} phrases",
-             f"parsed:   {_share(len(report.parsed), total)}",
-             f"matches:  {_share(met, len(report.expected))} of the lines with an expected vector or {REFUSED}"]
+    lines = [
+        f"coverage of {report.path} with grammar {report.grammar}: {total} phrases",
+        f"parsed:   {_share(len(report.parsed), total)}",
+        f"matches:  {_share(met, len(report.expected))} of the lines with an expected vector "
+        f"or {REFUSED}",
+    ]
     if report.mismatches:
         lines.append(f"mismatches ({len(report.mismatches)}):")
         for line in report.mismatches:
             expected = REFUSED if line.expected == REFUSED else _vector(line.expected)
-            got = (f"refused: {type(line.error).__name__} at column {line.error.column}: {line.error.message}"
-                   if line.error else f"got {_vector(line.raw)} ({line.meaning})")
+            got = (
+                f"refused: {type(line.error).__name__} at column {line.error.column}: "
+                f"{line.error.message}"
+                if line.error
+                else f"got {_vector(line.raw)} ({line.meaning})"
+            )
             lines.append(f"  line {line.number}: {line.phrase!r}  expected {expected}  {got}")
     if report.rejections:
         lines.append("rejections by error type:")
         for kind, group in report.rejections.items():
             example = group[0]
-            lines.append(f"  {kind:24} {len(group):5}   e.g. line {example.number} {example.phrase!r} "
-                         f"(column {example.error.column})")
+            lines.append(
+                f"  {kind:24} {len(group):5}   e.g. line {example.number} {example.phrase!r} "
+                f"(column {example.error.column})"
+            )
     if report.unknown:
         lines.append("unknown words by frequency:")
-        lines.append("  " + ", ".join(f"{word} {count}" for word, count in report.unknown.most_common()))
+        lines.append(
+            "  " + ", ".join(f"{word} {count}" for word, count in report.unknown.most_common())
+        )
     return "\n".join(lines)
 
 
@@ -161,18 +182,26 @@ def report_to_json(report: Report) -> dict:
     def line_json(line: Line) -> dict:
         item = {"line": line.number, "phrase": line.phrase}
         if line.expected is not None:
-            item["expected"] = REFUSED if line.expected == REFUSED else [json_number(v) for v in line.expected]
+            item["expected"] = (
+                REFUSED if line.expected == REFUSED else [json_number(v) for v in line.expected]
+            )
         if line.error is not None:
-            item["error"] = {"type": type(line.error).__name__, "message": line.error.message,
-                             "column": line.error.column}
+            item["error"] = {
+                "type": type(line.error).__name__,
+                "message": line.error.message,
+                "column": line.error.column,
+            }
         else:
             item["raw"] = [json_number(v) for v in line.raw]
             item["meaning"] = line.meaning
         return item
 
     return {
-        "grammar": report.grammar, "file": report.path, "phrases": len(report.lines),
-        "parsed": len(report.parsed), "expected": len(report.expected),
+        "grammar": report.grammar,
+        "file": report.path,
+        "phrases": len(report.lines),
+        "parsed": len(report.parsed),
+        "expected": len(report.expected),
         "matched": len(report.expected) - len(report.mismatches),
         "mismatches": [line_json(line) for line in report.mismatches],
         "rejections": {kind: len(group) for kind, group in report.rejections.items()},
@@ -184,15 +213,27 @@ def report_to_json(report: Report) -> dict:
 def register(subparsers) -> None:
     """Add the ``coverage`` sub-command to ``subparsers``."""
     parser = subparsers.add_parser(
-        "coverage", help="measure how many phrases of a file a grammar understands",
+        "coverage",
+        help="measure how many phrases of a file a grammar understands",
         description="Parse every phrase of FILE (one a line, optionally TAB and the expected raw "
         "vector or ERR) and report the share parsed, the share matching, the mismatches, the "
         "rejections by error type and the unknown words. Exit status: 0 every line met its "
-        "expectation, 1 some did not, 2 usage, file or grammar error.")
-    parser.add_argument("--grammar", "-g", required=True, metavar="NAME|PATH",
-                        help="a shipped grammar's name or the path of a grammar file")
-    parser.add_argument("--extra", action="append", default=[], metavar="PATH",
-                        help="an extra axis file loaded over the grammar (repeatable)")
+        "expectation, 1 some did not, 2 usage, file or grammar error.",
+    )
+    parser.add_argument(
+        "--grammar",
+        "-g",
+        required=True,
+        metavar="NAME|PATH",
+        help="a shipped grammar's name or the path of a grammar file",
+    )
+    parser.add_argument(
+        "--extra",
+        action="append",
+        default=[],
+        metavar="PATH",
+        help="an extra axis file loaded over the grammar (repeatable)",
+    )
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     parser.add_argument("file", metavar="FILE", help="phrases, one a line")
     parser.set_defaults(func=run_coverage)
@@ -203,7 +244,9 @@ def run_coverage(args: argparse.Namespace) -> int:
     try:
         report = measure(grammar, Path(args.file))
     except UnicodeDecodeError as error:
-        raise CoverageFileError(f"{args.file}: not UTF-8 text ({error.reason} at byte {error.start})") from None
+        raise CoverageFileError(
+            f"{args.file}: not UTF-8 text ({error.reason} at byte {error.start})"
+        ) from None
     if args.json:
         print(json.dumps(report_to_json(report), ensure_ascii=False))
     else:

@@ -1,10 +1,10 @@
 """The ``adverbs`` command line.
 
-The language commands (``parse``, ``grammars``, ``repl``, ``coverage``) live in this package. Commands that
-need bodies and searchers (``experiment``, ``build-skill``, ``teach``, ...) are contributed by
-other packages through the ``adverbs.commands`` entry-point group, so the language layer never
-imports them. An entry point names a function ``register(subparsers)`` that adds one sub-command
-and sets ``func`` on it; ``func(args)`` returns the exit status.
+The language commands (``parse``, ``grammars``, ``repl``, ``coverage``) live in this package.
+Commands that need bodies and searchers (``experiment``, ``build-skill``, ``teach``, ...) are
+contributed by other packages through the ``adverbs.commands`` entry-point group, so the language
+layer never imports them. An entry point names a function ``register(subparsers)`` that adds one
+sub-command and sets ``func`` on it; ``func(args)`` returns the exit status.
 
 Bad input is reported here, once for every command: a command raises an
 :class:`~adverbs.errors.AdverbError` (every error a user can cause derives from it, those of
@@ -29,9 +29,10 @@ from importlib.metadata import entry_points
 
 from adverbs.cli import commands as language_commands
 from adverbs.cli import coverage
+from adverbs.cli.options import EXIT_INTERRUPTED, EXIT_OK, EXIT_USAGE
 from adverbs.console.lines import EscapingStream
 from adverbs.errors import AdverbError
-from adverbs.cli.options import EXIT_INTERRUPTED, EXIT_OK, EXIT_USAGE, describe_os_error
+from adverbs.io.paths import describe_os_error
 
 
 def _register_unloadable(subparsers, name: str, value: str, error: Exception) -> None:
@@ -41,8 +42,10 @@ def _register_unloadable(subparsers, name: str, value: str, error: Exception) ->
     command.add_argument("rest", nargs=argparse.REMAINDER)
 
     def explain(args: argparse.Namespace) -> int:
-        print(f"adverbs: command {name!r} is unavailable: cannot load {value}: {error}",
-              file=sys.stderr)
+        print(
+            f"adverbs: command {name!r} is unavailable: cannot load {value}: {error}",
+            file=sys.stderr,
+        )
         return EXIT_USAGE
 
     command.set_defaults(func=explain)
@@ -50,8 +53,7 @@ def _register_unloadable(subparsers, name: str, value: str, error: Exception) ->
 
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
-        prog="adverbs",
-        description="Parse adverb phrases and correct skills with them.",
+        prog="adverbs", description="Parse adverb phrases and correct skills with them."
     )
     subparsers = parser.add_subparsers(dest="command", metavar="COMMAND")
     subparsers.required = True

@@ -1,26 +1,20 @@
 """What every command of ``adverbs`` shares: exit statuses, argument types, output checks.
 
-This module is a leaf: it imports nothing of the package but :mod:`adverbs.errors`, so every
-command (the language's own in :mod:`adverbs.commands`, those of :mod:`adverbs.skills` and any
-other package's plug-in) imports it without importing the command line itself.
+This module is a leaf: it imports nothing of the package, so every command (the language's own
+in :mod:`adverbs.cli.commands`, those of :mod:`adverbs.skills.commands` and any other package's
+plug-in) imports it without importing the command line itself.
 
 Exit statuses: 0 on success, 1 when a phrase or a run was rejected, 2 on a usage or input error,
 130 on Ctrl-C. Every command takes its numeric options through the argument types below, so
 ``--seed -1`` or ``--jobs 0`` is refused by argparse, naming the option, before any work
-starts; output paths are checked with :func:`check_output_directory` and
-:func:`check_output_file` before the work whose results they will hold.
+starts. Output paths are checked before the work whose results they will hold, with
+:mod:`adverbs.io.paths`.
 """
 
 from __future__ import annotations
 
 import argparse
 import math
-from adverbs.io.paths import (
-    OutputPathError,
-    check_output_directory,
-    check_output_file,
-    describe_os_error,
-)
 
 EXIT_OK, EXIT_REJECTED, EXIT_USAGE, EXIT_INTERRUPTED = 0, 1, 2, 130
 MAX_SEED = 2**32 - 1  # the largest seed scikit-learn's random_state takes
@@ -62,7 +56,8 @@ def seed(text: str) -> int:
     value = _whole_number(text)
     if not 0 <= value <= MAX_SEED:
         raise argparse.ArgumentTypeError(
-            f"a seed is a whole number from 0 to {MAX_SEED}, got {value}")
+            f"a seed is a whole number from 0 to {MAX_SEED}, got {value}"
+        )
     return value
 
 

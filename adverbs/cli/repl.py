@@ -21,8 +21,9 @@ from __future__ import annotations
 
 import json
 import sys
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from typing import Callable, Sequence, TextIO
+from typing import TextIO
 
 from adverbs import AdverbError, load_grammar
 from adverbs.console import printing
@@ -36,7 +37,7 @@ class Command:
     """A REPL command: ``function(shell, argument) -> str`` plus its help."""
 
     name: str
-    function: Callable[["PhraseShell", str], str]
+    function: Callable[[PhraseShell, str], str]
     usage: str
     summary: str
 
@@ -47,8 +48,7 @@ def lexicon_phrases(grammar) -> list[str]:
     return sorted(phrases)
 
 
-def complete(line_before_cursor: str, entries: Sequence[str], commands: Sequence[str]
-             ) -> list[str]:
+def complete(line_before_cursor: str, entries: Sequence[str], commands: Sequence[str]) -> list[str]:
     """Completions for the word being typed at the end of ``line_before_cursor``.
 
     A command name is completed after a leading ``:``. Inside a phrase, a multiword entry is
@@ -99,10 +99,18 @@ class PhraseShell:
 
     commands: dict[str, Command] = {}
 
-    def __init__(self, grammar, *, grammar_spec: str | None = None,
-                 extras: Sequence[str] = (), stdin: TextIO | None = None,
-                 stdout: TextIO | None = None, interactive: bool | None = None,
-                 grounding=None, model_path: str | None = None):
+    def __init__(
+        self,
+        grammar,
+        *,
+        grammar_spec: str | None = None,
+        extras: Sequence[str] = (),
+        stdin: TextIO | None = None,
+        stdout: TextIO | None = None,
+        interactive: bool | None = None,
+        grounding=None,
+        model_path: str | None = None,
+    ):
         self.grammar = grammar
         self.grammar_spec = grammar_spec or grammar.name
         self.extras = list(extras)
@@ -117,8 +125,14 @@ class PhraseShell:
         self._entries = lexicon_phrases(grammar)
 
     @classmethod
-    def register_command(cls, name: str, function: Callable[["PhraseShell", str], str], *,
-                         usage: str | None = None, summary: str = "") -> None:
+    def register_command(
+        cls,
+        name: str,
+        function: Callable[[PhraseShell, str], str],
+        *,
+        usage: str | None = None,
+        summary: str = "",
+    ) -> None:
         """Add (or replace) the command ``:name`` (on a subclass, for that subclass only)."""
         if "commands" not in cls.__dict__:
             cls.commands = dict(cls.commands)
@@ -130,8 +144,10 @@ class PhraseShell:
         """Answer lines until ``:quit`` or end of input; return the exit status (0)."""
         reader = self.line_reader()
         if self.interactive:
-            self._write(f"{printing.format_grammar_line(self.grammar)}\n"
-                        "Type a phrase, or :help for the commands.")
+            self._write(
+                f"{printing.format_grammar_line(self.grammar)}\n"
+                "Type a phrase, or :help for the commands."
+            )
         while not self.finished:
             try:
                 line = reader.read(PROMPT)
@@ -153,8 +169,13 @@ class PhraseShell:
         """The reader of this session's lines: the shared prompt, completing lexicon words."""
         # readline replaces only the word being typed (words end at spaces only), so a
         # multiword completion such as "the left" for "th" finishes the whole entry.
-        return LineReader(self.stdin, self.stdout, completion=self._complete,
-                          delimiters=" \t\n", interactive=self.interactive)
+        return LineReader(
+            self.stdin,
+            self.stdout,
+            completion=self._complete,
+            delimiters=" \t\n",
+            interactive=self.interactive,
+        )
 
     def _complete(self, text: str, line_before_cursor: str) -> list[str]:
         return complete(line_before_cursor, self._entries, list(self.commands))
@@ -175,8 +196,9 @@ class PhraseShell:
                 return command.function(self, argument.strip())
             except AdverbError as error:
                 return f"error: {error}"
-        answer, _accepted = printing.answer_phrase(self.grammar, line, as_json=self.as_json,
-                                                   show_derivation=self.show_derivation)
+        answer, _accepted = printing.answer_phrase(
+            self.grammar, line, as_json=self.as_json, show_derivation=self.show_derivation
+        )
         return answer
 
     def _write(self, text: str) -> None:
@@ -216,8 +238,7 @@ def _help(shell: PhraseShell, argument: str) -> str:
             return f"unknown command ':{argument.lstrip(':')}'; :help lists the commands"
         return f"{command.usage}\n  {command.summary}"
     width = max(len(c.usage) for c in shell.commands.values())
-    lines = ["Type an adverb phrase to see its derivation, meaning and vectors.",
-             "Commands:"]
+    lines = ["Type an adverb phrase to see its derivation, meaning and vectors.", "Commands:"]
     lines += [f"  {c.usage.ljust(width)}  {c.summary}" for c in shell.commands.values()]
     return "\n".join(lines)
 
@@ -299,11 +320,15 @@ def _apply(shell: PhraseShell, argument: str) -> str:
     if grounding is None:
         return "no grounding loaded: start with 'adverbs repl --model FILE' or use :model FILE"
     if tuple(grounding.axes) != tuple(shell.grammar.axes):
-        return (f"the grounding was fitted for the axes {', '.join(grounding.axes)}, the "
-                f"grammar has {', '.join(shell.grammar.axes)}; :load its grammar or :model "
-                f"another file")
+        return (
+            f"the grounding was fitted for the axes {', '.join(grounding.axes)}, the "
+            f"grammar has {', '.join(shell.grammar.axes)}; :load its grammar or :model "
+            f"another file"
+        )
     try:
-        tau = [float(v) for v in where.replace("[", " ").replace("]", " ").replace(",", " ").split()]
+        tau = [
+            float(v) for v in where.replace("[", " ").replace("]", " ").replace(",", " ").split()
+        ]
     except ValueError:
         return f"TAU must be numbers, got {where.strip()!r}"
     if len(tau) != grounding.n_tau_:
@@ -319,24 +344,38 @@ def _apply(shell: PhraseShell, argument: str) -> str:
         return printing.format_error(phrase, error)
     step = grounding.step(tau, reading.vector)
     moved = ", ".join(f"{t + d:.4g}" for t, d in zip(tau, step))
-    return (f"{reading.meaning} at τ = [{', '.join(f'{t:.4g}' for t in tau)}]: "
-            f"δτ = [{', '.join(f'{d:+.4g}' for d in step)}], τ' = [{moved}]")
+    return (
+        f"{reading.meaning} at τ = [{', '.join(f'{t:.4g}' for t in tau)}]: "
+        f"δτ = [{', '.join(f'{d:+.4g}' for d in step)}], τ' = [{moved}]"
+    )
 
 
 for _name, _function, _usage, _summary in [
     ("help", _help, ":help [COMMAND]", "list the commands, or explain one"),
     ("axes", _axes, ":axes", "list the axes with their pole words"),
-    ("lexicon", _lexicon, ":lexicon [WORD]",
-     "list the lexicon entries (or those containing WORD) with category, meaning, file:line"),
+    (
+        "lexicon",
+        _lexicon,
+        ":lexicon [WORD]",
+        "list the lexicon entries (or those containing WORD) with category, meaning, file:line",
+    ),
     ("derivations", _derivations, ":derivations [on|off]", "show or hide derivations"),
     ("json", _json, ":json [on|off]", "answer phrases with JSON objects, as 'parse --json'"),
     ("grammar", _grammar, ":grammar", "show the current grammar"),
     ("load", _load, ":load NAME|PATH", "switch to another grammar (by name or file)"),
     ("extend", _extend, ":extend PATH", "load an extra axis file over the current grammar"),
-    ("model", _model, ":model [FILE]",
-     "load a grounding saved by 'adverbs fit' (or show the one loaded)"),
-    ("apply", _apply, ":apply PHRASE at TAU",
-     "show the step δτ the grounding gives for PHRASE at the task parameter TAU"),
+    (
+        "model",
+        _model,
+        ":model [FILE]",
+        "load a grounding saved by 'adverbs fit' (or show the one loaded)",
+    ),
+    (
+        "apply",
+        _apply,
+        ":apply PHRASE at TAU",
+        "show the step δτ the grounding gives for PHRASE at the task parameter TAU",
+    ),
     ("quit", _quit, ":quit", "leave (end of input does too)"),
 ]:
     PhraseShell.register_command(_name, _function, usage=_usage, summary=_summary)

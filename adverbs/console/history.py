@@ -37,8 +37,9 @@ def load_history(readline, path: str | os.PathLike[str] | None) -> None:
         pass
 
 
-def save_history(readline, path: str | os.PathLike[str] | None,
-                 length: int = HISTORY_LENGTH) -> bool:
+def save_history(
+    readline, path: str | os.PathLike[str] | None, length: int = HISTORY_LENGTH
+) -> bool:
     """Replace ``path`` with the last ``length`` lines of ``readline``'s history.
 
     Readline writes its own format (GNU readline and libedit differ) only to a named file, so

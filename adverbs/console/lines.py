@@ -3,11 +3,11 @@
 ``adverbs repl`` and the prompts of ``adverbs teach`` and ``adverbs label`` read through
 :class:`LineReader`. In a terminal the line is read through GNU readline (or libedit): the arrow
 keys edit the line and walk the history, Tab completes, and the history is kept across sessions
-in ``~/.adverbs_history`` (:mod:`adverbs.console.history`; ``$ADVERBS_HISTORY`` names another file, an
-empty value keeps none), saved after every line so that an interrupted session keeps it.
-Without a terminal (piped or redirected input, as in a scripted session) no prompt is written,
-nothing is echoed, and the end of input is an ordinary return value, so the same code serves a
-person and a script.
+in ``~/.adverbs_history`` (:mod:`adverbs.console.history`; ``$ADVERBS_HISTORY`` names another file,
+an empty value keeps none), saved after every line so that an interrupted session keeps it. Without
+a terminal (piped or redirected input, as in a scripted session) no prompt is written, nothing is
+echoed, and the end of input is an ordinary return value, so the same code serves a person and a
+script.
 
 Input is UTF-8 whatever the locale says: a piped line is read as bytes up to a line feed (the
 one line end of every file the toolkit reads) and decoded strictly, and a line that is not
@@ -26,15 +26,22 @@ from __future__ import annotations
 
 import os
 import sys
+from collections.abc import Callable, Iterable
 from pathlib import Path
-from typing import IO, Callable, Iterable
+from typing import IO
 
-from adverbs.errors import AdverbError
 from adverbs.console.history import HISTORY_LENGTH, history_path, load_history, save_history
 from adverbs.console.printing import escape_controls
+from adverbs.errors import AdverbError
 
-__all__ = ["LineReader", "UndecodableLineError", "EscapingStream", "is_terminal",
-           "prefix_completion", "setup_readline"]
+__all__ = [
+    "LineReader",
+    "UndecodableLineError",
+    "EscapingStream",
+    "is_terminal",
+    "prefix_completion",
+    "setup_readline",
+]
 
 Completion = Callable[[str, str], list]
 """``completion(text, line_before_cursor)``: the replacements for ``text``, the word being typed
@@ -100,8 +107,9 @@ class UndecodableLineError(AdverbError):
     first byte that cannot be decoded, ``text`` the line with such bytes as ``\\xNN``.
     """
 
-    def __init__(self, line: int | None, column: int | None = None, byte: int | None = None,
-                 text: str = ""):
+    def __init__(
+        self, line: int | None, column: int | None = None, byte: int | None = None, text: str = ""
+    ):
         self.line, self.column, self.byte, self.text = line, column, byte, text
         where = "a line typed" if line is None else f"line {line} of the input"
         detail = "" if byte is None else f" (byte 0x{byte:02x} at column {column})"
@@ -114,8 +122,9 @@ def _decoded(raw: bytes, number: int) -> str:
         return raw.decode("utf-8")
     except UnicodeDecodeError as error:
         column = len(raw[: error.start].decode("utf-8", "replace")) + 1
-        raise UndecodableLineError(number, column, raw[error.start],
-                                   raw.decode("utf-8", "backslashreplace")) from None
+        raise UndecodableLineError(
+            number, column, raw[error.start], raw.decode("utf-8", "backslashreplace")
+        ) from None
 
 
 def _without_line_end(raw):
@@ -185,14 +194,19 @@ class LineReader:
         self.words = sorted(set(words))
         self.history_path = Path(history_path) if history_path else None
         if interactive is None:
-            interactive = (self.stdin is sys.stdin and self.stdout is sys.stdout
-                           and is_terminal(self.stdin) and is_terminal(self.stdout))
+            interactive = (
+                self.stdin is sys.stdin
+                and self.stdout is sys.stdout
+                and is_terminal(self.stdin)
+                and is_terminal(self.stdout)
+            )
         self.interactive = interactive
         self.lines_read = 0
         self._readline = None
         if self.interactive:
-            self._readline = setup_readline(completion or prefix_completion(self.words),
-                                            delimiters, self.history_file)
+            self._readline = setup_readline(
+                completion or prefix_completion(self.words), delimiters, self.history_file
+            )
 
     @property
     def history_file(self) -> Path | None:

@@ -38,19 +38,17 @@ from __future__ import annotations
 import json
 import os
 import re
+from collections.abc import Sequence
 from fractions import Fraction
-from typing import Sequence
 
-from adverbs.language.derivation import describe_meaning
 from adverbs.errors import AdverbError, AmbiguousPhraseError
-
+from adverbs.language.derivation import describe_meaning
 
 # Terminal safety ----------------------------------------------------------------------------
 
 # C0 controls but tab and line feed, DEL, C1, the bidirectional marks, embeddings, overrides
 # and isolates, and the line and paragraph separators.
-_CONTROLS = re.compile("[\x00-\x08\x0b-\x1f\x7f-\x9f\u061c\u200e\u200f\u2028-\u202e"
-                       "\u2066-\u2069]")
+_CONTROLS = re.compile("[\x00-\x08\x0b-\x1f\x7f-\x9f\u061c\u200e\u200f\u2028-\u202e\u2066-\u2069]")
 
 
 def _escape(match: re.Match) -> str:
@@ -71,10 +69,13 @@ def escape_controls(text: str) -> str:
 
 # Numbers ------------------------------------------------------------------------------------
 
+
 def fraction_text(value) -> str:
     """``1/3``, ``-3``, ``9/2``: an exact value as text."""
     value = Fraction(value)
-    return str(value.numerator) if value.denominator == 1 else f"{value.numerator}/{value.denominator}"
+    return (
+        str(value.numerator) if value.denominator == 1 else f"{value.numerator}/{value.denominator}"
+    )
 
 
 def json_number(value) -> int | float:
@@ -84,6 +85,7 @@ def json_number(value) -> int | float:
 
 
 # Readings -----------------------------------------------------------------------------------
+
 
 def reading_tokens(reading) -> list:
     """The lexical tokens of a reading, from its derivation's leaves."""
@@ -98,20 +100,26 @@ def reading_to_json(grammar, phrase: str, reading) -> dict:
         "axes": list(grammar.axes),
         "raw": [json_number(v) for v in reading.raw],
         "normalized": [float(v) for v in reading.normalized],
-        "exact": {"raw": [fraction_text(v) for v in reading.raw],
-                  "normalized": [fraction_text(v) for v in reading.normalized]},
+        "exact": {
+            "raw": [fraction_text(v) for v in reading.raw],
+            "normalized": [fraction_text(v) for v in reading.normalized],
+        },
         "meaning": reading.meaning,
-        "tokens": [{"text": leaf.text, "column": leaf.column, "category": str(leaf.category)}
-                   for leaf in reading_tokens(reading)],
+        "tokens": [
+            {"text": leaf.text, "column": leaf.column, "category": str(leaf.category)}
+            for leaf in reading_tokens(reading)
+        ],
         "derivation": reading.derivation.to_json(),
     }
 
 
 def error_to_json(phrase: str, error) -> dict:
     """The JSON object of a rejected phrase."""
-    detail = {"type": type(error).__name__,
-              "message": getattr(error, "message", str(error)),
-              "column": getattr(error, "column", None)}
+    detail = {
+        "type": type(error).__name__,
+        "message": getattr(error, "message", str(error)),
+        "column": getattr(error, "column", None),
+    }
     for extra in ("suggestions", "expected"):
         values = getattr(error, extra, None)
         if values:
@@ -129,8 +137,9 @@ def format_vector_table(grammar, reading) -> str:
     rows = [("axis", "raw", "normalized")]
     for axis, raw, normalized in zip(grammar.axes, reading.raw, reading.normalized):
         exact = fraction_text(normalized)
-        shown = exact if Fraction(normalized).denominator == 1 else \
-            f"{exact} = {float(normalized):.3f}"
+        shown = (
+            exact if Fraction(normalized).denominator == 1 else f"{exact} = {float(normalized):.3f}"
+        )
         rows.append((axis, fraction_text(raw), shown))
     return _table(rows, align="<><")
 
@@ -146,7 +155,11 @@ def format_reading(grammar, phrase: str, reading, *, show_derivation: bool = Tru
     parts = [f"phrase: {phrase}", "tokens:", _indent(format_tokens(reading))]
     if show_derivation:
         parts += ["derivation:", _indent(reading.derivation.to_text())]
-    parts += [f"meaning: {reading.meaning}", "vector:", _indent(format_vector_table(grammar, reading))]
+    parts += [
+        f"meaning: {reading.meaning}",
+        "vector:",
+        _indent(format_vector_table(grammar, reading)),
+    ]
     return "\n".join(parts)
 
 
@@ -172,8 +185,9 @@ def format_error(phrase: str, error) -> str:
     return "\n".join(lines)
 
 
-def answer_phrase(grammar, phrase: str, *, as_json: bool, show_derivation: bool = True
-                  ) -> tuple[str, bool]:
+def answer_phrase(
+    grammar, phrase: str, *, as_json: bool, show_derivation: bool = True
+) -> tuple[str, bool]:
     """Parse one phrase; return the text to print and whether it was accepted (the answer of
     ``adverbs parse`` and of the REPL to a phrase).
 
@@ -184,12 +198,12 @@ def answer_phrase(grammar, phrase: str, *, as_json: bool, show_derivation: bool 
         readings = grammar.parse_all(phrase)
         if len(readings) > 1:
             raise AmbiguousPhraseError(
-                f"{len(readings)} readings with different meanings", phrase, 1, readings)
+                f"{len(readings)} readings with different meanings", phrase, 1, readings
+            )
         reading = readings[0] if readings else grammar.parse(phrase)
     except AmbiguousPhraseError as error:
         if as_json:
-            return json.dumps(ambiguity_to_json(grammar, phrase, error),
-                              ensure_ascii=False), False
+            return json.dumps(ambiguity_to_json(grammar, phrase, error), ensure_ascii=False), False
         return format_ambiguity(grammar, phrase, error, show_derivation=show_derivation), False
     except AdverbError as error:
         if as_json:
@@ -202,24 +216,31 @@ def answer_phrase(grammar, phrase: str, *, as_json: bool, show_derivation: bool 
 
 # Grammars -----------------------------------------------------------------------------------
 
+
 def format_grammar_line(grammar) -> str:
-    axes = ", ".join(f"{axis} ({grammar.poles[axis][0]}/{grammar.poles[axis][1]})"
-                     for axis in grammar.axes)
+    axes = ", ".join(
+        f"{axis} ({grammar.poles[axis][0]}/{grammar.poles[axis][1]})" for axis in grammar.axes
+    )
     return f"grammar {grammar.name}: axes {axes}"
 
 
 def grammar_to_json(grammar) -> dict:
-    return {"name": grammar.name, "axes": list(grammar.axes),
-            "poles": {axis: list(grammar.poles[axis]) for axis in grammar.axes},
-            "verbs": list(grammar.verbs)}
+    return {
+        "name": grammar.name,
+        "axes": list(grammar.axes),
+        "poles": {axis: list(grammar.poles[axis]) for axis in grammar.axes},
+        "verbs": list(grammar.verbs),
+    }
 
 
 def format_grammar_list(grammars: Sequence) -> str:
     lines = []
     for grammar in grammars:
         lines.append(grammar.name)
-        axes = ", ".join(f"{axis} (+{grammar.poles[axis][0]} / -{grammar.poles[axis][1]})"
-                         for axis in grammar.axes)
+        axes = ", ".join(
+            f"{axis} (+{grammar.poles[axis][0]} / -{grammar.poles[axis][1]})"
+            for axis in grammar.axes
+        )
         lines.append(f"  axes:  {axes}")
         lines.append(f"  verbs: {', '.join(grammar.verbs) if grammar.verbs else '(none)'}")
     return "\n".join(lines)
@@ -265,12 +286,15 @@ def load_with_extras(load_grammar, spec: str, extras: Sequence[str]):
 
 # Layout -------------------------------------------------------------------------------------
 
+
 def _table(rows, align: str) -> str:
     widths = [max(len(row[i]) for row in rows) for i in range(len(rows[0]))]
     lines = []
     for row in rows:
-        cells = [cell.rjust(width) if how == ">" else cell.ljust(width)
-                 for cell, width, how in zip(row, widths, align)]
+        cells = [
+            cell.rjust(width) if how == ">" else cell.ljust(width)
+            for cell, width, how in zip(row, widths, align)
+        ]
         lines.append("  ".join(cells).rstrip())
     return "\n".join(lines)
 

@@ -18,11 +18,11 @@ A word list holds bare words or quoted phrases (``"to the left"``, ``","``). A m
 integer or a fraction such as ``1/2``, negative for a word that flips the direction such as
 "too" or "less"), ``{verb}`` (a skill verb), ``{conj}`` (a coordinator), ``{contrast}`` ("not"
 in "higher, not lower") and ``{frame}`` ("it was" before a description). The same words may
-have entries of several categories; the parser picks one by context (see :mod:`adverbs.parsing.table`).
-An entry of words that an earlier file (the core, say) already has adds a category to them;
-``override`` replaces the earlier entries instead. The file is read by a small LALR
-meta-grammar, so a malformed line gets a :class:`~adverbs.errors.GrammarFileError` naming the
-file, line, column and what was expected.
+have entries of several categories; the parser picks one by context (see
+:mod:`adverbs.parsing.table`). An entry of words that an earlier file (the core, say) already has
+adds a category to them; ``override`` replaces the earlier entries instead. The file is read by a
+small LALR meta-grammar, so a malformed line gets a :class:`~adverbs.errors.GrammarFileError` naming
+the file, line, column and what was expected.
 """
 
 from __future__ import annotations
@@ -34,8 +34,8 @@ from pathlib import Path
 from lark import Lark, Token, Tree
 from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken
 
-from adverbs.language.categories import Category
 from adverbs.errors import CategorySyntaxError, GrammarFileError
+from adverbs.language.categories import Category
 
 META_GRAMMAR = r"""
 start: _NL* (statement _NL+)* statement?
@@ -142,7 +142,9 @@ def _file_error(error: UnexpectedInput, text: str, path: str) -> GrammarFileErro
     line, column = getattr(error, "line", 0), getattr(error, "column", 0)
     if isinstance(error, UnexpectedCharacters):
         expected = _readable(error.allowed or ())
-        found = repr(text[error.pos_in_stream]) if error.pos_in_stream < len(text) else "end of file"
+        found = (
+            repr(text[error.pos_in_stream]) if error.pos_in_stream < len(text) else "end of file"
+        )
         message = f"unexpected character {found}"
     elif isinstance(error, UnexpectedToken):
         expected = _readable(error.expected)
@@ -225,7 +227,14 @@ def _statement(node: Tree, path: str) -> Statement:
         terms = []
         for term in children[-1].children:
             name, number = term.children
-            terms.append((str(name), None if number is None else _number(number, path), name.line, name.column))
+            terms.append(
+                (
+                    str(name),
+                    None if number is None else _number(number, path),
+                    name.line,
+                    name.column,
+                )
+            )
         values = (tuple(text for text, _, _ in phrases), category, tuple(terms))
         line, column = phrases[0][1], phrases[0][2]
         if kind == "override":

@@ -1,4 +1,5 @@
-"""Finding grammar files (shipped ones by name, others by path) and reading them with their includes.
+"""Finding grammar files (shipped ones by name, others by path) and reading them with their
+includes.
 
 Includes are followed with an explicit stack, never by recursion, and at most
 :data:`MAX_INCLUDE_DEPTH` deep, so a chain of a thousand files is refused at the include that
@@ -62,15 +63,22 @@ def resolve(name_or_path, relative_to: Path | None = None) -> Path:
 
 def _included(statement: Statement, path: Path, depth: int) -> Path:
     if depth >= MAX_INCLUDE_DEPTH:
-        raise GrammarFileError(f"includes nest more than {MAX_INCLUDE_DEPTH} files deep",
-                               statement.path, statement.line, statement.column,
-                               (f"at most {MAX_INCLUDE_DEPTH} nested includes",))
+        raise GrammarFileError(
+            f"includes nest more than {MAX_INCLUDE_DEPTH} files deep",
+            statement.path,
+            statement.line,
+            statement.column,
+            (f"at most {MAX_INCLUDE_DEPTH} nested includes",),
+        )
     try:
         return resolve(statement.values[0], path)
     except FileNotFoundError:
         raise GrammarFileError(
             f"no grammar file named {statement.values[0]!r} (neither shipped nor beside this file)",
-            statement.path, statement.line, statement.column, ("a shipped grammar name or a path",),
+            statement.path,
+            statement.line,
+            statement.column,
+            ("a shipped grammar name or a path",),
         ) from None
 
 

@@ -16,17 +16,44 @@ from dataclasses import dataclass, field
 from fractions import Fraction
 from pathlib import Path
 
-from adverbs.language.categories import (
-    ADVERB, CONJ, CONTRAST, DESCRIPTION, FRAME, POSITIVE, Atom, Category, Functor, S, is_adverb,
-)
 from adverbs.errors import GrammarFileError
 from adverbs.grammar.files import Statement
-from adverbs.grammar.includes import CORE_NAME, GRAMMAR_SUFFIX, read_statements, resolve, shipped_directory, shipped_names
+from adverbs.grammar.includes import (
+    CORE_NAME,
+    GRAMMAR_SUFFIX,
+    read_statements,
+    resolve,
+    shipped_directory,
+    shipped_names,
+)
 from adverbs.grammar.overlaps import refuse_hidden_readings
+from adverbs.language.categories import (
+    ADVERB,
+    CONJ,
+    CONTRAST,
+    DESCRIPTION,
+    FRAME,
+    POSITIVE,
+    Atom,
+    Category,
+    Functor,
+    S,
+    is_adverb,
+)
 from adverbs.language.semantics import Scale, Shift, Skill, Word
 
-__all__ = ["Entry", "Lexicon", "assemble", "resolve", "shipped_names", "shipped_directory", "words_of",
-           "read_statements", "GRAMMAR_SUFFIX", "CORE_NAME"]
+__all__ = [
+    "Entry",
+    "Lexicon",
+    "assemble",
+    "resolve",
+    "shipped_names",
+    "shipped_directory",
+    "words_of",
+    "read_statements",
+    "GRAMMAR_SUFFIX",
+    "CORE_NAME",
+]
 
 MAX_ENTRY_WORDS = 16
 LEXICAL_ADVERB_FEATURES = frozenset({None, POSITIVE, DESCRIPTION})
@@ -91,8 +118,12 @@ def is_scale_category(category: Category) -> bool:
     return is_scale_category(category.result) and is_scale_category(category.argument)
 
 
-_WORD_KINDS = {"verb": ((S,), Skill), "conj": ((CONJ,), Word), "contrast": ((CONTRAST, CONTRAST / CONTRAST), Word),
-               "frame": ((FRAME,), Word)}
+_WORD_KINDS = {
+    "verb": ((S,), Skill),
+    "conj": ((CONJ,), Word),
+    "contrast": ((CONTRAST, CONTRAST / CONTRAST), Word),
+    "frame": ((FRAME,), Word),
+}
 
 
 def _meaning(statement: Statement, category: Category, terms, axes: dict[str, int]):
@@ -102,13 +133,22 @@ def _meaning(statement: Statement, category: Category, terms, axes: dict[str, in
     if len(heads) == 1 and heads[0] in _WORD_KINDS and terms[0][1] is None:
         kind = heads[0]
         wanted, make = _WORD_KINDS[kind]
-        meaning, fits, want = make(statement.values[0][0]), category in wanted, " or ".join(map(str, wanted))
+        meaning, fits, want = (
+            make(statement.values[0][0]),
+            category in wanted,
+            " or ".join(map(str, wanted)),
+        )
     elif heads == ["scale"]:
         value = terms[0][1]
         if value is None or value == 0:
-            raise GrammarFileError("a scale needs a non-zero number such as 1/2 (or -1 for a word "
-                                   "that flips the direction)", path, terms[0][2], terms[0][3],
-                                   ("a non-zero number",))
+            raise GrammarFileError(
+                "a scale needs a non-zero number such as 1/2 (or -1 for a word "
+                "that flips the direction)",
+                path,
+                terms[0][2],
+                terms[0][3],
+                ("a non-zero number",),
+            )
         kind, meaning = "degree", Scale(value.numerator, value.denominator)
         fits = is_scale_category(category)
         want = r"(S\S)/(S\S), (S\S)[m]\(S\S) or (S\S)[d]/(S\S)[p]"
@@ -117,17 +157,29 @@ def _meaning(statement: Statement, category: Category, terms, axes: dict[str, in
         known = tuple(axes) + ("scale", "verb", "conj", "contrast", "frame")
         for name, number, line, column in terms:
             if name not in axes:
-                raise GrammarFileError(f"unknown axis or meaning {name!r} (known: {', '.join(known)})",
-                                       path, line, column, known)
+                raise GrammarFileError(
+                    f"unknown axis or meaning {name!r} (known: {', '.join(known)})",
+                    path,
+                    line,
+                    column,
+                    known,
+                )
             if number is None:
-                raise GrammarFileError(f"axis {name!r} needs a signed amount such as +2", path, line,
-                                       column + len(name), ("a number such as +2",))
+                raise GrammarFileError(
+                    f"axis {name!r} needs a signed amount such as +2",
+                    path,
+                    line,
+                    column + len(name),
+                    ("a number such as +2",),
+                )
             values[axes[name]] += number
         kind, meaning = "adverb", Shift.from_fractions(values)
         fits = is_adverb(category) and category.feature in LEXICAL_ADVERB_FEATURES
         want = r"S\S, (S\S)[p] or (S\S)[d]"
     if not fits:
-        raise _fault(statement, f"a {kind} entry needs a category like {want}, not {category}", (want,))
+        raise _fault(
+            statement, f"a {kind} entry needs a category like {want}, not {category}", (want,)
+        )
     return kind, meaning
 
 
@@ -155,14 +207,22 @@ def _settings(statements, paths):
         elif statement.kind == "start_categories":
             for category in statement.values:
                 if not (isinstance(category, Atom) or is_adverb_category(category)):
-                    raise _fault(statement, f"a start category must be a skill category such as S or an "
-                                            f"adverb category such as S\\S, not {category}", ("S", "S\\S"))
+                    raise _fault(
+                        statement,
+                        f"a start category must be a skill category such as S or an "
+                        f"adverb category such as S\\S, not {category}",
+                        ("S", "S\\S"),
+                    )
             start.extend(c for c in statement.values if c not in start)
         elif statement.kind == "coordinate":
             for category in statement.values:
                 if not is_adverb_category(category):
-                    raise _fault(statement, f"coordination adds displacements, so it joins adverb categories "
-                                            f"such as S\\S, not {category}", ("S\\S",))
+                    raise _fault(
+                        statement,
+                        f"coordination adds displacements, so it joins adverb categories "
+                        f"such as S\\S, not {category}",
+                        ("S\\S",),
+                    )
             coordinable.extend(c for c in statement.values if c not in coordinable)
         elif statement.kind == "trailing":
             trailing.extend(t for t in statement.values if t not in trailing)
@@ -182,7 +242,9 @@ def _checked_words(statement: Statement, phrase: str) -> tuple[str, ...]:
     if not words:
         raise _fault(statement, f"the entry {phrase!r} holds no word")
     if len(words) > MAX_ENTRY_WORDS:
-        raise _fault(statement, f"the entry {phrase!r} holds {len(words)} words; at most {MAX_ENTRY_WORDS}")
+        raise _fault(
+            statement, f"the entry {phrase!r} holds {len(words)} words; at most {MAX_ENTRY_WORDS}"
+        )
     return words
 
 
@@ -198,20 +260,32 @@ def _entries(statements, axes, fillers) -> tuple[list[Entry], dict]:
         for phrase in phrases:
             words = _checked_words(statement, phrase)
             here = Skill(" ".join(words)) if kind == "verb" else meaning
-            entry = Entry(words, category, here, (statement.path, statement.line), kind, statement.column)
+            entry = Entry(
+                words, category, here, (statement.path, statement.line), kind, statement.column
+            )
             if words in fillers:
-                raise _fault(statement, f"{entry.text!r} is both a filler "
-                                        f"({fillers[words].path}:{fillers[words].line}) and an entry")
+                raise _fault(
+                    statement,
+                    f"{entry.text!r} is both a filler "
+                    f"({fillers[words].path}:{fillers[words].line}) and an entry",
+                )
             if override:
                 if words not in by_words:
-                    raise _fault(statement, f"override: no earlier entry for {entry.text!r} to replace")
+                    raise _fault(
+                        statement, f"override: no earlier entry for {entry.text!r} to replace"
+                    )
                 if any(e.source[0] != statement.path for e in by_words[words]):
-                    entries = [e for e in entries if e.words != words or e.source[0] == statement.path]
+                    entries = [
+                        e for e in entries if e.words != words or e.source[0] == statement.path
+                    ]
                     by_words[words] = [e for e in by_words[words] if e.source[0] == statement.path]
             for other in by_words.get(words, ()):
                 if other.category == category:
-                    raise _fault(statement, f"conflicting entries for {entry.text!r}: {other.describe()} "
-                                            f"and {entry.describe()}")
+                    raise _fault(
+                        statement,
+                        f"conflicting entries for {entry.text!r}: {other.describe()} "
+                        f"and {entry.describe()}",
+                    )
             by_words.setdefault(words, []).append(entry)
             entries.append(entry)
     return entries, by_words
@@ -223,10 +297,16 @@ def _check_poles(poles, axes, by_words) -> None:
             index = axes[axis]
             adverbs = [e for e in by_words.get(words_of(word), ()) if e.category == ADVERB]
             entry = adverbs[0] if adverbs else None
-            if entry is None or entry.meaning.numerators[index] * sign <= 0 or sum(
-                    1 for n in entry.meaning.numerators if n) != 1:
-                raise _fault(statement, f"pole word {word!r} of axis {axis!r} must be an adverb entry (S\\S) "
-                                        f"that moves {'up' if sign > 0 else 'down'} that axis alone")
+            if (
+                entry is None
+                or entry.meaning.numerators[index] * sign <= 0
+                or sum(1 for n in entry.meaning.numerators if n) != 1
+            ):
+                raise _fault(
+                    statement,
+                    f"pole word {word!r} of axis {axis!r} must be an adverb entry (S\\S) "
+                    f"that moves {'up' if sign > 0 else 'down'} that axis alone",
+                )
 
 
 def assemble(paths, foreign_paths=()) -> Lexicon:
@@ -277,8 +357,10 @@ def _foreign_words(paths, own) -> dict[tuple[str, ...], tuple[str, str]]:
             statements, _ = read_statements([path])
         except GrammarFileError:
             continue
-        skill = next((s.values[0] for s in statements if s.kind == "grammar" and s.values[0] != CORE_NAME),
-                     Path(path).stem)
+        skill = next(
+            (s.values[0] for s in statements if s.kind == "grammar" and s.values[0] != CORE_NAME),
+            Path(path).stem,
+        )
         for statement in statements:
             if statement.kind != "entry" or statement.path != str(path):
                 continue
@@ -299,5 +381,7 @@ def _covered(words, own) -> bool:
     reachable = {0}
     for start in range(len(words)):
         if start in reachable:
-            reachable.update(stop for stop in range(start + 1, len(words) + 1) if words[start:stop] in own)
+            reachable.update(
+                stop for stop in range(start + 1, len(words) + 1) if words[start:stop] in own
+            )
     return len(words) in reachable

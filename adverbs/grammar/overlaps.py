@@ -10,8 +10,8 @@ overlapping entries ("go", "go go", ... with 24 words) load at once.
 
 from __future__ import annotations
 
-from adverbs.language.combinators import COMBINATORS
 from adverbs.errors import GrammarFileError
+from adverbs.language.combinators import COMBINATORS
 from adverbs.language.semantics import MeaningError, Scale, Shift
 
 
@@ -107,6 +107,9 @@ def refuse_hidden_readings(by_words: dict, coordinable) -> None:
             entry = entries[0]
             named = "; ".join(part.describe() for part in used)
             raise GrammarFileError(
-                f"the multiword entry {entry.describe()} also reads as {named}: the lexicon is ambiguous",
-                entry.source[0], entry.source[1], entry.column,
+                f"the multiword entry {entry.describe()} also reads as {named}: "
+                "the lexicon is ambiguous",
+                entry.source[0],
+                entry.source[1],
+                entry.column,
             )

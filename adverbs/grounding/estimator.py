@@ -13,8 +13,8 @@ clipped into the box.
 
 :meth:`AdverbGrounding.save` writes a grounding with a named regressor as its recipe (the
 training tuples, the regressor and its seed, the grammar and axes) in the JSON format of
-:mod:`adverbs.grounding.model_file`; :func:`load_grounding` reads one and fits it again, which gives the
-same model. No model file is ever unpickled.
+:mod:`adverbs.grounding.model_file`; :func:`load_grounding` reads one and fits it again, which gives
+the same model. No model file is ever unpickled.
 """
 
 from __future__ import annotations
@@ -22,9 +22,10 @@ from __future__ import annotations
 import numbers
 import platform
 import warnings
+from collections.abc import Sequence
 from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
-from typing import Any, Sequence
+from typing import Any
 
 import numpy as np
 import sklearn
@@ -38,11 +39,26 @@ from sklearn.utils.validation import validate_data
 
 import adverbs.grounding.model_file as model_file
 from adverbs.errors import GroundingError, ModelFileError
-from adverbs.grounding.regressors import (MAX_REFIT_TUPLES, RANDOM_FITS, REGRESSOR_FAILURES, REGRESSORS,
-                                make_regressor, regressor_params)
+from adverbs.grounding.regressors import (
+    MAX_REFIT_TUPLES,
+    RANDOM_FITS,
+    REGRESSOR_FAILURES,
+    REGRESSORS,
+    make_regressor,
+    regressor_params,
+)
 
-__all__ = ["AdverbGrounding", "GroundingError", "ModelFileError", "NotFittedGroundingError",
-           "RefitWarning", "REGRESSORS", "make_regressor", "regressor_params", "load_grounding"]
+__all__ = [
+    "AdverbGrounding",
+    "GroundingError",
+    "ModelFileError",
+    "NotFittedGroundingError",
+    "RefitWarning",
+    "REGRESSORS",
+    "make_regressor",
+    "regressor_params",
+    "load_grounding",
+]
 
 
 class NotFittedGroundingError(GroundingError, NotFittedError):
@@ -51,7 +67,6 @@ class NotFittedGroundingError(GroundingError, NotFittedError):
 
 class RefitWarning(UserWarning):
     """A loaded model file, fitted again, does not give exactly the steps it gave when saved."""
-
 
 
 class AdverbGrounding(RegressorMixin, BaseEstimator):
@@ -85,9 +100,15 @@ class AdverbGrounding(RegressorMixin, BaseEstimator):
         The fitted pipeline (standardised inputs and outputs around the regressor).
     """
 
-    def __init__(self, regressor: str | BaseEstimator = "mlp", low: Sequence[float] | None = None,
-                 high: Sequence[float] | None = None, axes: tuple[str, ...] | None = None,
-                 grammar: str | None = None, random_state: int | None = None) -> None:
+    def __init__(
+        self,
+        regressor: str | BaseEstimator = "mlp",
+        low: Sequence[float] | None = None,
+        high: Sequence[float] | None = None,
+        axes: tuple[str, ...] | None = None,
+        grammar: str | None = None,
+        random_state: int | None = None,
+    ) -> None:
         self.regressor = regressor
         self.low = low
         self.high = high
@@ -106,25 +127,36 @@ class AdverbGrounding(RegressorMixin, BaseEstimator):
         if isinstance(self.regressor, str):
             return make_regressor(self.regressor, self.random_state)
         if not hasattr(self.regressor, "fit") or not hasattr(self.regressor, "predict"):
-            raise GroundingError(f"regressor must be a name or an estimator, got {self.regressor!r}")
+            raise GroundingError(
+                f"regressor must be a name or an estimator, got {self.regressor!r}"
+            )
         return clone(self.regressor)
 
     def _validate(self, X, y=None, fitting: bool = False):
         """``validate_data`` with its errors as :class:`GroundingError` (still ValueErrors)."""
         if issparse(X) or issparse(y):
-            raise GroundingError("AdverbGrounding takes dense arrays, not sparse input: its "
-                                 "inputs are a few dense columns [τ, l]; convert with .toarray()")
+            raise GroundingError(
+                "AdverbGrounding takes dense arrays, not sparse input: its "
+                "inputs are a few dense columns [τ, l]; convert with .toarray()"
+            )
         try:
             if fitting:
                 # Two samples and two columns at least: one task coordinate and one axis.
-                return validate_data(self, X, y, dtype=np.float64, y_numeric=True,
-                                     multi_output=True, ensure_min_samples=2,
-                                     ensure_min_features=2)
+                return validate_data(
+                    self,
+                    X,
+                    y,
+                    dtype=np.float64,
+                    y_numeric=True,
+                    multi_output=True,
+                    ensure_min_samples=2,
+                    ensure_min_features=2,
+                )
             return validate_data(self, X, dtype=np.float64, reset=False)
         except ValueError as error:
             raise GroundingError(str(error)) from None
 
-    def fit(self, X, y) -> "AdverbGrounding":
+    def fit(self, X, y) -> AdverbGrounding:
         """Fit on ``X = [τ, l]`` (shape ``(m, n_tau + n_axes)``) and ``y = δτ`` (``(m, n_tau)``,
         or ``(m,)`` for one task coordinate, which ``predict`` then returns 1-D too)."""
         X, y = self._validate(X, y, fitting=True)
@@ -133,11 +165,13 @@ class AdverbGrounding(RegressorMixin, BaseEstimator):
         if X.shape[1] <= targets.shape[1]:
             raise GroundingError(
                 f"X has {X.shape[1]} feature(s), but a grounding needs the {targets.shape[1]} "
-                f"task coordinate(s) of y plus at least one phrase axis")
+                f"task coordinate(s) of y plus at least one phrase axis"
+            )
         if self.axes is not None and X.shape[1] - targets.shape[1] != len(self.axes):
             raise GroundingError(
                 f"X has {X.shape[1] - targets.shape[1]} phrase columns, the grammar has "
-                f"{len(self.axes)} axes")
+                f"{len(self.axes)} axes"
+            )
         regressor = self._regressor()
         neighbours = getattr(regressor, "n_neighbors", None)
         if isinstance(neighbours, int) and X.shape[0] < neighbours:
@@ -149,8 +183,7 @@ class AdverbGrounding(RegressorMixin, BaseEstimator):
         self.n_tuples_ = X.shape[0]
         self.X_train_, self.y_train_ = X.copy(), y.copy()
         self.model_ = TransformedTargetRegressor(
-            regressor=make_pipeline(StandardScaler(), regressor),
-            transformer=StandardScaler(),
+            regressor=make_pipeline(StandardScaler(), regressor), transformer=StandardScaler()
         )
         try:
             with warnings.catch_warnings():
@@ -178,7 +211,8 @@ class AdverbGrounding(RegressorMixin, BaseEstimator):
     def _check_fitted(self) -> None:
         if not hasattr(self, "model_"):
             raise NotFittedGroundingError(
-                "this AdverbGrounding is not fitted yet: call fit first (or load a model file)")
+                "this AdverbGrounding is not fitted yet: call fit first (or load a model file)"
+            )
 
     def _regressor_name(self) -> str:
         return self.regressor if isinstance(self.regressor, str) else type(self.regressor).__name__
@@ -214,9 +248,11 @@ class AdverbGrounding(RegressorMixin, BaseEstimator):
             delta = np.clip(tau + delta, low, high) - tau
         return delta
 
-    def fit_tuples(self, taus, vectors, deltas) -> "AdverbGrounding":
+    def fit_tuples(self, taus, vectors, deltas) -> AdverbGrounding:
         """Fit on tuples ``(τ, l, δτ)`` given as three arrays."""
-        return self.fit(np.hstack([np.atleast_2d(taus), np.atleast_2d(vectors)]), np.atleast_2d(deltas))
+        return self.fit(
+            np.hstack([np.atleast_2d(taus), np.atleast_2d(vectors)]), np.atleast_2d(deltas)
+        )
 
     def predict(self, X, clip: bool = True) -> np.ndarray:
         """δτ for each row ``[τ, l]`` of ``X``, clipped so that ``τ + δτ`` lies in the task space
@@ -230,19 +266,28 @@ class AdverbGrounding(RegressorMixin, BaseEstimator):
         """Λ(l, τ) for one task parameter and one phrase vector, shape ``(n_tau,)``."""
         self._check_fitted()
         # The hot path of a search: a shape and finiteness check in place of validate_data.
-        row = np.concatenate([np.asarray(tau, dtype=float).ravel(),
-                              np.asarray(vector, dtype=float).ravel()])
+        row = np.concatenate(
+            [np.asarray(tau, dtype=float).ravel(), np.asarray(vector, dtype=float).ravel()]
+        )
         if row.shape[0] != self.n_features_in_:
-            raise GroundingError(f"a step needs {self.n_tau_} task coordinates and "
-                                 f"{self.n_features_in_ - self.n_tau_} phrase values, got "
-                                 f"{np.size(tau)} and {np.size(vector)}")
+            raise GroundingError(
+                f"a step needs {self.n_tau_} task coordinates and "
+                f"{self.n_features_in_ - self.n_tau_} phrase values, got "
+                f"{np.size(tau)} and {np.size(vector)}"
+            )
         if not np.all(np.isfinite(row)):
             raise GroundingError(f"a step needs finite τ and phrase values, got {row.tolist()}")
         return self._steps(row[None, :], clip=True)[0]
 
-    def save(self, path: str | Path, *, phrases: Sequence[str] | None = None,
-             held_out: dict | None = None) -> Path:
-        """Write the grounding's recipe to ``path`` atomically (see :mod:`adverbs.grounding.model_file`).
+    def save(
+        self,
+        path: str | Path,
+        *,
+        phrases: Sequence[str] | None = None,
+        held_out: dict | None = None,
+    ) -> Path:
+        """Write the grounding's recipe to ``path`` atomically (see
+        :mod:`adverbs.grounding.model_file`).
 
         Parameters
         ----------
@@ -259,49 +304,69 @@ class AdverbGrounding(RegressorMixin, BaseEstimator):
         if not isinstance(self.regressor, str):
             raise GroundingError(
                 f"only a grounding with a named regressor ({', '.join(sorted(REGRESSORS))}) "
-                f"can be saved: a model file names its regressor, which is fitted again on load")
+                f"can be saved: a model file names its regressor, which is fitted again on load"
+            )
         seed = self.random_state
         if seed is not None and not isinstance(seed, numbers.Integral):
-            raise GroundingError(f"random_state must be an integer or None to be saved, got {seed!r}")
+            raise GroundingError(
+                f"random_state must be an integer or None to be saved, got {seed!r}"
+            )
         params = regressor_params(self.regressor, seed)
         if seed is None and self.regressor in RANDOM_FITS:
-            raise GroundingError(f"set random_state (an integer) before saving a {self.regressor} "
-                                 f"grounding: loading fits it again, and only a seeded fit gives "
-                                 f"the same model")
+            raise GroundingError(
+                f"set random_state (an integer) before saving a {self.regressor} "
+                f"grounding: loading fits it again, and only a seeded fit gives "
+                f"the same model"
+            )
         most = MAX_REFIT_TUPLES.get(self.regressor, model_file.MAX_PAIRS)
         if self.n_tuples_ > most:
-            raise GroundingError(f"a model file of the {self.regressor} regressor holds at most "
-                                 f"{most} tuples (loading fits them again); this grounding has "
-                                 f"{self.n_tuples_}")
+            raise GroundingError(
+                f"a model file of the {self.regressor} regressor holds at most "
+                f"{most} tuples (loading fits them again); this grounding has "
+                f"{self.n_tuples_}"
+            )
         if phrases is not None and len(phrases) != self.n_tuples_:
             raise GroundingError(f"{len(phrases)} phrases for {self.n_tuples_} training tuples")
         n_tau = self.n_tau_
         targets = self.y_train_.reshape(self.n_tuples_, n_tau)
         pairs = []
         for i, row in enumerate(self.X_train_):
-            pair = {"tau": row[:n_tau].tolist(), "vector": row[n_tau:].tolist(),
-                    "delta": targets[i].tolist()}
+            pair = {
+                "tau": row[:n_tau].tolist(),
+                "vector": row[n_tau:].tolist(),
+                "delta": targets[i].tolist(),
+            }
             if phrases is not None:
                 pair["phrase"] = phrases[i]
             pairs.append(pair)
         try:
-            bounds = {name: None if bound is None else
-                      np.broadcast_to(np.asarray(bound, dtype=float), (n_tau,)).tolist()
-                      for name, bound in (("low", self.low), ("high", self.high))}
+            bounds = {
+                name: None
+                if bound is None
+                else np.broadcast_to(np.asarray(bound, dtype=float), (n_tau,)).tolist()
+                for name, bound in (("low", self.low), ("high", self.high))
+            }
         except ValueError:
-            raise GroundingError(f"low and high must give {n_tau} bounds each, got "
-                                 f"{self.low!r} and {self.high!r}") from None
+            raise GroundingError(
+                f"low and high must give {n_tau} bounds each, got {self.low!r} and {self.high!r}"
+            ) from None
         document = {
             "format": model_file.FORMAT,
             "version": model_file.VERSION,
             "grammar": self.grammar,
             "axes": list(self.axes),
             "task_space": None if self.low is None and self.high is None else bounds,
-            "regressor": {"name": self.regressor, "random_state": None if seed is None else int(seed),
-                          "params": params},
-            "training": {"pairs": pairs, "delta_1d": self.y_train_.ndim == 1,
-                         "sha256": model_file.training_sha256(self.X_train_, self.y_train_),
-                         "fitted_steps": self._predict_standardised(self.X_train_).tolist()},
+            "regressor": {
+                "name": self.regressor,
+                "random_state": None if seed is None else int(seed),
+                "params": params,
+            },
+            "training": {
+                "pairs": pairs,
+                "delta_1d": self.y_train_.ndim == 1,
+                "sha256": model_file.training_sha256(self.X_train_, self.y_train_),
+                "fitted_steps": self._predict_standardised(self.X_train_).tolist(),
+            },
             "versions": _versions(),
         }
         if held_out is not None:
@@ -309,7 +374,9 @@ class AdverbGrounding(RegressorMixin, BaseEstimator):
         try:
             return model_file.write_document(path, document)
         except ModelFileError as error:
-            raise GroundingError(f"cannot save this grounding: {error.key}: {error.message}") from None
+            raise GroundingError(
+                f"cannot save this grounding: {error.key}: {error.message}"
+            ) from None
 
 
 def _installed(distribution: str) -> str:
@@ -320,17 +387,25 @@ def _installed(distribution: str) -> str:
 
 
 def _versions() -> dict[str, str]:
-    return {"adverbs": _installed("adverbs"), "scikit-learn": sklearn.__version__,
-            "numpy": np.__version__, "python": platform.python_version()}
+    return {
+        "adverbs": _installed("adverbs"),
+        "scikit-learn": sklearn.__version__,
+        "numpy": np.__version__,
+        "python": platform.python_version(),
+    }
 
 
 def _fitted_for(grammar: str | None, axes: Sequence[str]) -> str:
-    return (f"the grammar {grammar!r} with axes {tuple(axes)}" if grammar is not None
-            else f"axes {tuple(axes)}")
+    return (
+        f"the grammar {grammar!r} with axes {tuple(axes)}"
+        if grammar is not None
+        else f"axes {tuple(axes)}"
+    )
 
 
-def load_grounding(path: str | Path, grammar: Any = None, axes: Sequence[str] | None = None
-                   ) -> AdverbGrounding:
+def load_grounding(
+    path: str | Path, grammar: Any = None, axes: Sequence[str] | None = None
+) -> AdverbGrounding:
     """Read a model file written by :meth:`AdverbGrounding.save` and fit its recipe again.
 
     Given a grammar (or its ``axes``), refuses a grounding fitted for another grammar or other
@@ -347,48 +422,75 @@ def load_grounding(path: str | Path, grammar: Any = None, axes: Sequence[str] | 
         name = getattr(grammar, "name", None)
         other_grammar = None not in (name, document["grammar"]) and name != document["grammar"]
         if expected != recorded or other_grammar:
-            raise ModelFileError(path, f"the grounding was fitted for "
-                                       f"{_fitted_for(document['grammar'], recorded)}, not for "
-                                       f"{_fitted_for(name, expected)}")
+            raise ModelFileError(
+                path,
+                f"the grounding was fitted for "
+                f"{_fitted_for(document['grammar'], recorded)}, not for "
+                f"{_fitted_for(name, expected)}",
+            )
     # 3. The regressor this version builds under that name must be the one the file records.
     recipe = document["regressor"]
     if recipe["name"] not in REGRESSORS:
-        raise ModelFileError(path, f"unknown regressor {recipe['name']!r}; known regressors: "
-                                   f"{', '.join(sorted(REGRESSORS))}", key="regressor.name")
+        raise ModelFileError(
+            path,
+            f"unknown regressor {recipe['name']!r}; known regressors: "
+            f"{', '.join(sorted(REGRESSORS))}",
+            key="regressor.name",
+        )
     most = MAX_REFIT_TUPLES.get(recipe["name"], model_file.MAX_PAIRS)
     if len(document["training"]["pairs"]) > most:
-        raise ModelFileError(path, f"the {recipe['name']} regressor is fitted again from at most "
-                                   f"{most} pairs, and this file holds "
-                                   f"{len(document['training']['pairs'])}", key="training.pairs")
+        raise ModelFileError(
+            path,
+            f"the {recipe['name']} regressor is fitted again from at most "
+            f"{most} pairs, and this file holds "
+            f"{len(document['training']['pairs'])}",
+            key="training.pairs",
+        )
     current = regressor_params(recipe["name"], recipe["random_state"])
     if recipe["random_state"] is None and recipe["name"] in RANDOM_FITS:
-        raise ModelFileError(path, f"null, but the {recipe['name']} regressor is fitted again to "
-                                   f"the same model only from a seed", key="regressor.random_state")
+        raise ModelFileError(
+            path,
+            f"null, but the {recipe['name']} regressor is fitted again to "
+            f"the same model only from a seed",
+            key="regressor.random_state",
+        )
     for key, value in recipe["params"].items():
         if key in current and current[key] != value:
             raise ModelFileError(
-                path, f"the file's {recipe['name']} regressor has {key}={value!r}, this version "
-                      f"builds it with {key}={current[key]!r}, so fitting it again would give "
-                      f"another model; {model_file.REFIT}", key=f"regressor.params.{key}")
+                path,
+                f"the file's {recipe['name']} regressor has {key}={value!r}, this version "
+                f"builds it with {key}={current[key]!r}, so fitting it again would give "
+                f"another model; {model_file.REFIT}",
+                key=f"regressor.params.{key}",
+            )
     # 4. Fit the recipe again.
     space = document["task_space"] or {"low": None, "high": None}
     grounding = AdverbGrounding(
-        recipe["name"], low=None if space["low"] is None else tuple(space["low"]),
-        high=None if space["high"] is None else tuple(space["high"]), axes=recorded,
-        grammar=document["grammar"], random_state=recipe["random_state"])
+        recipe["name"],
+        low=None if space["low"] is None else tuple(space["low"]),
+        high=None if space["high"] is None else tuple(space["high"]),
+        axes=recorded,
+        grammar=document["grammar"],
+        random_state=recipe["random_state"],
+    )
     try:
         grounding.fit(*model_file.training_arrays(document))
     except GroundingError as error:
-        raise ModelFileError(path, f"its training pairs cannot be fitted again ({error})",
-                             key="training.pairs") from None
+        raise ModelFileError(
+            path, f"its training pairs cannot be fitted again ({error})", key="training.pairs"
+        ) from None
     # 5. The same model as the one saved, bit for bit, or a warning saying how far it is off.
     saved = np.array(document["training"]["fitted_steps"], dtype=float)
     refitted = grounding._predict_standardised(grounding.X_train_)
     if not np.array_equal(saved, refitted):
         then = ", ".join(f"{k} {v}" for k, v in document["versions"].items())
         now = ", ".join(f"{k} {v}" for k, v in _versions().items())
-        warnings.warn(RefitWarning(
-            f"{path}: fitted again, the grounding's steps at its training pairs differ from the "
-            f"saved ones by up to {np.max(np.abs(saved - refitted)):.3g} (saved with {then}; "
-            f"here {now})"), stacklevel=2)
+        warnings.warn(
+            RefitWarning(
+                f"{path}: fitted again, the grounding's steps at its training pairs differ "
+                f"from the saved ones by up to {np.max(np.abs(saved - refitted)):.3g} "
+                f"(saved with {then}; here {now})"
+            ),
+            stacklevel=2,
+        )
     return grounding

@@ -1,8 +1,9 @@
 """Model files: a grounding saved as its recipe, in JSON, so that reading one runs no code.
 
 A model file holds what a grounding was fitted on and how, never the fitted objects; loading
-fits the recipe again (:func:`adverbs.grounding.estimator.load_grounding`), which gives the same model.
-Version 2 of the format (adverbs 0.2.0; version 1 files were pickles and are refused unread)::
+fits the recipe again (:func:`adverbs.grounding.estimator.load_grounding`), which gives the same
+model. Version 2 of the format (adverbs 0.2.0; version 1 files were pickles and are refused
+unread)::
 
     {
      "format": "adverbs-grounding",
@@ -27,20 +28,20 @@ Version 2 of the format (adverbs 0.2.0; version 1 files were pickles and are ref
 say what the grounding was fitted for; a grammar of another name or other axes is refused when
 the file is loaded. ``task_space`` (or null; either bound may be null) is the box every
 predicted ``τ + δτ`` is clipped into. ``regressor`` names one of
-:data:`adverbs.grounding.estimator.REGRESSORS` and the seed of its randomness; ``params`` records that
-regressor's parameters (nested estimators and kernels as their ``repr``), and a file whose
-parameters differ from those this version builds is refused, since refitting it would give
-another model. Each pair is one training tuple: the task parameter ``tau``, the phrase's
-normalised ``vector``, the step ``delta`` (δτ) and, when known, the ``phrase`` itself.
-``delta_1d`` says the grounding was fitted on a 1-D target. ``sha256`` is the SHA-256 of the
-training inputs ``[τ, l]`` followed by the targets ``δτ``, as little-endian float64, row by
-row; a file whose pairs do not match it is refused. ``fitted_steps`` are the saved model's
-unclipped steps at the training inputs; with the same libraries the refitted model gives the
-same, bit for bit, and where it does not (another numerical library may round otherwise)
-loading warns with a ``RefitWarning`` saying by how much. The optional ``held_out`` is the
-cross-validated error ``adverbs fit`` measured, beside that of predicting no step; ``versions``
-records the libraries that wrote the file. Numbers are JSON numbers (floats written exactly, as
-Python's ``repr``); NaN and infinities are refused, and so is any key not listed here.
+:data:`adverbs.grounding.estimator.REGRESSORS` and the seed of its randomness; ``params`` records
+that regressor's parameters (nested estimators and kernels as their ``repr``), and a file whose
+parameters differ from those this version builds is refused, since refitting it would give another
+model. Each pair is one training tuple: the task parameter ``tau``, the phrase's normalised
+``vector``, the step ``delta`` (δτ) and, when known, the ``phrase`` itself. ``delta_1d`` says the
+grounding was fitted on a 1-D target. ``sha256`` is the SHA-256 of the training inputs ``[τ, l]``
+followed by the targets ``δτ``, as little-endian float64, row by row; a file whose pairs do not
+match it is refused. ``fitted_steps`` are the saved model's unclipped steps at the training inputs;
+with the same libraries the refitted model gives the same, bit for bit, and where it does not
+(another numerical library may round otherwise) loading warns with a ``RefitWarning`` saying by how
+much. The optional ``held_out`` is the cross-validated error ``adverbs fit`` measured, beside that
+of predicting no step; ``versions`` records the libraries that wrote the file. Numbers are JSON
+numbers (floats written exactly, as Python's ``repr``); NaN and infinities are refused, and so is
+any key not listed here.
 
 Reading is bounded: at most :data:`MAX_FILE_BYTES` bytes, JSON nested at most
 :data:`adverbs.io.bounded_json.MAX_DEPTH` deep, integers of at most
@@ -62,11 +63,17 @@ from typing import Any
 import numpy as np
 
 import adverbs.io.bounded_json as bounded_json
-from adverbs.io.atomic import write_text
 from adverbs.errors import ModelFileError
+from adverbs.io.atomic import write_text
 
-__all__ = ["FORMAT", "VERSION", "read_document", "write_document", "training_sha256",
-           "check_document"]
+__all__ = [
+    "FORMAT",
+    "VERSION",
+    "read_document",
+    "write_document",
+    "training_sha256",
+    "check_document",
+]
 
 FORMAT = "adverbs-grounding"
 VERSION = 2
@@ -104,8 +111,11 @@ def _pickle_protocol(data: bytes) -> int | None:
 
 
 def _label_file(path) -> ModelFileError:
-    return ModelFileError(path, "this is a label file (JSON Lines), not a model file; fit a "
-                                "model on it with 'adverbs fit TASK --labels FILE --out MODEL'")
+    return ModelFileError(
+        path,
+        "this is a label file (JSON Lines), not a model file; fit a "
+        "model on it with 'adverbs fit TASK --labels FILE --out MODEL'",
+    )
 
 
 def _is_label_file(text: str) -> bool:
@@ -130,26 +140,36 @@ def read_document(path: str | Path) -> dict:
     except OSError as exc:
         raise ModelFileError(path, f"cannot read the model file ({exc.strerror})") from None
     if len(data) > MAX_FILE_BYTES:
-        raise ModelFileError(path, f"larger than {MAX_FILE_BYTES // 2**20} MiB, more than any "
-                                   "model file holds")
+        raise ModelFileError(
+            path, f"larger than {MAX_FILE_BYTES // 2**20} MiB, more than any model file holds"
+        )
     # 2. Refuse a pickle before anything could unpickle it, and say why.
     protocol = _pickle_protocol(data)
     if protocol is not None:
         raise ModelFileError(
-            path, f"this looks like a pickle (protocol {protocol or '0 or 1'}); model files are JSON recipes "
-                  f"since {SINCE}, and a pickle is never loaded because unpickling can run code; "
-                  f"{REFIT}")
+            path,
+            f"this looks like a pickle (protocol {protocol or '0 or 1'}); "
+            f"model files are JSON recipes since {SINCE}, and a pickle is never loaded "
+            "because unpickling can run code; "
+            f"{REFIT}",
+        )
     # 3. Text: UTF-8, and a JSON object.
     try:
         text = data.decode("utf-8")
     except UnicodeDecodeError as exc:
         line = data.count(b"\n", 0, exc.start) + 1
         column = exc.start - (data.rfind(b"\n", 0, exc.start) + 1) + 1
-        raise ModelFileError(path, "not UTF-8 text, so not a model file (a model file is the "
-                                   "JSON written by 'adverbs fit')", line=line, column=column) from None
+        raise ModelFileError(
+            path,
+            "not UTF-8 text, so not a model file (a model file is the "
+            "JSON written by 'adverbs fit')",
+            line=line,
+            column=column,
+        ) from None
     if not text.lstrip().startswith("{"):
-        raise ModelFileError(path, "not a model file: a model file is a JSON object written by "
-                                   "'adverbs fit'")
+        raise ModelFileError(
+            path, "not a model file: a model file is a JSON object written by 'adverbs fit'"
+        )
     # 4. Parse with bounded depth and number sizes (oversized numbers become markers).
     try:
         document = bounded_json.loads(text)
@@ -171,8 +191,10 @@ def _dumps(value: Any, indent: int = 0) -> str:
         return compact
     pad = " " * (indent + 1)
     if isinstance(value, dict):
-        items = [f"{pad}{json.dumps(k, ensure_ascii=False)}: {_dumps(v, indent + 1)}"
-                 for k, v in value.items()]
+        items = [
+            f"{pad}{json.dumps(k, ensure_ascii=False)}: {_dumps(v, indent + 1)}"
+            for k, v in value.items()
+        ]
         return "{\n" + ",\n".join(items) + "\n" + " " * indent + "}"
     items = [pad + _dumps(v, indent + 1) for v in value]
     return "[\n" + ",\n".join(items) + "\n" + " " * indent + "]"
@@ -196,6 +218,7 @@ def training_sha256(X: np.ndarray, y: np.ndarray) -> str:
 
 # Checking ------------------------------------------------------------------------------------
 
+
 class _Checker:
     """Checks values of a document, each error naming the file and the key it is about."""
 
@@ -210,18 +233,34 @@ class _Checker:
             return value.what
         if isinstance(value, bool):
             return "true" if value else "false"
-        names = {dict: "an object", list: "a list", str: "text", int: "an integer",
-                 float: "a number", type(None): "null"}
+        names = {
+            dict: "an object",
+            list: "a list",
+            str: "text",
+            int: "an integer",
+            float: "a number",
+            type(None): "null",
+        }
         return names.get(type(value), type(value).__name__)
 
     def show(self, value) -> str:
         """A short text or number as written, anything else by its kind."""
-        if isinstance(value, (int, float, str)) and not isinstance(value, bool) and len(repr(value)) < 40:
+        if (
+            isinstance(value, (int, float, str))
+            and not isinstance(value, bool)
+            and len(repr(value)) < 40
+        ):
             return repr(value)
         return self._kind(value)
 
-    def object(self, value, key: str, required: tuple[str, ...] = (),
-               optional: tuple[str, ...] = (), free: bool = False):
+    def object(
+        self,
+        value,
+        key: str,
+        required: tuple[str, ...] = (),
+        optional: tuple[str, ...] = (),
+        free: bool = False,
+    ):
         """An object holding ``required`` keys and perhaps ``optional`` ones (any, if ``free``)."""
         if not isinstance(value, dict):
             self.fail(key, f"must be an object, got {self._kind(value)}")
@@ -231,8 +270,9 @@ class _Checker:
                 self.fail(f"{where}{name}", "missing")
         unknown = [name for name in value if name not in required + optional]
         if unknown and not free:
-            self.fail(f"{where}{unknown[0]}", "unknown key; expected "
-                      + ", ".join(required + optional))
+            self.fail(
+                f"{where}{unknown[0]}", "unknown key; expected " + ", ".join(required + optional)
+            )
         return value
 
     def text(self, value, key: str, nullable: bool = False):
@@ -257,8 +297,10 @@ class _Checker:
         if not isinstance(value, (int, float)) or isinstance(value, bool):
             self.fail(key, f"must be a number, got {self._kind(value)}")
         if not math.isfinite(value) or abs(value) > MAX_MAGNITUDE:
-            self.fail(key, f"must be a finite number of magnitude at most {MAX_MAGNITUDE:g}, "
-                           f"got {value!r}")
+            self.fail(
+                key,
+                f"must be a finite number of magnitude at most {MAX_MAGNITUDE:g}, got {value!r}",
+            )
         return float(value)
 
     def sequence(self, value, key: str, length: int | None = None, most: int = MAX_COORDINATES):
@@ -291,21 +333,32 @@ class _Checker:
             return self.text(value, key)
         if isinstance(value, (int, float)):
             return self.number(value, key)
-        self.fail(key, f"must be null, true, false, a number, text or a list of those, got "
-                       f"{self._kind(value)}")
+        self.fail(
+            key,
+            f"must be null, true, false, a number, text or a list of those, got "
+            f"{self._kind(value)}",
+        )
 
 
 def check_document(document: dict, path: str | Path) -> dict:
     """Check every key and value of a model file's object; returns it unchanged."""
     check = _Checker(str(path))
-    check.object(document, "", ("format", "version", "grammar", "axes", "task_space", "regressor",
-                                "training", "versions"), ("held_out",))
+    check.object(
+        document,
+        "",
+        ("format", "version", "grammar", "axes", "task_space", "regressor", "training", "versions"),
+        ("held_out",),
+    )
     if document["format"] != FORMAT:
-        check.fail("format", f"must be {FORMAT!r}, got {check.show(document['format'])}; "
-                             "not a model file")
+        check.fail(
+            "format", f"must be {FORMAT!r}, got {check.show(document['format'])}; not a model file"
+        )
     if document["version"] != VERSION or isinstance(document["version"], bool):
-        check.fail("version", f"this version of adverbs reads version {VERSION}, got "
-                              f"{check.show(document['version'])}")
+        check.fail(
+            "version",
+            f"this version of adverbs reads version {VERSION}, got "
+            f"{check.show(document['version'])}",
+        )
     check.text(document["grammar"], "grammar", nullable=True)
     axes = check.sequence(document["axes"], "axes")
     if not axes:
@@ -325,8 +378,9 @@ def check_document(document: dict, path: str | Path) -> dict:
         check.text(name, "regressor.params")
         check.param(value, f"regressor.params.{name}")
 
-    training = check.object(document["training"], "training",
-                            ("pairs", "delta_1d", "sha256", "fitted_steps"))
+    training = check.object(
+        document["training"], "training", ("pairs", "delta_1d", "sha256", "fitted_steps")
+    )
     pairs = check.sequence(training["pairs"], "training.pairs", most=MAX_PAIRS)
     if len(pairs) < 2:
         check.fail("training.pairs", f"a grounding needs at least 2 pairs, got {len(pairs)}")
@@ -342,7 +396,9 @@ def check_document(document: dict, path: str | Path) -> dict:
         check.numbers(pair["delta"], f"{key}.delta", n_tau)
         check.text(pair.get("phrase"), f"{key}.phrase", nullable=True)
     if not isinstance(training["delta_1d"], bool):
-        check.fail("training.delta_1d", f"must be true or false, got {check._kind(training['delta_1d'])}")
+        check.fail(
+            "training.delta_1d", f"must be true or false, got {check._kind(training['delta_1d'])}"
+        )
     if training["delta_1d"] and n_tau != 1:
         check.fail("training.delta_1d", f"true, but each delta holds {n_tau} numbers")
     digest = check.text(training["sha256"], "training.sha256")
@@ -352,16 +408,20 @@ def check_document(document: dict, path: str | Path) -> dict:
     for i, step in enumerate(steps):
         check.numbers(step, f"training.fitted_steps[{i}]", n_tau)
 
-    space = check.object(document["task_space"], "task_space", ("low", "high")) \
-        if document["task_space"] is not None else {"low": None, "high": None}
+    space = (
+        check.object(document["task_space"], "task_space", ("low", "high"))
+        if document["task_space"] is not None
+        else {"low": None, "high": None}
+    )
     low = check.numbers(space["low"], "task_space.low", n_tau, nullable=True)
     high = check.numbers(space["high"], "task_space.high", n_tau, nullable=True)
     if low is not None and high is not None and any(lo > hi for lo, hi in zip(low, high)):
         check.fail("task_space", f"a low bound above its high bound: low {low}, high {high}")
 
     if document.get("held_out") is not None:
-        held = check.object(document["held_out"], "held_out",
-                            ("folds", "mean_abs_error", "no_step_mean_abs_error"))
+        held = check.object(
+            document["held_out"], "held_out", ("folds", "mean_abs_error", "no_step_mean_abs_error")
+        )
         check.integer(held["folds"], "held_out.folds", 2, len(pairs))
         check.numbers(held["mean_abs_error"], "held_out.mean_abs_error", n_tau)
         check.numbers(held["no_step_mean_abs_error"], "held_out.no_step_mean_abs_error", n_tau)
@@ -372,8 +432,11 @@ def check_document(document: dict, path: str | Path) -> dict:
     for name, value in versions.items():
         check.text(value, f"versions.{check.text(name, 'versions')}")
     if training_sha256(*training_arrays(document)) != digest:
-        check.fail("training.sha256", "does not match the training pairs: the file was edited "
-                                      f"or damaged since it was written; {REFIT}")
+        check.fail(
+            "training.sha256",
+            "does not match the training pairs: the file was edited "
+            f"or damaged since it was written; {REFIT}",
+        )
     return document
 
 

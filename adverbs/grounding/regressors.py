@@ -15,8 +15,14 @@ from sklearn.base import BaseEstimator
 
 from adverbs.errors import GroundingError
 
-__all__ = ["REGRESSORS", "REGRESSOR_FAILURES", "RANDOM_FITS", "MAX_REFIT_TUPLES",
-           "make_regressor", "regressor_params"]
+__all__ = [
+    "REGRESSORS",
+    "REGRESSOR_FAILURES",
+    "RANDOM_FITS",
+    "MAX_REFIT_TUPLES",
+    "make_regressor",
+    "regressor_params",
+]
 
 
 def _mlp(random_state):
@@ -25,7 +31,10 @@ def _mlp(random_state):
     # Thirty tuples are few for a network: L-BFGS fits them to convergence, and an L2 penalty
     # of 1 on standardised data keeps the learned step smooth between them.
     return MLPRegressor(
-        hidden_layer_sizes=(50,), solver="lbfgs", alpha=1.0, max_iter=3000,
+        hidden_layer_sizes=(50,),
+        solver="lbfgs",
+        alpha=1.0,
+        max_iter=3000,
         random_state=random_state,
     )
 
@@ -96,7 +105,8 @@ def _param_value(value):
     if isinstance(value, numbers.Real):
         return float(value) if np.isfinite(value) else repr(value)
     if isinstance(value, (tuple, list)) and all(
-            v is None or isinstance(v, (bool, str, numbers.Real)) for v in value):
+        v is None or isinstance(v, (bool, str, numbers.Real)) for v in value
+    ):
         return [_param_value(v) for v in value]
     return repr(value)
 

@@ -14,9 +14,10 @@ import json
 import os
 import secrets
 import stat
+from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
-from typing import Any, BinaryIO, Iterator
+from typing import Any, BinaryIO
 
 __all__ = ["replacing", "write_bytes", "write_text", "write_json"]
 
@@ -76,8 +77,9 @@ def write_text(path: str | os.PathLike[str], text: str) -> None:
     write_bytes(path, text.encode("utf-8"))
 
 
-def write_json(path: str | os.PathLike[str], document: Any, indent: int | None = 1,
-               ensure_ascii: bool = True) -> None:
+def write_json(
+    path: str | os.PathLike[str], document: Any, indent: int | None = 1, ensure_ascii: bool = True
+) -> None:
     """``document`` as JSON and a final newline; ``indent`` and ``ensure_ascii`` as in
     :func:`json.dumps` (``ensure_ascii=False`` writes non-ASCII text as UTF-8)."""
     write_text(path, json.dumps(document, indent=indent, ensure_ascii=ensure_ascii) + "\n")

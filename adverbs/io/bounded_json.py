@@ -34,8 +34,9 @@ class BoundedJSONError(ValueError):
     ``bound`` is true when the text is refused for its nesting, not for its syntax.
     """
 
-    def __init__(self, message: str, line: int | None = None, column: int | None = None,
-                 bound: bool = False):
+    def __init__(
+        self, message: str, line: int | None = None, column: int | None = None, bound: bool = False
+    ):
         self.message = message
         self.line = line
         self.column = column
@@ -62,8 +63,9 @@ def _int(text: str):
 
 def _float(text: str):
     if len(text) > MAX_NUMBER_CHARS:
-        return Unreadable(f"a number written with {len(text)} characters (more than "
-                          f"{MAX_NUMBER_CHARS})")
+        return Unreadable(
+            f"a number written with {len(text)} characters (more than {MAX_NUMBER_CHARS})"
+        )
     return float(text)
 
 
@@ -101,14 +103,19 @@ def loads(text: str, max_depth: int = MAX_DEPTH, non_finite: bool = False) -> An
             depth += 1
             if depth > max_depth:
                 line, column = _position(text, match.start())
-                raise BoundedJSONError(f"JSON nested more than {max_depth} deep", line, column,
-                                       bound=True)
+                raise BoundedJSONError(
+                    f"JSON nested more than {max_depth} deep", line, column, bound=True
+                )
         elif token in "]}":
             depth -= 1
     try:
-        return json.loads(text, parse_int=_int, parse_float=_float,
-                          parse_constant=float if non_finite else _constant,
-                          object_pairs_hook=_unique_keys)
+        return json.loads(
+            text,
+            parse_int=_int,
+            parse_float=_float,
+            parse_constant=float if non_finite else _constant,
+            object_pairs_hook=_unique_keys,
+        )
     except json.JSONDecodeError as exc:
         raise BoundedJSONError(f"not valid JSON ({exc.msg})", exc.lineno, exc.colno) from None
     except _DuplicateKey as exc:
@@ -120,8 +127,10 @@ def loads(text: str, max_depth: int = MAX_DEPTH, non_finite: bool = False) -> An
 _NUMBER_START = re.compile(r"-?(?:(?:0|[1-9][0-9]*)(?:\.[0-9]*)?(?:[eE][+-]?[0-9]*)?)?")
 _NUMBER = re.compile(r"-?(?:0|[1-9][0-9]*)(?:\.[0-9]+)?(?:[eE][+-]?[0-9]+)?")
 _STRING = re.compile(r'"(?:[^"\\\x00-\x1f]|\\["\\/bfnrt]|\\u[0-9a-fA-F]{4})*"')
-_STRING_START = re.compile(r'"(?:[^"\\\x00-\x1f]|\\["\\/bfnrt]|\\u[0-9a-fA-F]{4})*'
-                           r'(?:\\u[0-9a-fA-F]{0,3}|\\)?')
+_STRING_START = re.compile(
+    r'"(?:[^"\\\x00-\x1f]|\\["\\/bfnrt]|\\u[0-9a-fA-F]{4})*'
+    r"(?:\\u[0-9a-fA-F]{0,3}|\\)?"
+)
 _LITERALS = ("true", "false", "null", "NaN", "Infinity", "-Infinity")  # the last three: Python's
 _SPACE = " \t\r\n"
 

@@ -60,7 +60,8 @@ def _check_folder(folder: Path, given: Path, option: str) -> None:
         _probe_folder(where)
     except OSError as error:
         raise OutputPathError(
-            f"{option} {given}: cannot write there: {where}: {_os_reason(error)}") from None
+            f"{option} {given}: cannot write there: {where}: {_os_reason(error)}"
+        ) from None
 
 
 def check_output_file(path: str | os.PathLike[str], option: str) -> Path:
@@ -75,7 +76,8 @@ def check_output_file(path: str | os.PathLike[str], option: str) -> Path:
                 pass
         except OSError as error:
             raise OutputPathError(
-                f"{option} {path}: cannot write there: {_os_reason(error)}") from None
+                f"{option} {path}: cannot write there: {_os_reason(error)}"
+            ) from None
     _check_folder(path.parent, path, option)
     return path
 

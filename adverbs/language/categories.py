@@ -78,24 +78,24 @@ class Category:
     __slots__ = ()
 
     @staticmethod
-    def parse(text: str) -> "Category":
+    def parse(text: str) -> Category:
         """Read a category such as ``(S\\S)/(S\\S)``; slashes associate to the left."""
         return _read(text)
 
     def __repr__(self) -> str:
         return f"Category({str(self)!r})"
 
-    def __truediv__(self, argument: "Category") -> "Functor":
+    def __truediv__(self, argument: Category) -> Functor:
         return Functor(self, FORWARD, argument)
 
-    def __or__(self, argument: "Category") -> "Functor":
+    def __or__(self, argument: Category) -> Functor:
         return Functor(self, BACKWARD, argument)
 
-    def with_feature(self, feature: str | None) -> "Category":
+    def with_feature(self, feature: str | None) -> Category:
         raise NotImplementedError
 
     @property
-    def plain(self) -> "Category":
+    def plain(self) -> Category:
         """The category without its own outermost feature."""
         return self.with_feature(None)
 
@@ -108,7 +108,7 @@ class Atom(Category):
     def __str__(self) -> str:
         return self.name if self.feature is None else f"{self.name}[{self.feature}]"
 
-    def with_feature(self, feature: str | None) -> "Atom":
+    def with_feature(self, feature: str | None) -> Atom:
         return Atom(self.name, feature)
 
     @property
@@ -127,7 +127,7 @@ class Functor(Category):
         text = f"{_operand(self.result)}{self.slash}{_operand(self.argument)}"
         return text if self.feature is None else f"({text})[{self.feature}]"
 
-    def with_feature(self, feature: str | None) -> "Functor":
+    def with_feature(self, feature: str | None) -> Functor:
         return Functor(self.result, self.slash, self.argument, feature)
 
     @property
@@ -156,7 +156,11 @@ def is_adverb(category: Category) -> bool:
 
 def is_modifier(category: Category) -> bool:
     """Whether ``category`` is ``X/X`` or ``X\\X`` (result and argument the same, no feature)."""
-    return isinstance(category, Functor) and category.feature is None and category.result == category.argument
+    return (
+        isinstance(category, Functor)
+        and category.feature is None
+        and category.result == category.argument
+    )
 
 
 def _takes(functor: Functor, argument: Category) -> Category | None:
@@ -165,11 +169,19 @@ def _takes(functor: Functor, argument: Category) -> Category | None:
         return None
     if functor.argument == argument:
         return functor.result
-    if functor.result == argument and argument.feature == MODIFIED and functor.argument == argument.plain:
+    if (
+        functor.result == argument
+        and argument.feature == MODIFIED
+        and functor.argument == argument.plain
+    ):
         # A degree word after the direction also takes a command that has one already.
         return argument
-    if is_modifier(functor) and isinstance(functor.argument, Functor) and argument.feature in PASSED \
-            and argument.plain == functor.argument:
+    if (
+        is_modifier(functor)
+        and isinstance(functor.argument, Functor)
+        and argument.feature in PASSED
+        and argument.plain == functor.argument
+    ):
         return argument
     return None
 
@@ -234,8 +246,11 @@ def _read(text: str) -> Category:
     def fail(expected: str) -> CategorySyntaxError:
         found = text[position] if position < len(text) else "end of category"
         shown = text if len(text) <= 40 else text[:37] + "..."
-        return CategorySyntaxError(f"in category {shown!r}: expected {expected}, found {found!r}",
-                                   offset=position, expected=expected)
+        return CategorySyntaxError(
+            f"in category {shown!r}: expected {expected}, found {found!r}",
+            offset=position,
+            expected=expected,
+        )
 
     def feature() -> str | None:
         nonlocal position
@@ -250,7 +265,7 @@ def _read(text: str) -> Category:
         if position >= len(text) or text[position] != "]":
             raise fail("']'")
         position += 1
-        return text[start:position - 1]
+        return text[start : position - 1]
 
     def add(operand: Category) -> None:
         frame_ = stack[-1]

@@ -18,11 +18,13 @@ raises :class:`~adverbs.language.semantics.MeaningError`.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Callable
 
 from adverbs.language import categories, semantics
-from adverbs.language.categories import CONJ, CONTRAST as CONTRAST_WORD, FRAME as FRAME_WORD, MIXED
+from adverbs.language.categories import CONJ, MIXED
+from adverbs.language.categories import CONTRAST as CONTRAST_WORD
+from adverbs.language.categories import FRAME as FRAME_WORD
 
 
 @dataclass(frozen=True)
@@ -59,21 +61,45 @@ def _contrast_category(children, coordinable):
     return categories.contrast(left, right, coordinable) if middle == CONTRAST_WORD else None
 
 
-FORWARD = Combinator(">", "forward application", 2,
-                     lambda children, coordinable: categories.forward(*children),
-                     lambda meanings, result: semantics.forward_application(*meanings))
-BACKWARD = Combinator("<", "backward application", 2,
-                      lambda children, coordinable: categories.backward(*children),
-                      lambda meanings, result: semantics.backward_application(*meanings))
-COORDINATION = Combinator("<Φ>", "coordination", 3, _coordination_category,
-                          lambda meanings, result: semantics.coordination(
-                              meanings[0], meanings[2], result.feature == MIXED))
-CONTRAST = Combinator("<¬>", "contrast", 3, _contrast_category,
-                      lambda meanings, result: semantics.contrast(meanings[0], meanings[2]))
-FRAMING = Combinator("<F>", "framing", 2,
-                     lambda children, coordinable: categories.frame(children[1])
-                     if children[0] == FRAME_WORD else None,
-                     lambda meanings, result: semantics.framing(*meanings))
+FORWARD = Combinator(
+    ">",
+    "forward application",
+    2,
+    lambda children, coordinable: categories.forward(*children),
+    lambda meanings, result: semantics.forward_application(*meanings),
+)
+BACKWARD = Combinator(
+    "<",
+    "backward application",
+    2,
+    lambda children, coordinable: categories.backward(*children),
+    lambda meanings, result: semantics.backward_application(*meanings),
+)
+COORDINATION = Combinator(
+    "<Φ>",
+    "coordination",
+    3,
+    _coordination_category,
+    lambda meanings, result: semantics.coordination(
+        meanings[0], meanings[2], result.feature == MIXED
+    ),
+)
+CONTRAST = Combinator(
+    "<¬>",
+    "contrast",
+    3,
+    _contrast_category,
+    lambda meanings, result: semantics.contrast(meanings[0], meanings[2]),
+)
+FRAMING = Combinator(
+    "<F>",
+    "framing",
+    2,
+    lambda children, coordinable: (
+        categories.frame(children[1]) if children[0] == FRAME_WORD else None
+    ),
+    lambda meanings, result: semantics.framing(*meanings),
+)
 
 COMBINATORS: tuple[Combinator, ...] = (FORWARD, BACKWARD, COORDINATION, CONTRAST, FRAMING)
 """Every rule of the language, in the order the parse table lists their productions."""

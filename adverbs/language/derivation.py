@@ -105,7 +105,9 @@ class Derivation:
     def _label(self, node) -> str:
         if isinstance(node, Leaf):
             return f'{node.category}  "{node.text}"'
-        return f"{node.category}  {node.rule}  {describe_meaning(node.meaning, self.axes, self.poles)}"
+        return (
+            f"{node.category}  {node.rule}  {describe_meaning(node.meaning, self.axes, self.poles)}"
+        )
 
     def to_text(self) -> str:
         """The tree, one constituent a line, with category, rule symbol and meaning."""
@@ -122,14 +124,25 @@ class Derivation:
         return "\n".join(lines)
 
     def to_json(self) -> dict:
-        """The tree as nested dicts: ``category``, ``rule`` and ``children``, or ``word`` at a leaf."""
+        """The tree as nested dicts: ``category``, ``rule`` and ``children``, or ``word`` at a
+        leaf.
+        """
+
         def convert(node):
             if isinstance(node, Leaf):
-                return {"category": str(node.category), "word": node.text, "column": node.column,
-                        "meaning": describe_meaning(node.meaning, self.axes, self.poles)}
-            return {"category": str(node.category), "rule": node.rule,
+                return {
+                    "category": str(node.category),
+                    "word": node.text,
+                    "column": node.column,
                     "meaning": describe_meaning(node.meaning, self.axes, self.poles),
-                    "children": [convert(child) for child in node.children]}
+                }
+            return {
+                "category": str(node.category),
+                "rule": node.rule,
+                "meaning": describe_meaning(node.meaning, self.axes, self.poles),
+                "children": [convert(child) for child in node.children],
+            }
+
         return convert(self.root)
 
     def __str__(self) -> str:

@@ -20,10 +20,10 @@ Meanings (frozen values; the ``meaning`` of a lexicon entry is one of them):
 :class:`Word`  (``conj``, ``contrast``, ``frame``)
     A word that joins or frames; it denotes nothing of its own.
 
-Semantic functions, one per combinator (see :mod:`adverbs.language.combinators`): forward and backward
-application (``fn(arg)``), :func:`coordination` (the sum, or a restatement), :func:`contrast`
-("higher, not lower" is "higher"), :func:`framing` (a frame adds nothing). A function that finds
-the meanings at odds raises :class:`MeaningError`, naming the child it blames.
+Semantic functions, one per combinator (see :mod:`adverbs.language.combinators`): forward and
+backward application (``fn(arg)``), :func:`coordination` (the sum, or a restatement),
+:func:`contrast` ("higher, not lower" is "higher"), :func:`framing` (a frame adds nothing). A
+function that finds the meanings at odds raises :class:`MeaningError`, naming the child it blames.
 
 :func:`root_shift` turns the meaning of a complete phrase into its displacement, and
 :func:`normalize` is applied to that displacement only, at the root: normalising is not
@@ -57,7 +57,7 @@ class Shift:
     denominator: int = 1
 
     @staticmethod
-    def from_fractions(values) -> "Shift":
+    def from_fractions(values) -> Shift:
         values = [Fraction(value) for value in values]
         denominator = 1
         for value in values:
@@ -72,32 +72,42 @@ class Shift:
     def is_zero(self) -> bool:
         return not any(self.numerators)
 
-    def __add__(self, other: "Shift") -> "Shift":
+    def __add__(self, other: Shift) -> Shift:
         if self.denominator == other.denominator:
-            return Shift(tuple(a + b for a, b in zip(self.numerators, other.numerators)), self.denominator)
+            return Shift(
+                tuple(a + b for a, b in zip(self.numerators, other.numerators)), self.denominator
+            )
         d1, d2 = self.denominator, other.denominator
-        return Shift(tuple(a * d2 + b * d1 for a, b in zip(self.numerators, other.numerators)), d1 * d2)
+        return Shift(
+            tuple(a * d2 + b * d1 for a, b in zip(self.numerators, other.numerators)), d1 * d2
+        )
 
-    def scaled(self, numerator: int, denominator: int) -> "Shift":
+    def scaled(self, numerator: int, denominator: int) -> Shift:
         if denominator < 0:
             numerator, denominator = -numerator, -denominator
         return Shift(tuple(n * numerator for n in self.numerators), self.denominator * denominator)
 
-    def apply(self, skill: "Skill") -> "Skill":
+    def apply(self, skill: Skill) -> Skill:
         """An adverb applied to a skill: the skill with this displacement added."""
         return Skill(skill.verb, self if skill.shift is None else skill.shift + self)
 
-    def is_opposite_of(self, other: "Shift") -> bool:
+    def is_opposite_of(self, other: Shift) -> bool:
         """Whether ``other`` points exactly the other way (a negative multiple of this)."""
         if self.is_zero or other.is_zero:
             return False
-        ratios = {Fraction(b, a) if a else None for a, b in zip(self.numerators, other.numerators) if a or b}
+        ratios = {
+            Fraction(b, a) if a else None
+            for a, b in zip(self.numerators, other.numerators)
+            if a or b
+        }
         return len(ratios) == 1 and None not in ratios and next(iter(ratios)) < 0
 
 
 @dataclass(frozen=True, slots=True)
 class Scale:
-    """A degree word: multiplies a displacement (or another degree word) by ``numerator / denominator``."""
+    """A degree word: multiplies a displacement (or another degree word) by ``numerator /
+    denominator``.
+    """
 
     numerator: int
     denominator: int = 1
@@ -128,7 +138,7 @@ class Word:
     word: str = "and"
 
     def apply(self, other):
-        """"but" before "not": the contrast word it introduces."""
+        """ "but" before "not": the contrast word it introduces."""
         return other
 
 
@@ -152,8 +162,11 @@ def check_restatement(described: Shift, command: Shift) -> None:
     """A command after a description must not contradict it on an axis both name."""
     for d, c in zip(described.numerators, command.numerators):
         if d and c and (d > 0) != (c > 0):
-            raise MeaningError("this contradicts the description before it (a description names what "
-                               "went wrong, so its fix and the command must point the same way)", 2)
+            raise MeaningError(
+                "this contradicts the description before it (a description names what "
+                "went wrong, so its fix and the command must point the same way)",
+                2,
+            )
 
 
 def forward_application(fn, arg):
@@ -181,8 +194,11 @@ def coordination(left, right, mixed: bool = False):
 def contrast(left: Shift, right: Shift) -> Shift:
     """``<¬>``: "X, not Y" is X when Y points exactly the other way."""
     if not left.is_opposite_of(right):
-        raise MeaningError("'X, not Y' needs Y to be the opposite of X (as in 'higher, not lower'); "
-                           "say only which way to go", 2)
+        raise MeaningError(
+            "'X, not Y' needs Y to be the opposite of X (as in 'higher, not lower'); "
+            "say only which way to go",
+            2,
+        )
     return left
 
 
@@ -224,4 +240,6 @@ def root_shift(meaning) -> Shift | None:
 
 def normalize(raw) -> tuple[Fraction, ...]:
     """Raw values divided by 3 and clipped to [-1, 1], per axis (only ever at the root)."""
-    return tuple(max(Fraction(-1), min(Fraction(1), Fraction(value) / SCALE_OF_MAXIMUM)) for value in raw)
+    return tuple(
+        max(Fraction(-1), min(Fraction(1), Fraction(value) / SCALE_OF_MAXIMUM)) for value in raw
+    )

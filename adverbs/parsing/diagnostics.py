@@ -16,20 +16,35 @@ Other refusals say what kind of word fits at the column, with a hint for the usu
 
 from __future__ import annotations
 
-from adverbs.language.categories import (
-    BACKWARD, CONJ, CONTRAST, DESCRIPTION, FRAME, MODIFIED, POSITIVE, S, Functor, is_adverb,
-)
 from adverbs.errors import (
-    ForeignWordError, IncompletePhraseError, PhraseError, UnexpectedWordError, UnknownWordError,
+    ForeignWordError,
+    IncompletePhraseError,
+    PhraseError,
+    UnexpectedWordError,
+    UnknownWordError,
     WrongSkillError,
 )
 from adverbs.grammar.lexicon import is_scale_category
+from adverbs.language.categories import (
+    BACKWARD,
+    CONJ,
+    CONTRAST,
+    DESCRIPTION,
+    FRAME,
+    MODIFIED,
+    POSITIVE,
+    Functor,
+    S,
+    is_adverb,
+)
 from adverbs.language.semantics import Scale, Shift
 from adverbs.parsing.tagging import looks_right
 from adverbs.parsing.tokens import FOREIGN, NUMBER, REFUSED, UNKNOWN
 
-NUMBER_REASON = ("quantities are not part of this language: the paper's scale has no units; say "
-                 "'a little', 'much' or nothing ('a little to the left')")
+NUMBER_REASON = (
+    "quantities are not part of this language: the paper's scale has no units; say "
+    "'a little', 'much' or nothing ('a little to the left')"
+)
 
 
 def kind_name(category) -> str:
@@ -43,8 +58,10 @@ def kind_name(category) -> str:
     if category.plain == S:
         return "a verb"
     if is_adverb(category):
-        return {POSITIVE: "a plain form (after 'too', 'less' or 'not as')",
-                DESCRIPTION: "a description"}.get(category.feature, "an adverb")
+        return {
+            POSITIVE: "a plain form (after 'too', 'less' or 'not as')",
+            DESCRIPTION: "a description",
+        }.get(category.feature, "an adverb")
     if is_scale_category(category):
         if is_adverb(category.argument) and category.argument.feature == POSITIVE:
             return "'too', 'less' or 'not as'"
@@ -70,8 +87,10 @@ def edit_distance(a: str, b: str) -> int:
 
 
 def _flips(entries) -> bool:
-    return any(e.category == CONTRAST or (isinstance(e.meaning, Scale) and e.meaning.value < 0)
-               for e in entries)
+    return any(
+        e.category == CONTRAST or (isinstance(e.meaning, Scale) and e.meaning.value < 0)
+        for e in entries
+    )
 
 
 def _signature(entries):
@@ -98,7 +117,9 @@ def _agree(candidates) -> bool:
 
 
 class Diagnosis:
-    """Builds the error for a refused phrase of ``grammar`` (a :class:`~adverbs.parsing.parser.Grammar`)."""
+    """Builds the error for a refused phrase of ``grammar`` (a
+    :class:`~adverbs.parsing.parser.Grammar`).
+    """
 
     def __init__(self, grammar):
         self.grammar = grammar
@@ -128,8 +149,11 @@ class Diagnosis:
         for index, token in enumerate(tokens):
             if token.kind == UNKNOWN and token.text.lower() in self.entry_words:
                 run = index
-                while run < len(tokens) and tokens[run].kind == UNKNOWN \
-                        and tokens[run].text.lower() in self.entry_words:
+                while (
+                    run < len(tokens)
+                    and tokens[run].kind == UNKNOWN
+                    and tokens[run].text.lower() in self.entry_words
+                ):
                     run += 1
                 if run < len(tokens) and tokens[run].kind in (REFUSED, FOREIGN):
                     return self._fault(text, tokens, run)
@@ -137,8 +161,9 @@ class Diagnosis:
             if token.kind == UNKNOWN and not NUMBER.fullmatch(token.text):
                 # "with more force" on a slide: the word of another skill says more than the
                 # unknown function word before it, unless that word looks like a typo.
-                later = next((k for k in range(index + 1, len(tokens))
-                              if tokens[k].kind == FOREIGN), None)
+                later = next(
+                    (k for k in range(index + 1, len(tokens)) if tokens[k].kind == FOREIGN), None
+                )
                 if later is not None and not self.suggestions(tokens, index, index):
                     return self._fault(text, tokens, later)
             if token.kind in (UNKNOWN, REFUSED, FOREIGN):
@@ -155,16 +180,25 @@ class Diagnosis:
                 return UnknownWordError(f"{token.text!r}: {NUMBER_REASON}", text, token.column)
             return self.unknown(text, tokens, index)
         if token.kind == REFUSED:
-            return UnknownWordError(f"{token.text!r} is not part of this language: {token.detail}",
-                                    text, token.column)
+            return UnknownWordError(
+                f"{token.text!r} is not part of this language: {token.detail}", text, token.column
+            )
         kind, skill = token.detail
         if kind == "verb":
-            return WrongSkillError(f"{token.text!r} is a verb of the skill {skill}, not of {grammar.name}"
-                                   f" (verbs here: {', '.join(grammar.verbs) or 'none'})", text, token.column)
+            return WrongSkillError(
+                f"{token.text!r} is a verb of the skill {skill}, not of {grammar.name}"
+                f" (verbs here: {', '.join(grammar.verbs) or 'none'})",
+                text,
+                token.column,
+            )
         directions = ", ".join(f"{p}/{n}" for p, n in (grammar.poles[a] for a in grammar.axes))
-        return ForeignWordError(f"{token.text!r} belongs to no axis of {grammar.name} (it is a "
-                                f"word of {skill}); say a direction of {grammar.name}: "
-                                f"{directions}", text, token.column)
+        return ForeignWordError(
+            f"{token.text!r} belongs to no axis of {grammar.name} (it is a "
+            f"word of {skill}); say a direction of {grammar.name}: "
+            f"{directions}",
+            text,
+            token.column,
+        )
 
     def unknown(self, text: str, tokens, index: int) -> UnknownWordError:
         """The error for the unknown token at ``index``.
@@ -174,7 +208,11 @@ class Diagnosis:
         words ("to the") is an incomplete entry.
         """
         run = index
-        while run < len(tokens) and tokens[run].kind == UNKNOWN and tokens[run].text.lower() in self.entry_words:
+        while (
+            run < len(tokens)
+            and tokens[run].kind == UNKNOWN
+            and tokens[run].text.lower() in self.entry_words
+        ):
             run += 1
         if run < len(tokens) and tokens[run].kind == UNKNOWN:
             token = tokens[run]
@@ -189,7 +227,9 @@ class Diagnosis:
             return UnknownWordError(message, text, token.column, suggestions)
         token = tokens[index]
         word = token.text.lower()
-        suggestions = [entries[0].text for words, entries in self.classes.items() if word in words][:3]
+        suggestions = [entries[0].text for words, entries in self.classes.items() if word in words][
+            :3
+        ]
         message = f"{token.text!r} is only part of an entry"
         if suggestions:
             message += "; did you mean " + " or ".join(repr(s) for s in suggestions) + "?"
@@ -198,17 +238,27 @@ class Diagnosis:
     def suggestions(self, tokens, start: int, blamed: int) -> list[str]:
         """Entries to suggest for the unknown word at ``blamed`` (its run starts at ``start``)."""
         stop = blamed
-        while stop + 1 < len(tokens) and tokens[stop + 1].kind == UNKNOWN \
-                and tokens[stop + 1].text.lower() in self.entry_words:
+        while (
+            stop + 1 < len(tokens)
+            and tokens[stop + 1].kind == UNKNOWN
+            and tokens[stop + 1].text.lower() in self.entry_words
+        ):
             stop += 1
-        typed = {(first, last): " ".join(t.text.lower() for t in tokens[first:last + 1])
-                 for first in (blamed, start) for last in (blamed, stop)}
+        typed = {
+            (first, last): " ".join(t.text.lower() for t in tokens[first : last + 1])
+            for first in (blamed, start)
+            for last in (blamed, stop)
+        }
         found: dict[str, tuple] = {}
         for (first, last), spelled in typed.items():
             limit = 1 if len(spelled) <= 7 else 2
             for words, entries in self.classes.items():
                 candidate = entries[0].text
-                if candidate in found or _flips(entries) or abs(len(candidate) - len(spelled)) > limit:
+                if (
+                    candidate in found
+                    or _flips(entries)
+                    or abs(len(candidate) - len(spelled)) > limit
+                ):
                     continue
                 if edit_distance(spelled, candidate) > limit:
                     continue
@@ -216,13 +266,15 @@ class Diagnosis:
                     found[candidate] = entries
         if not found or not _agree(found.values()):
             return []
-        return sorted(found, key=lambda c: (min(edit_distance(t, c) for t in typed.values()), c))[:3]
+        return sorted(found, key=lambda c: (min(edit_distance(t, c) for t in typed.values()), c))[
+            :3
+        ]
 
     def _parses_further(self, tokens, first: int, last: int, words) -> bool:
         """Whether the phrase with ``words`` in place of ``tokens[first..last]`` parses, or gets
         past them (up to the next word that is no entry)."""
         payloads = [t.payload if t.kind == "entry" else None for t in tokens]
-        payloads[first:last + 1] = [self.grammar._payloads[words]]
+        payloads[first : last + 1] = [self.grammar._payloads[words]]
         cut = next((i for i, p in enumerate(payloads) if p is None), len(payloads))
         if cut <= first:
             return False
@@ -242,12 +294,26 @@ class Diagnosis:
             kind = kind_name(self.table.terminal_sets[terminal][0])
             words = kinds.setdefault(kind, [])
             words.extend(w for w in self.examples.get(terminal, []) if w not in words)
-        order = ["an adverb", "a degree word", "a description", "'too', 'less' or 'not as'", "a coordinator",
-                 "a degree word after the direction", "'not' before the opposite direction", "a verb"]
-        ranked = sorted((k for k in kinds if not k.startswith("a word such as")),
-                        key=lambda k: order.index(k) if k in order else len(order))
-        described = [f"{kind} such as " + ", ".join(repr(w) for w in kinds[kind][:3]) if kinds[kind] else kind
-                     for kind in ranked[:3]]
+        order = [
+            "an adverb",
+            "a degree word",
+            "a description",
+            "'too', 'less' or 'not as'",
+            "a coordinator",
+            "a degree word after the direction",
+            "'not' before the opposite direction",
+            "a verb",
+        ]
+        ranked = sorted(
+            (k for k in kinds if not k.startswith("a word such as")),
+            key=lambda k: order.index(k) if k in order else len(order),
+        )
+        described = [
+            f"{kind} such as " + ", ".join(repr(w) for w in kinds[kind][:3])
+            if kinds[kind]
+            else kind
+            for kind in ranked[:3]
+        ]
         if end:
             described.append("the end of the phrase")
         return described
@@ -271,15 +337,23 @@ class Diagnosis:
             last = tokens[-1]
             column = min(last.column + len(last.text), max(len(text), 1))
             message = f"the phrase stops after {last.text!r}; expected " + " or ".join(expected)
-            return IncompletePhraseError(message + self._hint(tokens, len(tokens) - 1), text, column, expected)
+            return IncompletePhraseError(
+                message + self._hint(tokens, len(tokens) - 1), text, column, expected
+            )
         token = tokens[position]
-        reason = self.refused.get(tuple(e for e in token.entries[0].words)) if token.entries else None
+        reason = (
+            self.refused.get(tuple(e for e in token.entries[0].words)) if token.entries else None
+        )
         if reason:
-            return UnknownWordError(f"{token.text!r} cannot come here: {reason}", text, token.column)
+            return UnknownWordError(
+                f"{token.text!r} cannot come here: {reason}", text, token.column
+            )
         message = f"{token.text!r} cannot come here"
         if expected:
             message += "; expected " + " or ".join(expected)
-        return UnexpectedWordError(message + self._hint(tokens, position), text, token.column, expected)
+        return UnexpectedWordError(
+            message + self._hint(tokens, position), text, token.column, expected
+        )
 
     def _hint(self, tokens, position: int) -> str:
         """A word on the usual slip behind an error at ``tokens[position]``."""
@@ -288,23 +362,48 @@ class Diagnosis:
         text = token.text
         if position == 1 and FRAME in tokens[0].categories:
             frame = tokens[0].text
-            return f" ({frame!r} describes what happened: follow it with 'too ...' or 'short', e.g. '{frame} too high')"
+            return (
+                f" ({frame!r} describes what happened: follow it with 'too ...' or 'short', "
+                f"e.g. '{frame} too high')"
+            )
         if any(c == FRAME for c in categories):
-            return f" ({text!r} describes what happened: follow it with 'too ...' or 'short', e.g. '{text} too high')"
+            return (
+                f" ({text!r} describes what happened: follow it with 'too ...' or 'short', "
+                f"e.g. '{text} too high')"
+            )
         if any(is_adverb(c) and c.feature == POSITIVE for c in categories) and len(categories) == 1:
-            return f" ({text!r} is said after 'too', 'less' or 'not as': 'too {text}', 'not as {text}')"
-        pre = any(looks_right(c) and is_scale_category(c) and is_adverb(c.argument) and c.argument.feature is None
-                  for c in categories)
-        post = any(isinstance(c, Functor) and c.slash == BACKWARD and is_scale_category(c) for c in categories)
+            return (
+                f" ({text!r} is said after 'too', 'less' or 'not as': "
+                f"'too {text}', 'not as {text}')"
+            )
+        pre = any(
+            looks_right(c)
+            and is_scale_category(c)
+            and is_adverb(c.argument)
+            and c.argument.feature is None
+            for c in categories
+        )
+        post = any(
+            isinstance(c, Functor) and c.slash == BACKWARD and is_scale_category(c)
+            for c in categories
+        )
         pole = self.grammar.poles[self.grammar.axes[0]][0] if self.grammar.axes else "higher"
         if pre and post:
-            return f" ({text!r} goes before the direction, or after it: '{text} {pole}', '{pole} {text}')"
+            return (
+                f" ({text!r} goes before the direction, or after it: "
+                f"'{text} {pole}', '{pole} {text}')"
+            )
         if pre:
             return f" ({text!r} goes before the direction: '{text} {pole}')"
         if post:
             return f" ({text!r} goes after the direction: '{pole} {text}')"
-        describes = any((is_adverb(c) and c.feature == DESCRIPTION) or (
-            is_scale_category(c) and is_adverb(c.result) and c.result.feature == DESCRIPTION) for c in categories)
+        describes = any(
+            (is_adverb(c) and c.feature == DESCRIPTION)
+            or (is_scale_category(c) and is_adverb(c.result) and c.result.feature == DESCRIPTION)
+            for c in categories
+        )
         if describes and position > 0:
-            return " (say what went wrong first, then how to change it: 'too fast, and a bit higher')"
+            return (
+                " (say what went wrong first, then how to change it: 'too fast, and a bit higher')"
+            )
         return ""

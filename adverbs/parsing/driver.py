@@ -10,8 +10,8 @@ Every adverb constituent the categories allow is a scaled lexical adverb, and ev
 - ``None`` for a bare verb, a coordinator, a contrast word or a frame,
 
 and forms the sum once, at the root (:func:`total`). This is the arithmetic of
-:mod:`adverbs.language.semantics` done with small integers; the tests compare the two on every reading.
-The loop mirrors lark's ``ParserState.feed_token`` over the same table (see
+:mod:`adverbs.language.semantics` done with small integers; the tests compare the two on every
+reading. The loop mirrors lark's ``ParserState.feed_token`` over the same table (see
 :mod:`adverbs.parsing.table`), on integer ids instead of names and without building a tree.
 """
 
@@ -23,24 +23,26 @@ from math import gcd
 from adverbs.language.semantics import Restatement, Scale, Shift
 
 # What a reduction does to the values of its children (chosen per production by the table).
-OP_KEEP = 0              # a unit rule: the token's value is the category's value
-OP_SCALE_RIGHT = 1       # degree word, adverb            =>  the adverb scaled
-OP_SCALE_LEFT = 2        # adverb, post-posed degree word =>  the adverb scaled
-OP_ADD_TO_SKILL = 3      # skill, adverb(s)               =>  the skill with the adverb's terms
-OP_SUM = 4               # adverb(s), coordinator, adverb =>  the list of terms
-OP_SCALE_SCALE = 5       # "very", degree word            =>  the degree word scaled
+OP_KEEP = 0  # a unit rule: the token's value is the category's value
+OP_SCALE_RIGHT = 1  # degree word, adverb            =>  the adverb scaled
+OP_SCALE_LEFT = 2  # adverb, post-posed degree word =>  the adverb scaled
+OP_ADD_TO_SKILL = 3  # skill, adverb(s)               =>  the skill with the adverb's terms
+OP_SUM = 4  # adverb(s), coordinator, adverb =>  the list of terms
+OP_SCALE_SCALE = 5  # "very", degree word            =>  the degree word scaled
 OP_SCALE_SCALE_LEFT = 6  # degree word, post-modifier     =>  the degree word scaled
-OP_RESTATE = 7           # description(s), conj, command  =>  a restatement
-OP_CONTRAST = 8          # command, "not", its opposite   =>  the command
-OP_SECOND = 9            # frame, description             =>  the description
-OP_SELECT = 16           # OP_SELECT + k: the k-th of a token's values (one per category)
+OP_RESTATE = 7  # description(s), conj, command  =>  a restatement
+OP_CONTRAST = 8  # command, "not", its opposite   =>  the command
+OP_SECOND = 9  # frame, description             =>  the description
+OP_SELECT = 16  # OP_SELECT + k: the k-th of a token's values (one per category)
 
 FAILED = -1
 """The position :func:`drive` gives for meanings that do not go together ("higher, not left")."""
 
 
 class Restated:
-    """Descriptions and the commands after them, as term lists (see :class:`~adverbs.language.semantics.Restatement`)."""
+    """Descriptions and the commands after them, as term lists (see
+    :class:`~adverbs.language.semantics.Restatement`).
+    """
 
     __slots__ = ("described", "commanded")
 
@@ -51,7 +53,11 @@ class Restated:
 def working_meaning(meaning):
     """The form a lexicon entry's meaning takes inside :func:`drive`."""
     if isinstance(meaning, Shift):
-        return (1, meaning.denominator, tuple((i, n) for i, n in enumerate(meaning.numerators) if n))
+        return (
+            1,
+            meaning.denominator,
+            tuple((i, n) for i, n in enumerate(meaning.numerators) if n),
+        )
     if isinstance(meaning, Scale):
         return (meaning.numerator, meaning.denominator)
     return None
@@ -62,7 +68,10 @@ def total(value, axis_count: int) -> Shift | None:
     if value is None:
         return None
     if value.__class__ is Restated:
-        described, commanded = total(value.described, axis_count), total(value.commanded, axis_count)
+        described, commanded = (
+            total(value.described, axis_count),
+            total(value.commanded, axis_count),
+        )
         return Restatement(described, commanded).shift
     terms = (value,) if value.__class__ is tuple else value
     denominator = 1
@@ -84,7 +93,7 @@ def _signs(value) -> dict[int, int]:
     """The sign of a term or term list on each axis it moves."""
     signs: dict[int, int] = {}
     sums: dict[int, object] = {}
-    for num, den, amounts in ((value,) if value.__class__ is tuple else value):
+    for num, den, amounts in (value,) if value.__class__ is tuple else value:
         for axis, amount in amounts:
             sums[axis] = sums.get(axis, 0) + Fraction(num * amount, den)
     for axis, amount in sums.items():
@@ -202,7 +211,7 @@ def drive(table, tokens):
         # ... pop its children's states (the first child's slot is reused for the result) ...
         size = sizes[rule]
         if size > 1:
-            del states[1 - size:]
+            del states[1 - size :]
         # ... and accept at the start rule, or go to the state the table gives for its origin.
         origin = origins[rule]
         if origin == start_origin:

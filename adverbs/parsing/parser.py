@@ -5,7 +5,8 @@ The pipeline of :meth:`Grammar.parse`:
 1. **Tokens** (:mod:`adverbs.parsing.tokens`). The longest match of the text's pieces against the
    lexicon's words, ignoring case and spacing; nothing is ever skipped. Fillers are dropped,
    and each word's categories are narrowed by the word after it (:mod:`adverbs.parsing.tagging`).
-2. **Derivation** (:mod:`adverbs.parsing.table`, :mod:`adverbs.parsing.driver`). The lexicon's categories are
+2. **Derivation** (:mod:`adverbs.parsing.table`, :mod:`adverbs.parsing.driver`). The lexicon's
+categories are
    closed under the combinators, which gives a context-free grammar whose nonterminals *are*
    categories; lark builds its LALR(1) table with ``strict=True``, so a lexicon whose categories
    would make the grammar ambiguous is refused at load time. The driver runs that table and
@@ -30,17 +31,27 @@ from fractions import Fraction
 
 import numpy as np
 
-from adverbs.language.categories import ADVERB, CONJ, CONTRAST, S
-from adverbs.language.derivation import Derivation, Leaf, describe_meaning
-from adverbs.parsing.diagnostics import Diagnosis
-from adverbs.parsing.driver import FAILED, drive, total, working_meaning
 from adverbs.errors import AdverbError, CancelledPhraseError, ContradictionError, PhraseError
 from adverbs.grammar.lexicon import Lexicon
+from adverbs.language.categories import ADVERB, CONJ, CONTRAST, S
+from adverbs.language.derivation import Derivation, describe_meaning
 from adverbs.language.semantics import SCALE_OF_MAXIMUM, MeaningError, Shift, normalize
+from adverbs.parsing.diagnostics import Diagnosis
+from adverbs.parsing.driver import FAILED, drive, total, working_meaning
 from adverbs.parsing.table import ParseTable
 from adverbs.parsing.tagging import looks_right
 from adverbs.parsing.tokens import (
-    COMMA, CONTRASTING, COORDINATOR, ENTRY, MAX_CHARACTERS, MAX_TOKENS, OTHER, VERB, Token, Tokenizer, tag,
+    COMMA,
+    CONTRASTING,
+    COORDINATOR,
+    ENTRY,
+    MAX_CHARACTERS,
+    MAX_TOKENS,
+    OTHER,
+    VERB,
+    Token,
+    Tokenizer,
+    tag,
 )
 
 __all__ = ["Grammar", "Reading", "RealiseError", "Token", "PhraseTypeError"]
@@ -51,7 +62,7 @@ class Reading:
 
     __slots__ = ("grammar", "phrase", "shift", "_raw", "_derivation")
 
-    def __init__(self, grammar: "Grammar", phrase: str, shift: Shift):
+    def __init__(self, grammar: Grammar, phrase: str, shift: Shift):
         self.grammar = grammar
         self.phrase = phrase
         self.shift = shift
@@ -99,8 +110,10 @@ class Reading:
 
 def _vector(shift: Shift) -> np.ndarray:
     scale = SCALE_OF_MAXIMUM * shift.denominator
-    return np.array([-1.0 if n <= -scale else 1.0 if n >= scale else n / scale for n in shift.numerators],
-                    dtype=np.float64)
+    return np.array(
+        [-1.0 if n <= -scale else 1.0 if n >= scale else n / scale for n in shift.numerators],
+        dtype=np.float64,
+    )
 
 
 class Grammar:
@@ -145,7 +158,9 @@ class Grammar:
         self._end = table.end_terminal
         classes = table.tagger.classes
         self._payloads = {words: self._payload(entries) for words, entries in classes.items()}
-        self._tokens = Tokenizer(lexicon, classes, lambda entries: self._payloads[entries[0].words], self._end)
+        self._tokens = Tokenizer(
+            lexicon, classes, lambda entries: self._payloads[entries[0].words], self._end
+        )
         self._diagnosis = Diagnosis(self)
 
     def _payload(self, entries) -> tuple:
@@ -156,16 +171,26 @@ class Grammar:
         choose = tagger.choose[categories]
 
         def value(terminal):
-            values = [working_meaning(next(e for e in entries if e.category == c).meaning)
-                      for c in tagger.terminal_sets[terminal]]
+            values = [
+                working_meaning(next(e for e in entries if e.category == c).meaning)
+                for c in tagger.terminal_sets[terminal]
+            ]
             return values[0] if len(values) == 1 else tuple(values)
 
         outputs = sorted(set(choose))
         values = {terminal: value(terminal) for terminal in outputs}
         words = entries[0].words
-        role = (COMMA if len(words) == 1 and not words[0].isalnum() and CONJ in categories
-                else COORDINATOR if CONJ in categories
-                else CONTRASTING if CONTRAST in categories else VERB if S in categories else OTHER)
+        role = (
+            COMMA
+            if len(words) == 1 and not words[0].isalnum() and CONJ in categories
+            else COORDINATOR
+            if CONJ in categories
+            else CONTRASTING
+            if CONTRAST in categories
+            else VERB
+            if S in categories
+            else OTHER
+        )
         if len(outputs) == 1:
             return (outputs[0], values[outputs[0]], ENTRY, entries, None, None, role)
         return (-1, None, ENTRY, entries, choose, values, role)
@@ -184,7 +209,9 @@ class Grammar:
         for token in tokens:
             leaf = by_column.get(token.column)
             if leaf is not None and token.entries:
-                token.entry = next((e for e in token.entries if e.category == leaf.category), token.entry)
+                token.entry = next(
+                    (e for e in token.entries if e.category == leaf.category), token.entry
+                )
         return tokens
 
     def _terminals(self, tokens, prefer_right: bool = False) -> list[int]:
@@ -239,7 +266,11 @@ class Grammar:
         if shift is None or shift.is_zero:
             raise CancelledPhraseError(
                 "the phrase asks for no change: its displacement is zero on every axis"
-                if shift is not None else "a verb alone asks for no change", text, 1)
+                if shift is not None
+                else "a verb alone asks for no change",
+                text,
+                1,
+            )
         return shift
 
     def parse(self, text: str) -> Reading:
@@ -277,9 +308,15 @@ class Grammar:
         """A canonical phrase whose raw vector is ``raw`` (ints in -3..3 per axis, not all 0)."""
         values = list(raw)
         if len(values) != len(self.axes):
-            raise RealiseError(f"expected {len(self.axes)} values (axes {', '.join(self.axes)}), got {len(values)}")
-        if any(isinstance(v, bool) or int(v) != v or not -3 <= v <= 3 for v in values) or not any(values):
-            raise RealiseError(f"each value must be an integer in -3..3 and not all zero, got {values}")
+            raise RealiseError(
+                f"expected {len(self.axes)} values (axes {', '.join(self.axes)}), got {len(values)}"
+            )
+        if any(isinstance(v, bool) or int(v) != v or not -3 <= v <= 3 for v in values) or not any(
+            values
+        ):
+            raise RealiseError(
+                f"each value must be an integer in -3..3 and not all zero, got {values}"
+            )
         small = self._degree_word(Fraction(1, 2))
         large = self._degree_word(Fraction(3, 2))
         parts = []
@@ -294,7 +331,11 @@ class Grammar:
 
     def _degree_word(self, value: Fraction) -> str:
         for entry in self.lexicon:
-            if entry.kind == "degree" and entry.meaning.value == value and entry.category == ADVERB / ADVERB:
+            if (
+                entry.kind == "degree"
+                and entry.meaning.value == value
+                and entry.category == ADVERB / ADVERB
+            ):
                 return entry.text
         raise RealiseError(f"the grammar has no degree word of scale {value}")
 

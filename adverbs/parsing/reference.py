@@ -1,16 +1,16 @@
 r"""A small CKY chart parser over a grammar's lexicon: the reference the main parser must match.
 
 It shares nothing with the main parser but the lexicon entries and the combinators of
-:mod:`adverbs.language.combinators` (their category and meaning functions). It does its own reading of
-the text by the rules of the language: lower case, commas as words of their own, trailing
-punctuation dropped, the longest entry or filler first ("a little bit" is one degree word, not
-"a little" and "bit"; the load-time check of :mod:`adverbs.grammar.overlaps` makes sure no entry on its
-own hides another reading), the filler rules (a filler goes, and so does punctuation between it
-and the phrase at the start or end, a coordinator right after leading fillers, a comma before a coordinator or a
-contrast, a verb after a coordinator), and the rule
-for words with several categories (a right-looking category is kept when the next word can
-begin its argument, and then alone; otherwise such categories are dropped), with
-argument-beginnings found by its own closure. Then every span, every split, every pair of signs.
+:mod:`adverbs.language.combinators` (their category and meaning functions). It does its own reading
+of the text by the rules of the language: lower case, commas as words of their own, trailing
+punctuation dropped, the longest entry or filler first ("a little bit" is one degree word, not "a
+little" and "bit"; the load-time check of :mod:`adverbs.grammar.overlaps` makes sure no entry on its
+own hides another reading), the filler rules (a filler goes, and so does punctuation between it and
+the phrase at the start or end, a coordinator right after leading fillers, a comma before a
+coordinator or a contrast, a verb after a coordinator), and the rule for words with several
+categories (a right-looking category is kept when the next word can begin its argument, and then
+alone; otherwise such categories are dropped), with argument-beginnings found by its own closure.
+Then every span, every split, every pair of signs.
 
 It is slow and meant for tests::
 
@@ -26,8 +26,18 @@ from fractions import Fraction
 from itertools import product
 
 from adverbs.language import semantics
-from adverbs.language.categories import CONJ, CONTRAST, DESCRIBED_SKILL, FORWARD, ROOT, S, Functor, is_adverb
-from adverbs.language.combinators import COMBINATORS, FORWARD as FORWARD_APPLICATION
+from adverbs.language.categories import (
+    CONJ,
+    CONTRAST,
+    DESCRIBED_SKILL,
+    FORWARD,
+    ROOT,
+    Functor,
+    S,
+    is_adverb,
+)
+from adverbs.language.combinators import COMBINATORS
+from adverbs.language.combinators import FORWARD as FORWARD_APPLICATION
 
 Sign = tuple  # (category, meaning)
 FILLER = "filler"
@@ -80,7 +90,10 @@ class _Reference:
                 break
         self.begins: dict = {}
         for children in product(sorted(found, key=str), repeat=2):
-            if children[0] in lexical and FORWARD_APPLICATION.categories(children, self.coordinable) is not None:
+            if (
+                children[0] in lexical
+                and FORWARD_APPLICATION.categories(children, self.coordinable) is not None
+            ):
                 self.begins.setdefault(children[0], set()).update(first.get(children[1], ()))
 
     def segmentation(self, words):
@@ -103,13 +116,18 @@ class _Reference:
         def role(item):
             if item == FILLER:
                 return FILLER
-            if len(item[0].words) == 1 and not item[0].words[0].isalnum() and any(e.category == CONJ for e in item):
+            if (
+                len(item[0].words) == 1
+                and not item[0].words[0].isalnum()
+                and any(e.category == CONJ for e in item)
+            ):
                 return ","
             if any(e.category == CONTRAST for e in item):
                 return CONTRAST
             if any(e.category == S for e in item):
                 return S
             return CONJ if any(e.category == CONJ for e in item) else "other"
+
         roles = [role(item) for item in items]
         start, stop, dropped = 0, len(items), False
         while start < stop and roles[start] == FILLER:
@@ -141,11 +159,22 @@ class _Reference:
         signs, following = [None] * len(items), None
         for index in range(len(items) - 1, -1, -1):
             entries = items[index]
-            right = [e for e in entries if isinstance(e.category, Functor) and e.category.slash == FORWARD
-                     and e.category.feature is None]
-            fitting = [e for e in right if following is not None
-                       and any(c in self.begins.get(e.category, ()) for c in following)]
-            chosen = fitting if len(fitting) == 1 else [e for e in entries if e not in right] or right
+            right = [
+                e
+                for e in entries
+                if isinstance(e.category, Functor)
+                and e.category.slash == FORWARD
+                and e.category.feature is None
+            ]
+            fitting = [
+                e
+                for e in right
+                if following is not None
+                and any(c in self.begins.get(e.category, ()) for c in following)
+            ]
+            chosen = (
+                fitting if len(fitting) == 1 else [e for e in entries if e not in right] or right
+            )
             signs[index] = {(e.category, e.meaning) for e in chosen}
             following = {category for category, _ in signs[index]}
         return signs
@@ -161,11 +190,18 @@ class _Reference:
                     for bounds in _splits(i, j, combinator.arity):
                         cells = [list(chart[span]) for span in zip(bounds, bounds[1:])]
                         for parts in product(*cells):
-                            category = combinator.categories(tuple(p[0] for p in parts), self.coordinable)
+                            category = combinator.categories(
+                                tuple(p[0] for p in parts), self.coordinable
+                            )
                             if category is None:
                                 continue
                             try:
-                                cell.add((category, combinator.meaning(tuple(p[1] for p in parts), category)))
+                                cell.add(
+                                    (
+                                        category,
+                                        combinator.meaning(tuple(p[1] for p in parts), category),
+                                    )
+                                )
                             except semantics.MeaningError:
                                 continue
         return {sign for sign in chart[(0, n)] if _is_root(sign[0], self.start)}
@@ -189,7 +225,11 @@ def _is_root(category, start) -> bool:
     plain = category.plain
     if plain not in {c.plain for c in start}:
         return False
-    return category == S or category == DESCRIBED_SKILL or (is_adverb(category) and category.feature in ROOT)
+    return (
+        category == S
+        or category == DESCRIBED_SKILL
+        or (is_adverb(category) and category.feature in ROOT)
+    )
 
 
 def chart_parse(grammar, text: str) -> list[Sign]:
@@ -204,7 +244,7 @@ def chart_parse(grammar, text: str) -> list[Sign]:
 def meanings(grammar, text: str) -> set[tuple[Fraction, ...]]:
     """The distinct raw vectors of the complete, non-zero readings of ``text``."""
     found = set()
-    for category, meaning in chart_parse(grammar, text):
+    for _category, meaning in chart_parse(grammar, text):
         shift = semantics.root_shift(meaning)
         if shift is not None and not shift.is_zero:
             found.add(shift.raw)

@@ -1,10 +1,10 @@
 r"""From a lexicon to an LALR(1) table whose nonterminals are categories.
 
-The lexicon's categories are closed under the combinators of :mod:`adverbs.language.combinators`, which
-gives a context-free grammar: one nonterminal per category, one production per way a
-combinator builds a category from others. lark builds its LALR(1) table with ``strict=True``,
-so a lexicon whose categories would let a phrase be derived in two ways is refused at load
-time, with the entries named.
+The lexicon's categories are closed under the combinators of :mod:`adverbs.language.combinators`,
+which gives a context-free grammar: one nonterminal per category, one production per way a
+combinator builds a category from others. lark builds its LALR(1) table with ``strict=True``, so a
+lexicon whose categories would let a phrase be derived in two ways is refused at load time, with the
+entries named.
 
 **Words with several categories.** The entries of one word list form a *class* ("further": a
 degree word and, on Fetch Slide, an adverb). A token's terminal is a set of categories chosen
@@ -13,10 +13,9 @@ has a unit production from the terminal, so LALR(1) settles the rest from the le
 ("left" after "too" is a positive form, elsewhere an adverb). The tagger is a function and the
 table has no conflict, so every phrase still has one derivation, proved when the grammar loads.
 
-The hot loop (:mod:`adverbs.parsing.driver`) runs that table on integer ids. Derivation trees and the
-words expected after an error come from lark itself: ``Lark.parse`` with a transformer, and
-``UnexpectedToken.accepts``.
-"""
+The hot loop (:mod:`adverbs.parsing.driver`) runs that table on integer ids. Derivation trees and
+the words expected after an error come from lark itself: ``Lark.parse`` with a transformer, and
+``UnexpectedToken.accepts``."""
 
 from __future__ import annotations
 
@@ -24,17 +23,26 @@ import re
 from dataclasses import dataclass
 from itertools import product
 
-from lark import Lark, Token as LarkToken, Transformer
+from lark import Lark, Transformer
+from lark import Token as LarkToken
 from lark.exceptions import GrammarError, UnexpectedInput, UnexpectedToken
 from lark.lexer import Lexer
 
-from adverbs.language.categories import DESCRIBED_SKILL, ROOT, S, Atom, Category, is_adverb
-from adverbs.language.combinators import BACKWARD, COMBINATORS, CONTRAST, COORDINATION, FORWARD, FRAMING, Combinator
-from adverbs.language.derivation import Leaf, Step
-from adverbs.parsing import driver
 from adverbs.errors import GrammarFileError
 from adverbs.grammar.lexicon import is_scale_category
+from adverbs.language.categories import DESCRIBED_SKILL, ROOT, Atom, Category, S, is_adverb
+from adverbs.language.combinators import (
+    BACKWARD,
+    COMBINATORS,
+    CONTRAST,
+    COORDINATION,
+    FORWARD,
+    FRAMING,
+    Combinator,
+)
+from adverbs.language.derivation import Leaf, Step
 from adverbs.language.semantics import MeaningError
+from adverbs.parsing import driver
 from adverbs.parsing.tagging import Tagger
 
 END = "$END"
@@ -68,8 +76,12 @@ def closure(categories, coordinable, entries=()) -> set[Category]:
         if entry.category not in seen:
             seen.append(entry.category)
             if len(seen) > MAX_CATEGORIES:
-                raise GrammarFileError(f"the lexicon has more than {MAX_CATEGORIES} categories; simplify them",
-                                       entry.source[0], entry.source[1], entry.column)
+                raise GrammarFileError(
+                    f"the lexicon has more than {MAX_CATEGORIES} categories; simplify them",
+                    entry.source[0],
+                    entry.source[1],
+                    entry.column,
+                )
     while True:
         new = {result for _, _, result in combinations(sorted(found, key=str), coordinable)} - found
         if not new:
@@ -77,9 +89,11 @@ def closure(categories, coordinable, entries=()) -> set[Category]:
         found |= new
         if len(found) > MAX_CATEGORIES:
             last = entries[-1] if entries else None
-            raise GrammarFileError(f"the lexicon's categories combine into more than {MAX_CATEGORIES} "
-                                   "categories; simplify them", *(
-                                       (last.source[0], last.source[1], last.column) if last else ("",)))
+            raise GrammarFileError(
+                f"the lexicon's categories combine into more than {MAX_CATEGORIES} "
+                "categories; simplify them",
+                *((last.source[0], last.source[1], last.column) if last else ("",)),
+            )
 
 
 def symbol_name(category: Category) -> str:
@@ -100,7 +114,9 @@ class Production:
 
 
 class _TokenFeeder(Lexer):
-    """lark wants a lexer; the tokens are made by :mod:`adverbs.parsing.tokens` and handed over as a list."""
+    """lark wants a lexer; the tokens are made by :mod:`adverbs.parsing.tokens` and handed over as
+    a list.
+    """
 
     def __init__(self, conf):
         pass
@@ -119,7 +135,9 @@ def _driver_op(production: Production, children: tuple) -> int:
     if combinator is BACKWARD:
         if children[0] == S:
             return driver.OP_ADD_TO_SKILL
-        return driver.OP_SCALE_SCALE_LEFT if is_scale_category(children[0]) else driver.OP_SCALE_LEFT
+        return (
+            driver.OP_SCALE_SCALE_LEFT if is_scale_category(children[0]) else driver.OP_SCALE_LEFT
+        )
     if combinator is COORDINATION:
         return driver.OP_RESTATE if production.category.feature == "dmix" else driver.OP_SUM
     if combinator is CONTRAST:
@@ -137,8 +155,17 @@ class ParseTable:
         source = lexicon.sources[-1] if lexicon.sources else ""
         lexical = {entry.category for entry in lexicon.entries}
         categories = closure(lexical, lexicon.coordinable, lexicon.entries)
-        self.roots = tuple(sorted((c for c in categories if c.plain in lexicon.start and (
-            c == DESCRIBED_SKILL or (c.feature in ROOT and (c == S or is_adverb(c))))), key=str))
+        self.roots = tuple(
+            sorted(
+                (
+                    c
+                    for c in categories
+                    if c.plain in lexicon.start
+                    and (c == DESCRIBED_SKILL or (c.feature in ROOT and (c == S or is_adverb(c))))
+                ),
+                key=str,
+            )
+        )
         if not self.roots:
             raise GrammarFileError("no start category can be built from this lexicon", source)
         self.names = {category: symbol_name(category) for category in categories}
@@ -147,15 +174,20 @@ class ParseTable:
         self.tagger = Tagger(lexicon, combined)
         self.terminal_sets = self.tagger.terminal_sets
         self.terminal_names = [f"T{index}" for index in range(len(self.terminal_sets))]
-        self.productions = [Production(category, (self.terminal_names[index],), None, choice)
-                            for index, categories_ in enumerate(self.terminal_sets)
-                            for choice, category in enumerate(categories_)]
-        self.productions += [Production(result, tuple(self.names[c] for c in children), combinator)
-                             for combinator, children, result in combined]
+        self.productions = [
+            Production(category, (self.terminal_names[index],), None, choice)
+            for index, categories_ in enumerate(self.terminal_sets)
+            for choice, category in enumerate(categories_)
+        ]
+        self.productions += [
+            Production(result, tuple(self.names[c] for c in children), combinator)
+            for combinator, children, result in combined
+        ]
         self.cfg_text = self._cfg_text()
         try:
-            self.lark = Lark(self.cfg_text, parser="lalr", lexer=_TokenFeeder, strict=True,
-                             keep_all_tokens=True)
+            self.lark = Lark(
+                self.cfg_text, parser="lalr", lexer=_TokenFeeder, strict=True, keep_all_tokens=True
+            )
         except GrammarError as error:
             raise self._ambiguity_error(str(error)) from None
         self._index()
@@ -164,9 +196,12 @@ class ParseTable:
         by_origin: dict[str, list[str]] = {}
         for index, production in enumerate(self.productions):
             by_origin.setdefault(self.names[production.category], []).append(
-                f"{' '.join(production.children)} -> p{index}")
+                f"{' '.join(production.children)} -> p{index}"
+            )
         lines = ["start: " + " | ".join(self.names[c] for c in self.roots)]
-        lines += [f"{name}: " + " | ".join(alternatives) for name, alternatives in by_origin.items()]
+        lines += [
+            f"{name}: " + " | ".join(alternatives) for name, alternatives in by_origin.items()
+        ]
         lines.append("%declare " + " ".join(self.terminal_names))
         return "\n".join(lines) + "\n"
 
@@ -208,8 +243,12 @@ class ParseTable:
                 continue
             production = self.productions[int(rule.alias[1:])]
             if production.combinator is None:
-                single = len(self.terminal_sets[self.terminal_names.index(production.children[0])]) == 1
-                self.rule_ops.append(driver.OP_KEEP if single else driver.OP_SELECT + production.choice)
+                single = (
+                    len(self.terminal_sets[self.terminal_names.index(production.children[0])]) == 1
+                )
+                self.rule_ops.append(
+                    driver.OP_KEEP if single else driver.OP_SELECT + production.choice
+                )
                 continue
             children = tuple(self.category_of_symbol.get(name) for name in production.children)
             self.rule_ops.append(_driver_op(production, children))
@@ -238,19 +277,26 @@ class ParseTable:
                     continue
                 rule = rules[~move]
                 origin = str(rule.origin.name)
-                if len(rule.expansion) == 1 and self.rule_ops[~move] == driver.OP_KEEP and origin != "start" \
-                        and origin in row:
+                if (
+                    len(rule.expansion) == 1
+                    and self.rule_ops[~move] == driver.OP_KEEP
+                    and origin != "start"
+                    and origin in row
+                ):
                     row[symbol] = row[origin]
 
     # ------------------------------------------------------------------ through lark's API
     def _lark_tokens(self, terminals) -> list[LarkToken]:
-        return [LarkToken(self.terminal_names[t], str(index), start_pos=index) for index, t in enumerate(terminals)]
+        return [
+            LarkToken(self.terminal_names[t], str(index), start_pos=index)
+            for index, t in enumerate(terminals)
+        ]
 
     def derive(self, tokens, terminals, phrase: str):
         """The derivation tree of typed tokens with their terminal ids; a meaning that does not
-        hold raises :class:`~adverbs.language.semantics.MeaningError` with ``column`` set; ``None`` when
-        the terminals do not parse (a driver that stopped at a meaning that does not hold has not
-        yet seen the rest of the phrase, which may not parse either)."""
+        hold raises :class:`~adverbs.language.semantics.MeaningError` with ``column`` set; ``None``
+        when the terminals do not parse (a driver that stopped at a meaning that does not hold has
+        not yet seen the rest of the phrase, which may not parse either)."""
         try:
             tree = self.lark.parse(self._lark_tokens(terminals))
         except UnexpectedInput:
@@ -264,15 +310,20 @@ class ParseTable:
             self.lark.parse(self._lark_tokens(terminals))
         except UnexpectedToken as error:
             position = len(terminals) if error.token.type == END else error.token.start_pos
-            return position, [self.terminal_id[name] for name in self.terminal_names + [END]
-                              if name in error.accepts]
+            return position, [
+                self.terminal_id[name]
+                for name in self.terminal_names + [END]
+                if name in error.accepts
+            ]
         return len(terminals), []
 
     def _ambiguity_error(self, message: str) -> GrammarFileError:
         involved = set()
         names = list(self.category_of_symbol.items()) + [
-            (name, category) for name, categories_ in zip(self.terminal_names, self.terminal_sets)
-            for category in categories_]
+            (name, category)
+            for name, categories_ in zip(self.terminal_names, self.terminal_sets)
+            for category in categories_
+        ]
         for name, category in names:
             if re.search(rf"(?<![\w]){re.escape(name)}(?![\w])", message):
                 involved.add(category)
@@ -281,15 +332,19 @@ class ParseTable:
         for entry in entries:
             by_category.setdefault(str(entry.category), []).append(entry)
         named = "; ".join(
-            f"{category}: " + ", ".join(f"{e.text!r} ({e.source[0]}:{e.source[1]})" for e in group[:2])
+            f"{category}: "
+            + ", ".join(f"{e.text!r} ({e.source[0]}:{e.source[1]})" for e in group[:2])
             + (f" and {len(group) - 2} more" if len(group) > 2 else "")
-            for category, group in sorted(by_category.items()))
+            for category, group in sorted(by_category.items())
+        )
         path, line = entries[-1].source if entries else (self.lexicon.sources[-1], 0)
         return GrammarFileError(
             "the lexicon makes the grammar ambiguous: a phrase could be derived in two ways "
             f"(an LALR(1) conflict among {', '.join(sorted(by_category)) or 'its categories'}); "
             f"entries involved: {named or '(none)'}",
-            path, line, entries[-1].column if entries else 0,
+            path,
+            line,
+            entries[-1].column if entries else 0,
         )
 
 
@@ -313,7 +368,9 @@ class _Derivation(Transformer):
             entry = next(e for e in token.entries if e.category == production.category)
             return Leaf(token.text, token.column, entry.category, entry.meaning)
         try:
-            meaning = combinator.meaning(tuple(child.meaning for child in children), production.category)
+            meaning = combinator.meaning(
+                tuple(child.meaning for child in children), production.category
+            )
         except MeaningError as error:
             error.column = _first_column(children[error.child])
             raise

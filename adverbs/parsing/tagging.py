@@ -21,9 +21,9 @@ entries named, so the tagger is a function and every phrase keeps one reading.
 
 from __future__ import annotations
 
+from adverbs.errors import GrammarFileError
 from adverbs.language.categories import FORWARD, Category, Functor
 from adverbs.language.combinators import FORWARD as FORWARD_APPLICATION
-from adverbs.errors import GrammarFileError
 
 
 def _key(category: Category) -> str:
@@ -52,10 +52,14 @@ class Tagger:
         self.classes: dict[tuple[str, ...], tuple] = {}
         for entry in lexicon.entries:
             self.classes.setdefault(entry.words, []).append(entry)
-        self.classes = {words: tuple(sorted(group, key=lambda e: _key(e.category)))
-                        for words, group in self.classes.items()}
-        category_sets = sorted({tuple(e.category for e in group) for group in self.classes.values()},
-                               key=lambda cs: [_key(c) for c in cs])
+        self.classes = {
+            words: tuple(sorted(group, key=lambda e: _key(e.category)))
+            for words, group in self.classes.items()
+        }
+        category_sets = sorted(
+            {tuple(e.category for e in group) for group in self.classes.values()},
+            key=lambda cs: [_key(c) for c in cs],
+        )
         self.argument_first = self._argument_first(lexicon, combined)
         outputs = set()
         for categories in category_sets:
@@ -65,8 +69,9 @@ class Tagger:
         self.end = len(self.terminal_sets)
         self.choose: dict[tuple, list[int]] = {}
         for categories in category_sets:
-            self.choose[categories] = [self.terminal_id[self._tag(categories, nxt)]
-                                       for nxt in range(self.end + 1)]
+            self.choose[categories] = [
+                self.terminal_id[self._tag(categories, nxt)] for nxt in range(self.end + 1)
+            ]
 
     def _argument_first(self, lexicon, combined) -> dict[Category, set]:
         """For each right-looking lexical category, the lexical categories that can begin its
@@ -97,21 +102,31 @@ class Tagger:
         if nxt == self.end:
             return []
         following = self.terminal_sets[nxt]
-        return [c for c in categories if looks_right(c)
-                and any(f in self.argument_first.get(c, ()) for f in following)]
+        return [
+            c
+            for c in categories
+            if looks_right(c) and any(f in self.argument_first.get(c, ()) for f in following)
+        ]
 
     def _tag(self, categories, nxt: int) -> tuple:
         fitting = self._fitting(categories, nxt)
         if len(fitting) == 1:
             return (fitting[0],)
         if len(fitting) > 1:
-            entries = next(group for group in self.classes.values()
-                           if tuple(e.category for e in group) == categories)
+            entries = next(
+                group
+                for group in self.classes.values()
+                if tuple(e.category for e in group) == categories
+            )
             named = "; ".join(e.describe() for e in entries if e.category in fitting)
             first = entries[0]
             raise GrammarFileError(
                 f"two categories of {first.text!r} could both take the word after it "
-                f"({', '.join(map(str, self.terminal_sets[nxt]))}): {named}; the lexicon is ambiguous",
-                first.source[0], first.source[1], first.column)
+                f"({', '.join(map(str, self.terminal_sets[nxt]))}): {named}; "
+                "the lexicon is ambiguous",
+                first.source[0],
+                first.source[1],
+                first.column,
+            )
         rest = tuple(c for c in categories if not looks_right(c))
         return rest or tuple(c for c in categories if looks_right(c))

@@ -31,7 +31,13 @@ MAX_TOKENS = 200
 FILLER, FOREIGN, REFUSED, TRAILING, UNKNOWN = "filler", "foreign", "refused", "trailing", "unknown"
 ENTRY = "entry"
 # What a token is to the filler rules.
-COMMA, COORDINATOR, CONTRASTING, VERB, OTHER = "comma", "coordinator", "contrasting", "verb", "other"
+COMMA, COORDINATOR, CONTRASTING, VERB, OTHER = (
+    "comma",
+    "coordinator",
+    "contrasting",
+    "verb",
+    "other",
+)
 NUMBER = re.compile(r"\d+")
 
 # A payload: (terminal id, value, kind, info, choose, values by terminal, role). An entry whose
@@ -45,7 +51,13 @@ class Token:
     __slots__ = ("text", "column", "entry", "entries", "kind", "detail", "payload")
 
     def __init__(self, text, column, kind, entries=(), detail=None, payload=None):
-        self.text, self.column, self.kind, self.detail, self.payload = text, column, kind, detail, payload
+        self.text, self.column, self.kind, self.detail, self.payload = (
+            text,
+            column,
+            kind,
+            detail,
+            payload,
+        )
         self.entries = tuple(entries)
         self.entry = self.entries[0] if self.entries else None
 
@@ -59,10 +71,17 @@ class Token:
 
     @property
     def role(self) -> str:
-        return self.payload[6] if self.payload is not None else (COMMA if self.kind == TRAILING else OTHER)
+        return (
+            self.payload[6]
+            if self.payload is not None
+            else (COMMA if self.kind == TRAILING else OTHER)
+        )
 
     def __repr__(self) -> str:
-        return f"Token({self.text!r}, column={self.column}, category={self.category}, kind={self.kind!r})"
+        return (
+            f"Token({self.text!r}, column={self.column}, category={self.category}, "
+            f"kind={self.kind!r})"
+        )
 
 
 def segment(trie: dict, pieces: list[str], ends: list | None = None) -> list:
@@ -203,7 +222,11 @@ class Tokenizer:
         # Each word goes in as its pieces (what the typed tokens see) and, when it is one piece
         # for the shortcut's split at spaces ("that's"), whole as well.
         for split in (True, False):
-            pieces = [piece.lower() for word in words for piece in (PIECES.findall(word) if split else [word])]
+            pieces = [
+                piece.lower()
+                for word in words
+                for piece in (PIECES.findall(word) if split else [word])
+            ]
             node = self.trie
             for piece in pieces[:-1]:
                 node = node.setdefault(piece, [None, {}])[1]
@@ -227,9 +250,16 @@ class Tokenizer:
                 return self._with_fillers(pieces)
             role = payload[6]
             if following_role is not None and (
-                    (role is COMMA and (following_role is COMMA or following_role is COORDINATOR
-                                        or following_role is CONTRASTING))
-                    or (following_role is VERB and (role is COORDINATOR or role is COMMA))):
+                (
+                    role is COMMA
+                    and (
+                        following_role is COMMA
+                        or following_role is COORDINATOR
+                        or following_role is CONTRASTING
+                    )
+                )
+                or (following_role is VERB and (role is COORDINATOR or role is COMMA))
+            ):
                 return self._with_fillers(pieces)
             terminal = payload[0]
             if terminal < 0:
@@ -263,7 +293,9 @@ class Tokenizer:
             elif found[2] == ENTRY:
                 tokens.append(Token(piece_text, start_offset + 1, ENTRY, found[3], payload=found))
             else:
-                tokens.append(Token(piece_text, start_offset + 1, found[2], detail=found[3], payload=found))
+                tokens.append(
+                    Token(piece_text, start_offset + 1, found[2], detail=found[3], payload=found)
+                )
             position = end
         return tokens
 
@@ -271,24 +303,38 @@ class Tokenizer:
         """The tokens to parse: trailing punctuation and fillers dropped (other faults are left
         for the caller to explain)."""
         if len(text) > MAX_CHARACTERS:
-            raise PhraseTooLongError(f"the phrase is longer than {MAX_CHARACTERS} characters", text,
-                                     MAX_CHARACTERS + 1)
+            raise PhraseTooLongError(
+                f"the phrase is longer than {MAX_CHARACTERS} characters", text, MAX_CHARACTERS + 1
+            )
         tokens = self.tokenize(text)
         end = len(tokens)
-        while end and (tokens[end - 1].kind == TRAILING or tokens[end - 1].text in self.trailing_marks):
+        while end and (
+            tokens[end - 1].kind == TRAILING or tokens[end - 1].text in self.trailing_marks
+        ):
             end -= 1
         roles = [token.role if token.kind != TRAILING else TRAILING for token in tokens[:end]]
         kept = [tokens[i] for i in significant(roles)]
         if not kept:
             fillers = [t.text for t in tokens[:end] if t.kind == FILLER]
             if fillers:
-                raise EmptyPhraseError(f"the phrase holds only words that add nothing ({', '.join(map(repr, fillers))}); "
-                                       "say which way to go, e.g. 'a little higher'", text, tokens[0].column)
+                raise EmptyPhraseError(
+                    "the phrase holds only words that add nothing "
+                    f"({', '.join(map(repr, fillers))}); "
+                    "say which way to go, e.g. 'a little higher'",
+                    text,
+                    tokens[0].column,
+                )
             raise EmptyPhraseError("the phrase is empty", text, 1)
         for token in kept:
             if token.kind == TRAILING:
-                raise UnexpectedWordError(f"{token.text!r} may only end the phrase", text, token.column,
-                                          ("an adverb or a coordinator",))
+                raise UnexpectedWordError(
+                    f"{token.text!r} may only end the phrase",
+                    text,
+                    token.column,
+                    ("an adverb or a coordinator",),
+                )
         if len(kept) > MAX_TOKENS:
-            raise PhraseTooLongError(f"the phrase has more than {MAX_TOKENS} words", text, kept[MAX_TOKENS].column)
+            raise PhraseTooLongError(
+                f"the phrase has more than {MAX_TOKENS} words", text, kept[MAX_TOKENS].column
+            )
         return kept

@@ -15,22 +15,28 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).parent))
 
-from adverbs.skills.tasks import register_task  # noqa: E402
-from adverbs.skills.experiment import ExperimentConfig, format_table, run_experiment  # noqa: E402
+from adverbs.skills.experiment import ExperimentConfig, format_table, run_experiment
+from adverbs.skills.tasks import register_task
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--trials", type=int, default=100)
     parser.add_argument("--seed", type=int, default=0)
-    parser.add_argument("--methods", nargs="+",
-                        default=["asg", "asg-projected", "asg-posterior", "oracle"])
+    parser.add_argument(
+        "--methods", nargs="+", default=["asg", "asg-projected", "asg-posterior", "oracle"]
+    )
     args = parser.parse_args()
     from spotlight_task import make_task
 
     register_task("spotlight", make_task)
-    config = ExperimentConfig(task="spotlight", trials=args.trials, seed=args.seed,
-                              noise=(0.0,), methods=tuple(args.methods))
+    config = ExperimentConfig(
+        task="spotlight",
+        trials=args.trials,
+        seed=args.seed,
+        noise=(0.0,),
+        methods=tuple(args.methods),
+    )
     print(format_table(run_experiment(config)))
 
 

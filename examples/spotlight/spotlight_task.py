@@ -26,8 +26,9 @@ from adverbs.skills.core import Outcome, Task, TaskSpace
 from adverbs.skills.labels.wording import LARGE, SMALL, checked, degree_words, level
 
 GRAMMAR = str(Path(__file__).with_name("spotlight.ccg"))
-TASK_SPACE = TaskSpace(names=("pan", "tilt"), low=(-50.0, 20.0), high=(50.0, 70.0),
-                       units=("deg", "deg"))
+TASK_SPACE = TaskSpace(
+    names=("pan", "tilt"), low=(-50.0, 20.0), high=(50.0, 70.0), units=("deg", "deg")
+)
 HEIGHT = 4.0
 VIEWER = np.array([-1.5, -2.0])
 THRESHOLDS = (0.15, 0.6, 1.5)
@@ -68,13 +69,17 @@ class Viewer:
     def describe(self, first, second):
         depth, side = seen(first, second)
         parts, raw = [], []
-        for value, (positive, negative) in ((depth, ("further away", "nearer")),
-                                           (side, ("to the right", "to the left"))):
+        for value, (positive, negative) in (
+            (depth, ("further away", "nearer")),
+            (side, ("to the right", "to the left")),
+        ):
             size = level(abs(value), THRESHOLDS)
             raw.append(int(np.sign(value)) * size)
             if size:
                 word = positive if value > 0 else negative
-                parts.append(word if size == 2 else f"{self.small if size == 1 else self.large} {word}")
+                parts.append(
+                    word if size == 2 else f"{self.small if size == 1 else self.large} {word}"
+                )
         return checked(self.grammar, " and ".join(parts) or None, tuple(raw))
 
 
@@ -91,9 +96,17 @@ def converged(result, target) -> bool:
 def make_task() -> Task:
     grammar = load_grammar(GRAMMAR)
     return Task(
-        name="spotlight", grammar=GRAMMAR, make_skill=Lamp,
+        name="spotlight",
+        grammar=GRAMMAR,
+        make_skill=Lamp,
         make_labeller=lambda noise, rng: Viewer(grammar, rng),
-        error=error, converged=converged, convergence_error=THRESHOLDS[0],
-        task_space=TASK_SPACE, default_regressor="mlp", training_pairs=30,
-        rollouts_per_update=10, trials=100, error_label="distance between spots (m)",
+        error=error,
+        converged=converged,
+        convergence_error=THRESHOLDS[0],
+        task_space=TASK_SPACE,
+        default_regressor="mlp",
+        training_pairs=30,
+        rollouts_per_update=10,
+        trials=100,
+        error_label="distance between spots (m)",
     )

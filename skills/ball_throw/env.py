@@ -14,7 +14,7 @@ import numpy as np
 from gymnasium import spaces
 
 from adverbs.skills.ball_throw.skill import TASK_SPACE, BallThrowSkill
-from adverbs.skills.ball_throw.task import error, converged
+from adverbs.skills.ball_throw.task import converged, error
 
 
 class BallThrowEnv(gym.Env):

@@ -52,13 +52,21 @@ Noise (all zero by default, each a parameter):
 
 from __future__ import annotations
 
-from typing import Sequence
+from collections.abc import Sequence
 
 import numpy as np
 
 from adverbs.skills.labels.wording import (
-    LARGE, SMALL, checked, degree_words, grammar_order, in_grammar_order, level, levels_of,
-    omit_one, omit_one_of_many,
+    LARGE,
+    SMALL,
+    checked,
+    degree_words,
+    grammar_order,
+    in_grammar_order,
+    level,
+    levels_of,
+    omit_one,
+    omit_one_of_many,
 )
 
 T_MAX = 4.0
@@ -79,7 +87,9 @@ def time_thresholds(t_first: float) -> tuple[float, float, float]:
 
 
 def height_thresholds(y_first: float) -> tuple[float, float, float]:
-    """The (none, bare, much) thresholds of ``|δy|`` when the first throw met the wall at ``y_first``."""
+    """The (none, bare, much) thresholds of ``|δy|`` when the first throw met the wall at
+    ``y_first``.
+    """
     reach = y_first - Y_MIN
     return tuple(base + slope * reach for base, slope in HEIGHT_THRESHOLDS)
 
@@ -118,8 +128,14 @@ class BallThrowLabeller:
         The source of the noise.
     """
 
-    def __init__(self, grammar, misjudge: float = 0.0, skip: float = 0.0, synonyms: float = 0.0,
-                 rng: np.random.Generator | None = None) -> None:
+    def __init__(
+        self,
+        grammar,
+        misjudge: float = 0.0,
+        skip: float = 0.0,
+        synonyms: float = 0.0,
+        rng: np.random.Generator | None = None,
+    ) -> None:
         for name, value in (("misjudge", misjudge), ("skip", skip), ("synonyms", synonyms)):
             if not np.isfinite(value) or value < 0:
                 raise ValueError(f"{name} must be a non-negative number, got {value!r}")
@@ -145,15 +161,18 @@ class BallThrowLabeller:
         widths = np.array([time_thresholds(first[0])[0], height_thresholds(first[1])[0]])
         delta = second - first
         sigma = self.misjudge
-        noisy = delta * np.exp(sigma * self.rng.standard_normal(2)) + sigma * widths * self.rng.standard_normal(2)
+        noisy = delta * np.exp(
+            sigma * self.rng.standard_normal(2)
+        ) + sigma * widths * self.rng.standard_normal(2)
         return first + noisy
 
     def levels(self, first: Sequence[float], second: Sequence[float]) -> tuple[int, int]:
         """The signed (speed, height) levels the person will put into words."""
         return omit_one(algorithm1(first, self.perceive(first, second)), self.skip, self.rng)
 
-    def sample_levels(self, first: Sequence[float], seconds: np.ndarray, copies: int,
-                      rng: np.random.Generator) -> np.ndarray:
+    def sample_levels(
+        self, first: Sequence[float], seconds: np.ndarray, copies: int, rng: np.random.Generator
+    ) -> np.ndarray:
         """What ``copies`` independent draws of this person's noise make of each of
         ``seconds`` seen after ``first``: signed levels of shape ``(copies, m, axes)`` in the
         grammar's axis order. The noise model of :meth:`levels`, vectorised (``rng`` is the
@@ -164,8 +183,9 @@ class BallThrowLabeller:
         if self.misjudge:
             widths = np.array([time_thresholds(first[0])[0], height_thresholds(first[1])[0]])
             sigma = self.misjudge
-            perceived = (perceived * np.exp(sigma * rng.standard_normal(perceived.shape))
-                         + sigma * widths * rng.standard_normal(perceived.shape))
+            perceived = perceived * np.exp(
+                sigma * rng.standard_normal(perceived.shape)
+            ) + sigma * widths * rng.standard_normal(perceived.shape)
         t_adv = levels_of(np.abs(perceived[..., 0]), time_thresholds(first[0]))
         y_adv = levels_of(np.abs(perceived[..., 1]), height_thresholds(first[1]))
         t_adv = np.where(perceived[..., 0] >= 0.0, -t_adv, t_adv)

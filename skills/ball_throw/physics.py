@@ -37,9 +37,7 @@ def position(velocity: np.ndarray, t: np.ndarray, gravity: float = GRAVITY) -> n
     return np.stack([vx * t, vy * t - 0.5 * gravity * t**2], axis=-1)
 
 
-def impact(
-    velocity: np.ndarray, gravity: float = GRAVITY, wall: float = WALL_DISTANCE
-) -> Impact:
+def impact(velocity: np.ndarray, gravity: float = GRAVITY, wall: float = WALL_DISTANCE) -> Impact:
     """Fly the ball launched with ``velocity = (v_x, v_y)`` until it meets the wall.
 
     The horizontal motion is uniform, so the flight lasts ``wall / v_x``; the height at that

@@ -22,8 +22,8 @@ second throw differs from the first). Both write a PNG atomically and return its
 from __future__ import annotations
 
 import os
+from collections.abc import Sequence
 from pathlib import Path
-from typing import Sequence
 
 import numpy as np
 
@@ -109,21 +109,45 @@ def _draw_flight(ax, hit, colour, label, style="-", alpha=1.0, width=2.0) -> Non
     """One flight in the side view, a dot every :data:`TICK` seconds and its hit on the wall."""
     t, y = hit
     s, x, h = flight(t, y)
-    ax.plot(x, h, color=colour, linestyle=style, linewidth=width, alpha=alpha, label=label,
-            zorder=2)
+    ax.plot(
+        x, h, color=colour, linestyle=style, linewidth=width, alpha=alpha, label=label, zorder=2
+    )
     ticks = np.arange(TICK, t, TICK)
     vx = WALL_DISTANCE / t
     vy = (y + 0.5 * GRAVITY * t * t) / t
-    ax.plot(vx * ticks, vy * ticks - 0.5 * GRAVITY * ticks ** 2, linestyle="none", marker="o",
-            markersize=3.5, color=colour, alpha=alpha, zorder=3)
-    ax.plot([WALL_DISTANCE], [y], marker="o", markersize=8, color=colour, alpha=alpha, zorder=4,
-            markeredgecolor="black" if alpha == 1.0 else "none")
+    ax.plot(
+        vx * ticks,
+        vy * ticks - 0.5 * GRAVITY * ticks**2,
+        linestyle="none",
+        marker="o",
+        markersize=3.5,
+        color=colour,
+        alpha=alpha,
+        zorder=3,
+    )
+    ax.plot(
+        [WALL_DISTANCE],
+        [y],
+        marker="o",
+        markersize=8,
+        color=colour,
+        alpha=alpha,
+        zorder=4,
+        markeredgecolor="black" if alpha == 1.0 else "none",
+    )
 
 
 def _side_view(ax, title: str) -> None:
     ax.axvline(WALL_DISTANCE, color=_WALL, linewidth=5, zorder=1)
-    ax.text(WALL_DISTANCE + 0.02, SIDE_LIMITS[1][0] + 1, "wall", rotation=90, fontsize=8,
-            color=_WALL, va="bottom")
+    ax.text(
+        WALL_DISTANCE + 0.02,
+        SIDE_LIMITS[1][0] + 1,
+        "wall",
+        rotation=90,
+        fontsize=8,
+        color=_WALL,
+        va="bottom",
+    )
     ax.axhline(0, color="#cccccc", linewidth=0.8, zorder=0)
     ax.plot([0], [0], marker="o", color="black", markersize=5, zorder=3)
     ax.set_xlim(*SIDE_LIMITS[0])
@@ -138,9 +162,17 @@ def _time_bar(ax, marks) -> None:
     (name, time, colour, marker, alpha)."""
     for row, (_, t, colour, marker, alpha) in enumerate(marks):
         ax.plot([0, t], [row, row], color=colour, alpha=alpha, linewidth=2, zorder=1)
-        ax.plot([t], [row], marker=marker, color=colour, alpha=alpha, linestyle="none",
-                markersize=14 if marker == "*" else 9, zorder=3,
-                markeredgecolor="black" if alpha == 1.0 else "none")
+        ax.plot(
+            [t],
+            [row],
+            marker=marker,
+            color=colour,
+            alpha=alpha,
+            linestyle="none",
+            markersize=14 if marker == "*" else 9,
+            zorder=3,
+            markeredgecolor="black" if alpha == 1.0 else "none",
+        )
         ax.text(t + 0.12, row, f"{t:.2f} s", va="center", fontsize=8, color=_WALL)
     ax.set_xlim(*TIME_LIMITS)
     ax.set_ylim(-0.7, 2.7)
@@ -153,14 +185,32 @@ def _hit_plane(ax, hit, target, previous) -> None:
     ax.add_patch(_box())
     if previous is not None:
         ax.plot(*previous, marker="o", markersize=10, color=_FADED, linestyle="none", zorder=2)
-        ax.annotate("", hit, previous, zorder=2,
-                    arrowprops=dict(arrowstyle="->", color=_FADED, linewidth=1.2, shrinkA=6,
-                                    shrinkB=7))
+        ax.annotate(
+            "",
+            hit,
+            previous,
+            zorder=2,
+            arrowprops=dict(arrowstyle="->", color=_FADED, linewidth=1.2, shrinkA=6, shrinkB=7),
+        )
     if target is not None:
-        ax.plot(*target, marker="*", markersize=18, color=_TARGET, markeredgecolor="black",
-                linestyle="none", zorder=4)
-    ax.plot(*hit, marker="o", markersize=10, color=_THIS, markeredgecolor="black",
-            linestyle="none", zorder=3)
+        ax.plot(
+            *target,
+            marker="*",
+            markersize=18,
+            color=_TARGET,
+            markeredgecolor="black",
+            linestyle="none",
+            zorder=4,
+        )
+    ax.plot(
+        *hit,
+        marker="o",
+        markersize=10,
+        color=_THIS,
+        markeredgecolor="black",
+        linestyle="none",
+        zorder=3,
+    )
     ax.set_xlim(*HIT_LIMITS[0])
     ax.set_ylim(*HIT_LIMITS[1])
     ax.set_xlabel("← faster      time of the hit (s)      slower →")
@@ -172,20 +222,35 @@ def _box():
     from matplotlib.patches import Rectangle
 
     (t0, t1), (y0, y1) = TIME_RANGE, HEIGHT_RANGE
-    return Rectangle((t0, y0), t1 - t0, y1 - y0, facecolor="#f2f2f2", edgecolor="#cccccc",
-                     zorder=0)
+    return Rectangle((t0, y0), t1 - t0, y1 - y0, facecolor="#f2f2f2", edgecolor="#cccccc", zorder=0)
 
 
 def _legend(fig, entries) -> None:
     """A legend below the panels: ``entries`` are (label, colour, line style, marker, alpha)."""
     from matplotlib.lines import Line2D
 
-    handles = [Line2D([], [], color=colour, linestyle=style, marker=marker, alpha=alpha,
-                      markersize=12 if marker == "*" else 7, linewidth=2,
-                      markeredgecolor="black" if marker == "*" else colour)
-               for _, colour, style, marker, alpha in entries]
-    fig.legend(handles, [entry[0] for entry in entries], loc="outside lower center",
-               ncol=min(len(entries), 4), fontsize=9, frameon=False)
+    handles = [
+        Line2D(
+            [],
+            [],
+            color=colour,
+            linestyle=style,
+            marker=marker,
+            alpha=alpha,
+            markersize=12 if marker == "*" else 7,
+            linewidth=2,
+            markeredgecolor="black" if marker == "*" else colour,
+        )
+        for _, colour, style, marker, alpha in entries
+    ]
+    fig.legend(
+        handles,
+        [entry[0] for entry in entries],
+        loc="outside lower center",
+        ncol=min(len(entries), 4),
+        fontsize=9,
+        frameon=False,
+    )
 
 
 def _figure(size):
@@ -210,8 +275,16 @@ def execution_figure(result, target=None, title: str | None = None, previous=Non
         entries.append(("previous throw", _FADED, "-", "o", 0.6))
     if target is not None:
         _draw_flight(side, target, _TARGET, "the target's flight", style="--", width=1.2)
-        side.plot([WALL_DISTANCE], [target[1]], marker="*", markersize=18, color=_TARGET,
-                  markeredgecolor="black", linestyle="none", zorder=5)
+        side.plot(
+            [WALL_DISTANCE],
+            [target[1]],
+            marker="*",
+            markersize=18,
+            color=_TARGET,
+            markeredgecolor="black",
+            linestyle="none",
+            zorder=5,
+        )
         marks.append(("target", target[0], _TARGET, "*", 1.0))
         entries.append(("target", _TARGET, "--", "*", 1.0))
     _draw_flight(side, hit, _THIS, "this throw")
@@ -252,8 +325,9 @@ def pair_figure(first, second, title: str | None = None):
     first, second = _throw(first), _throw(second)
     fig = _figure((11.0, 5.6))
     grid = fig.add_gridspec(2, 2, height_ratios=(5, 1))
-    for column, (name, hit, colour) in enumerate((("FIRST", first, _THIS),
-                                                  ("SECOND", second, _SECOND))):
+    for column, (name, hit, colour) in enumerate(
+        (("FIRST", first, _THIS), ("SECOND", second, _SECOND))
+    ):
         side, bar = fig.add_subplot(grid[0, column]), fig.add_subplot(grid[1, column])
         _side_view(side, f"{name} throw\n{describe(hit)}")
         marks = []
@@ -264,11 +338,18 @@ def pair_figure(first, second, title: str | None = None):
         _draw_flight(side, hit, colour, f"{name.lower()} throw")
         marks.append((name.lower(), hit[0], colour, "o", 1.0))
         _time_bar(bar, marks)
-    _legend(fig, [("first throw", _THIS, "-", "o", 1.0), ("second throw", _SECOND, "-", "o", 1.0),
-                  ("first throw, faded behind the second", _FADED, "-", "o", 0.6),
-                  (f"dots: the ball every {TICK:g} s", "#444444", "none", "o", 1.0)])
-    fig.suptitle(title or "How does the SECOND throw differ from the FIRST? "
-                 "(faster/slower, higher/lower)")
+    _legend(
+        fig,
+        [
+            ("first throw", _THIS, "-", "o", 1.0),
+            ("second throw", _SECOND, "-", "o", 1.0),
+            ("first throw, faded behind the second", _FADED, "-", "o", 0.6),
+            (f"dots: the ball every {TICK:g} s", "#444444", "none", "o", 1.0),
+        ],
+    )
+    fig.suptitle(
+        title or "How does the SECOND throw differ from the FIRST? (faster/slower, higher/lower)"
+    )
     return fig
 
 

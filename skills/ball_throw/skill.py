@@ -10,7 +10,7 @@ The task parameter ``τ = [t_goal, y_goal]`` asks for the ball to meet the wall 
 
 from __future__ import annotations
 
-from typing import Sequence
+from collections.abc import Sequence
 
 import numpy as np
 
@@ -31,8 +31,8 @@ def launch_velocity(tau: Sequence[float]) -> np.ndarray:
 class BallThrowSkill:
     """Executes a task parameter by throwing the ball and reporting where and when it hit.
 
-    ``execute`` raises :class:`adverbs.skills.core.protocols.TaskParameterError` for a τ outside the task
-    space.
+    ``execute`` raises :class:`adverbs.skills.core.protocols.TaskParameterError` for a τ outside the
+    task space.
     """
 
     task_space = TASK_SPACE
@@ -42,9 +42,7 @@ class BallThrowSkill:
         velocity = launch_velocity(tau)
         hit = physics.impact(velocity)
         return Outcome(
-            tau=tau,
-            result=np.array([hit.time, hit.height]),
-            info={"velocity": velocity},
+            tau=tau, result=np.array([hit.time, hit.height]), info={"velocity": velocity}
         )
 
     def __repr__(self) -> str:

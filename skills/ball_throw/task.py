@@ -16,7 +16,7 @@ that value is the line drawn on the error plots.
 
 from __future__ import annotations
 
-from functools import lru_cache
+from functools import cache
 
 import numpy as np
 
@@ -47,7 +47,7 @@ def make_skill():
     return BallThrowSkill()
 
 
-@lru_cache(maxsize=None)
+@cache
 def _grammar():
     from adverbs import load_grammar
 
@@ -61,23 +61,25 @@ def make_labeller(noise: float, rng: np.random.Generator):
 
     noise = float(noise)
     return BallThrowLabeller(
-        _grammar(),
-        misjudge=noise,
-        skip=min(1.0, noise / 2),
-        synonyms=min(1.0, 2 * noise),
-        rng=rng,
+        _grammar(), misjudge=noise, skip=min(1.0, noise / 2), synonyms=min(1.0, 2 * noise), rng=rng
     )
 
 
 class BallThrowRenderer:
-    """Ball-Throw's pictures and words (the :class:`~adverbs.skills.core.protocols.Renderer` protocol),
+    """Ball-Throw's pictures and words (the :class:`~adverbs.skills.core.protocols.Renderer`
+    protocol),
     drawn by :mod:`adverbs.skills.ball_throw.render`."""
 
     def execution(self, outcome, target, path, title=None, previous=None):
         from adverbs.skills.ball_throw import render
 
-        return render.render_execution(outcome.result, target, path, title=title,
-                                       previous=None if previous is None else previous.result)
+        return render.render_execution(
+            outcome.result,
+            target,
+            path,
+            title=title,
+            previous=None if previous is None else previous.result,
+        )
 
     def pair(self, first, second, path, title=None):
         from adverbs.skills.ball_throw import render

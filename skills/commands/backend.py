@@ -13,15 +13,26 @@ __all__ = ["add_backend_options", "backend_from"]
 
 def add_backend_options(parser: argparse.ArgumentParser, what: str) -> None:
     """``--jobs``, ``--backend`` and ``--scheduler`` for a command whose jobs are ``what``."""
-    parser.add_argument("--jobs", type=positive_int, default=1,
-                        help=f"{what} run in parallel: joblib processes, or the workers of the "
-                        "local Dask cluster with --backend dask (default 1)")
-    parser.add_argument("--backend", choices=BACKENDS, default="local",
-                        help=f"where {what} run: 'local' (joblib, default) or 'dask' "
-                        f"(needs {DASK_INSTALL})")
-    parser.add_argument("--scheduler", metavar="ADDRESS", default=None,
-                        help="a Dask scheduler's address, e.g. tcp://10.0.0.5:8786 (with "
-                        "--backend dask; default: start a local cluster of --jobs workers)")
+    parser.add_argument(
+        "--jobs",
+        type=positive_int,
+        default=1,
+        help=f"{what} run in parallel: joblib processes, or the workers of the "
+        "local Dask cluster with --backend dask (default 1)",
+    )
+    parser.add_argument(
+        "--backend",
+        choices=BACKENDS,
+        default="local",
+        help=f"where {what} run: 'local' (joblib, default) or 'dask' (needs {DASK_INSTALL})",
+    )
+    parser.add_argument(
+        "--scheduler",
+        metavar="ADDRESS",
+        default=None,
+        help="a Dask scheduler's address, e.g. tcp://10.0.0.5:8786 (with "
+        "--backend dask; default: start a local cluster of --jobs workers)",
+    )
 
 
 def backend_from(args: argparse.Namespace) -> Backend:

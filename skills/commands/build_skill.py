@@ -13,10 +13,10 @@ import shlex
 import sys
 from pathlib import Path
 
-from adverbs.cli.options import (EXIT_OK, EXIT_REJECTED, EXIT_USAGE, check_output_file,
-                             positive_int, seed)
-from adverbs.skills.core.errors import SkillError
+from adverbs.cli.options import EXIT_OK, EXIT_REJECTED, EXIT_USAGE, positive_int, seed
+from adverbs.io.paths import check_output_file
 from adverbs.skills.commands.backend import add_backend_options, backend_from
+from adverbs.skills.core.errors import SkillError
 
 BUILDABLE = ("fetch-slide",)
 """The tasks whose skill this command builds."""
@@ -48,20 +48,25 @@ def register_build_skill(subparsers) -> None:
         ),
     )
     parser.add_argument("skill", metavar="TASK", help="the task whose skill to build: fetch-slide")
-    parser.add_argument("--goals", type=positive_int, default=144,
-                        help="goals in the grid, at least 4 (144)")
+    parser.add_argument(
+        "--goals", type=positive_int, default=144, help="goals in the grid, at least 4 (144)"
+    )
     add_backend_options(parser, "goals")
     parser.add_argument("--seed", type=seed, default=0, help="random seed (0)")
     parser.add_argument(
         "--budget", type=positive_int, default=120, help="episodes at most per goal (120)"
     )
     parser.add_argument(
-        "--out", type=Path, default=None,
+        "--out",
+        type=Path,
+        default=None,
         help="the skill file to write (default: fetch-slide-skill/fetch_slide_skill.npz in the "
         "working folder; its provenance goes beside it as .json)",
     )
     parser.add_argument(
-        "--checkpoint", type=Path, default=None,
+        "--checkpoint",
+        type=Path,
+        default=None,
         help="the checkpoint (JSON Lines) to resume from and append to (default: OUT with "
         "suffix .checkpoint.jsonl)",
     )
@@ -76,15 +81,19 @@ def run_build_skill(args: argparse.Namespace) -> int:
 
     if args.skill not in BUILDABLE:
         task_source(args.skill)  # an unknown task's error lists the known ones
-        raise NothingToBuildError(f"task {args.skill!r} has no skill that build-skill builds "
-                                  f"(it builds: {', '.join(BUILDABLE)})")
+        raise NothingToBuildError(
+            f"task {args.skill!r} has no skill that build-skill builds "
+            f"(it builds: {', '.join(BUILDABLE)})"
+        )
     backend = backend_from(args)
     out = args.out or _default_out()
     checkpoint = args.checkpoint or out.with_suffix(".checkpoint.jsonl")
     config = BuildConfig(goals=args.goals, seed=args.seed, budget=args.budget)
     if config.goals < 4:
-        print(f"adverbs build-skill: --goals must be at least 4 (a 2 x 2 grid), got {config.goals}",
-              file=sys.stderr)
+        print(
+            f"adverbs build-skill: --goals must be at least 4 (a 2 x 2 grid), got {config.goals}",
+            file=sys.stderr,
+        )
         return EXIT_USAGE
     least = len(DEMONSTRATIONS) + config.rollouts
     if config.budget < least:
@@ -98,8 +107,11 @@ def run_build_skill(args: argparse.Namespace) -> int:
     check_output_kind(out, "--out", "a skill file", {"zip"})
     check_output_kind(out.with_suffix(".json"), "--out", "a skill's provenance (JSON)", {"json"})
     if args.out is None:
-        print(f"adverbs build-skill: no --out given: building into {out} (checkpoint "
-              f"{checkpoint})", file=sys.stderr, flush=True)
+        print(
+            f"adverbs build-skill: no --out given: building into {out} (checkpoint {checkpoint})",
+            file=sys.stderr,
+            flush=True,
+        )
     skill = build(config, out, checkpoint, command=command, backend=backend)
     if skill is None:
         print("adverbs build-skill: no rollout moved the puck; no skill written", file=sys.stderr)

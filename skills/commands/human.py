@@ -6,8 +6,8 @@
 [--hide-numbers] [--web [--port N]]``
     Teach a skill in words (see :mod:`adverbs.skills.human.teach`); a session already in DIR is
     continued when the command repeats its settings and refused otherwise. Exit status 0 when
-    the person said ``good`` or the target was reached, 1 when the session ended otherwise (``quit``, end of
-    input, the step limit), 2 on a usage or file error, 130 on Ctrl-C.
+    the person said ``good`` or the target was reached, 1 when the session ended otherwise
+    (``quit``, end of input, the step limit), 2 on a usage or file error, 130 on Ctrl-C.
 ``adverbs label ...``
     See :mod:`adverbs.skills.commands.label`.
 ``adverbs fit TASK --labels FILE [--regressor NAME] [--seed S] --out MODEL [--force]``
@@ -30,9 +30,15 @@ from datetime import datetime, timezone
 import numpy as np
 
 from adverbs import load_grammar
-from adverbs.cli.options import (EXIT_INTERRUPTED, EXIT_OK, EXIT_REJECTED,
-                             check_output_directory, check_output_file, port_number,
-                             positive_int, seed)
+from adverbs.cli.options import (
+    EXIT_INTERRUPTED,
+    EXIT_OK,
+    EXIT_REJECTED,
+    port_number,
+    positive_int,
+    seed,
+)
+from adverbs.io.paths import check_output_directory, check_output_file
 from adverbs.skills.core.protocols import TaskParameterError
 
 
@@ -48,8 +54,9 @@ def make_task(name: str):
 def add_task(parser: argparse.ArgumentParser) -> None:
     # No choices: the tasks are looked up when the command runs, so a task another package
     # installs (the adverbs.tasks entry points) or a script registers is as good as ours.
-    parser.add_argument("task", metavar="TASK",
-                        help="the task, by name ('adverbs tasks' lists them)")
+    parser.add_argument(
+        "task", metavar="TASK", help="the task, by name ('adverbs tasks' lists them)"
+    )
 
 
 def _point(parser: argparse.ArgumentParser, values: list[str] | None, option: str, space):
@@ -60,8 +67,10 @@ def _point(parser: argparse.ArgumentParser, values: list[str] | None, option: st
     try:
         point = np.array([float(v) for v in text])
     except ValueError:
-        parser.error(f"{option} takes {space.dim} numbers ({', '.join(space.names)}), "
-                     f"got {' '.join(values)!r}")
+        parser.error(
+            f"{option} takes {space.dim} numbers ({', '.join(space.names)}), "
+            f"got {' '.join(values)!r}"
+        )
     try:
         return space.check(point)
     except TaskParameterError as error:
@@ -70,9 +79,11 @@ def _point(parser: argparse.ArgumentParser, values: list[str] | None, option: st
 
 # teach ----------------------------------------------------------------------------------------
 
+
 def register_teach(subparsers) -> None:
     teach = subparsers.add_parser(
-        "teach", help="teach a skill by typing adverb phrases",
+        "teach",
+        help="teach a skill by typing adverb phrases",
         description="Teach a skill in words: watch an execution beside the target, say how the "
         "next one should differ, until you type 'good' (or the target is reached). "
         "Every line typed and every execution is appended to DIR/transcript.jsonl as it "
@@ -81,43 +92,78 @@ def register_teach(subparsers) -> None:
         "error, 130 interrupted.",
     )
     add_task(teach)
-    teach.add_argument("--model", metavar="FILE",
-                       help="a grounding saved by 'adverbs fit' (default: fit one on the task's "
-                       "simulated labels, seed 0)")
-    teach.add_argument("--target", nargs="+", metavar="V",
-                       help="the target task parameter, one number per coordinate, e.g. "
-                       "'--target 2.5 3' for ball-throw (t_goal, y_goal) (default: drawn from "
-                       "--seed)")
-    teach.add_argument("--no-target", action="store_true",
-                       help="no target known to the program: only you know it, and 'good' ends")
-    teach.add_argument("--start", nargs="+", metavar="V",
-                       help="the first task parameter (default: drawn from --seed)")
+    teach.add_argument(
+        "--model",
+        metavar="FILE",
+        help="a grounding saved by 'adverbs fit' (default: fit one on the task's "
+        "simulated labels, seed 0)",
+    )
+    teach.add_argument(
+        "--target",
+        nargs="+",
+        metavar="V",
+        help="the target task parameter, one number per coordinate, e.g. "
+        "'--target 2.5 3' for ball-throw (t_goal, y_goal) (default: drawn from "
+        "--seed)",
+    )
+    teach.add_argument(
+        "--no-target",
+        action="store_true",
+        help="no target known to the program: only you know it, and 'good' ends",
+    )
+    teach.add_argument(
+        "--start",
+        nargs="+",
+        metavar="V",
+        help="the first task parameter (default: drawn from --seed)",
+    )
     teach.add_argument("--seed", type=seed, default=0, help="draws the target and start (0)")
-    teach.add_argument("--out", metavar="DIR",
-                       help="session folder (default: teach-TASK-<UTC time>); a session there "
-                       "is continued when this command repeats its settings, else refused")
-    teach.add_argument("--update", default="posterior",
-                       choices=("posterior", "asg", "halving", "projected"),
-                       help="how a phrase becomes the next execution: posterior (default, the "
-                       "experiments' best: a belief over the target learned from the model's "
-                       "labelled pairs), asg (the paper's update), halving or projected")
-    teach.add_argument("--max-steps", type=positive_int, default=30, metavar="N",
-                       help="stop after N executions (30)")
-    teach.add_argument("--no-pictures", dest="pictures", action="store_false",
-                       help="text summaries only, no PNG")
+    teach.add_argument(
+        "--out",
+        metavar="DIR",
+        help="session folder (default: teach-TASK-<UTC time>); a session there "
+        "is continued when this command repeats its settings, else refused",
+    )
+    teach.add_argument(
+        "--update",
+        default="posterior",
+        choices=("posterior", "asg", "halving", "projected"),
+        help="how a phrase becomes the next execution: posterior (default, the "
+        "experiments' best: a belief over the target learned from the model's "
+        "labelled pairs), asg (the paper's update), halving or projected",
+    )
+    teach.add_argument(
+        "--max-steps",
+        type=positive_int,
+        default=30,
+        metavar="N",
+        help="stop after N executions (30)",
+    )
+    teach.add_argument(
+        "--no-pictures", dest="pictures", action="store_false", help="text summaries only, no PNG"
+    )
     add_showing(teach)
     teach.set_defaults(func=run_teach, parser=teach)
 
 
 def add_showing(parser: argparse.ArgumentParser) -> None:
     """``--hide-numbers``, ``--web`` and ``--port``, which ``teach`` and ``label`` share."""
-    parser.add_argument("--hide-numbers", action="store_true",
-                        help="show the pictures only, no summary in numbers")
-    parser.add_argument("--web", action="store_true",
-                        help="serve the session as a web page on 127.0.0.1 (the address is "
-                        "printed) instead of asking in the terminal")
-    parser.add_argument("--port", type=port_number, default=0, metavar="N",
-                        help="the web page's port (default: a free one)")
+    parser.add_argument(
+        "--hide-numbers", action="store_true", help="show the pictures only, no summary in numbers"
+    )
+    parser.add_argument(
+        "--web",
+        action="store_true",
+        help="serve the session as a web page on 127.0.0.1 (the address is "
+        "printed) instead of asking in the terminal",
+    )
+    parser.add_argument(
+        "--port",
+        type=port_number,
+        default=0,
+        metavar="N",
+        help="the web page's port (default: a free one)",
+    )
 
 
 def check_showing(args) -> None:
@@ -130,19 +176,26 @@ def check_showing(args) -> None:
 def load_model(args, task, grammar, command: str):
     """The grounding of ``--model``, or one fitted on simulated labels (said on stderr)."""
     from adverbs.grounding.estimator import load_grounding
-
     from adverbs.skills.human.fit import DEFAULT_LABEL_SEED, simulated_grounding
 
     if args.model:
         grounding = load_grounding(args.model, grammar=grammar)
         regressor = grounding.regressor if isinstance(grounding.regressor, str) else None
         return grounding, {"source": "file", "path": str(args.model), "regressor": regressor}
-    print(f"adverbs {command}: no --model given: fitting a {task.default_regressor} grounding on "
-          f"{task.training_pairs} simulated labels (seed {DEFAULT_LABEL_SEED}); fit your own with "
-          f"'adverbs label' and 'adverbs fit'.", file=sys.stderr, flush=True)
+    print(
+        f"adverbs {command}: no --model given: fitting a {task.default_regressor} grounding on "
+        f"{task.training_pairs} simulated labels (seed {DEFAULT_LABEL_SEED}); fit your own with "
+        f"'adverbs label' and 'adverbs fit'.",
+        file=sys.stderr,
+        flush=True,
+    )
     grounding = simulated_grounding(task, grammar)
-    return grounding, {"source": "simulated labels", "seed": DEFAULT_LABEL_SEED,
-                       "pairs": task.training_pairs, "regressor": task.default_regressor}
+    return grounding, {
+        "source": "simulated labels",
+        "seed": DEFAULT_LABEL_SEED,
+        "pairs": task.training_pairs,
+        "regressor": task.default_regressor,
+    }
 
 
 def run_teach(args) -> int:
@@ -174,14 +227,36 @@ def run_teach(args) -> int:
     if args.web:
         from adverbs.skills.human.web.run import teach_on_the_web
 
-        status = teach_on_the_web(task, grammar, grounding, out, target, start, header,
-                                  args.port, pictures=args.pictures, max_steps=args.max_steps,
-                                  hide_numbers=args.hide_numbers, update=args.update)
+        status = teach_on_the_web(
+            task,
+            grammar,
+            grounding,
+            out,
+            target,
+            start,
+            header,
+            args.port,
+            pictures=args.pictures,
+            max_steps=args.max_steps,
+            hide_numbers=args.hide_numbers,
+            update=args.update,
+        )
     else:
         reader = LineReader(words=vocabulary(grammar))
-        status, _ = teach(task, grammar, grounding, out, target, start, reader, header=header,
-                          pictures=args.pictures, max_steps=args.max_steps,
-                          hide_numbers=args.hide_numbers, update=args.update)
+        status, _ = teach(
+            task,
+            grammar,
+            grounding,
+            out,
+            target,
+            start,
+            reader,
+            header=header,
+            pictures=args.pictures,
+            max_steps=args.max_steps,
+            hide_numbers=args.hide_numbers,
+            update=args.update,
+        )
     if status == "interrupted":
         return EXIT_INTERRUPTED
     return EXIT_OK if status in ENDED_WELL else EXIT_REJECTED
@@ -189,49 +264,68 @@ def run_teach(args) -> int:
 
 # fit ------------------------------------------------------------------------------------------
 
+
 def register_fit(subparsers) -> None:
     fit = subparsers.add_parser(
-        "fit", help="fit a grounding on a label file (simulated or human)",
+        "fit",
+        help="fit a grounding on a label file (simulated or human)",
         description="Train an adverb-skill grounding on a label file and save it for "
         "'adverbs teach --model' and 'adverbs experiment --model'.",
     )
     add_task(fit)
     fit.add_argument("--labels", required=True, metavar="FILE", help="a label file (JSON Lines)")
-    fit.add_argument("--regressor", metavar="NAME",
-                     help="mlp, svr, knn, gp or linear (default: the task's)")
+    fit.add_argument(
+        "--regressor", metavar="NAME", help="mlp, svr, knn, gp or linear (default: the task's)"
+    )
     fit.add_argument("--seed", type=seed, default=0, help="seeds the regressor (0)")
     fit.add_argument("--out", required=True, metavar="MODEL", help="where to save the grounding")
-    fit.add_argument("--force", action="store_true",
-                     help="replace MODEL when it is a model file already (any other file is "
-                     "never replaced)")
+    fit.add_argument(
+        "--force",
+        action="store_true",
+        help="replace MODEL when it is a model file already (any other file is never replaced)",
+    )
     fit.set_defaults(func=run_fit, parser=fit)
 
 
 def run_fit(args) -> int:
+    from adverbs.skills.human.fit import (
+        fit_label_file,
+        holdout_errors,
+        holdout_report,
+        holdout_skipped,
+        sign_warnings,
+    )
     from adverbs.skills.storage.file_kinds import check_output_kind
-    from adverbs.skills.human.fit import (fit_label_file, holdout_errors, holdout_report,
-                                          holdout_skipped, sign_warnings)
 
     check_output_file(args.out, "--out")
-    check_output_kind(args.out, "--out", "a model file", {"model"}, replaces="model",
-                      force=args.force)
+    check_output_kind(
+        args.out, "--out", "a model file", {"model"}, replaces="model", force=args.force
+    )
     task = make_task(args.task)
     grammar = load_grammar(task.grammar)
-    grounding, pairs = fit_label_file(task, grammar, args.labels, args.regressor,
-                                      random_state=args.seed)
+    grounding, pairs = fit_label_file(
+        task, grammar, args.labels, args.regressor, random_state=args.seed
+    )
     held_out = holdout_errors(task, grammar, pairs, args.regressor, random_state=args.seed)
     path = grounding.save(args.out, phrases=[pair.phrase for pair in pairs], held_out=held_out)
     regressor = args.regressor or task.default_regressor
-    print(f"fitted a {regressor} grounding on {len(pairs)} labelled pairs from {args.labels}; "
-          f"saved to {path}")
+    print(
+        f"fitted a {regressor} grounding on {len(pairs)} labelled pairs from {args.labels}; "
+        f"saved to {path}"
+    )
     if held_out:
         print(holdout_report(task, held_out))
     else:
-        print(f"note: no held-out score: {holdout_skipped(pairs)}; label more pairs to see "
-              f"how well the grounding predicts labels it was not fitted on", file=sys.stderr)
+        print(
+            f"note: no held-out score: {holdout_skipped(pairs)}; label more pairs to see "
+            f"how well the grounding predicts labels it was not fitted on",
+            file=sys.stderr,
+        )
     if len(pairs) < task.training_pairs:
-        print(f"note: {len(pairs)} pairs; the experiments train on {task.training_pairs}",
-              file=sys.stderr)
+        print(
+            f"note: {len(pairs)} pairs; the experiments train on {task.training_pairs}",
+            file=sys.stderr,
+        )
     for warning in sign_warnings(task, grammar, grounding):
         print(f"warning: {warning}", file=sys.stderr)
     return EXIT_OK
@@ -239,9 +333,11 @@ def run_fit(args) -> int:
 
 # agreement ------------------------------------------------------------------------------------
 
+
 def register_agreement(subparsers) -> None:
     agreement = subparsers.add_parser(
-        "agreement", help="how far label files of the same pairs agree, pair by pair",
+        "agreement",
+        help="how far label files of the same pairs agree, pair by pair",
         description="Join label files written by 'adverbs label' with the same seed on their "
         "pair numbers and compare each with a reference (default: the first FILE): the pairs "
         "in common, those one side called 'same', and per axis the agreement in sign, in level "
@@ -251,28 +347,33 @@ def register_agreement(subparsers) -> None:
     )
     add_task(agreement)
     agreement.add_argument("files", nargs="+", metavar="FILE", help="label files (JSON Lines)")
-    agreement.add_argument("--reference", metavar="FILE",
-                           help="the file every FILE is compared with (default: the first FILE)")
+    agreement.add_argument(
+        "--reference",
+        metavar="FILE",
+        help="the file every FILE is compared with (default: the first FILE)",
+    )
     shape = agreement.add_mutually_exclusive_group()
     shape.add_argument("--json", action="store_true", help="print one JSON object")
-    shape.add_argument("--csv", action="store_true",
-                       help="print CSV, one row per file, comparison and axis")
+    shape.add_argument(
+        "--csv", action="store_true", help="print CSV, one row per file, comparison and axis"
+    )
     agreement.set_defaults(func=run_agreement, parser=agreement)
 
 
 def run_agreement(args) -> int:
     import json
 
-    from adverbs.skills.human.agreement import (agreement_csv, agreement_report,
-                                                format_agreement)
+    from adverbs.skills.human.agreement import agreement_csv, agreement_report, format_agreement
 
     task = make_task(args.task)
     grammar = load_grammar(task.grammar)
     report = agreement_report(task, grammar, args.files, args.reference)
     if not report["files"] and not report["reference"]["self"]:
-        args.parser.error("nothing to compare: give a second file or --reference FILE (a "
-                          "single file is compared with itself only when it holds repeated "
-                          "pairs)")
+        args.parser.error(
+            "nothing to compare: give a second file or --reference FILE (a "
+            "single file is compared with itself only when it holds repeated "
+            "pairs)"
+        )
     if args.json:
         print(json.dumps(report, indent=2))
     elif args.csv:

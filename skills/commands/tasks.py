@@ -14,14 +14,15 @@ from __future__ import annotations
 import argparse
 import json
 
-from adverbs.errors import AdverbError
 from adverbs.cli.options import EXIT_OK, EXIT_REJECTED
+from adverbs.errors import AdverbError
 
 
 def register_tasks(subparsers) -> None:
     """Add ``adverbs tasks``."""
     parser = subparsers.add_parser(
-        "tasks", help="list the tasks (shipped, installed by other packages, registered)",
+        "tasks",
+        help="list the tasks (shipped, installed by other packages, registered)",
         description="List every task: the shipped ones and those other packages add through "
         "the 'adverbs.tasks' entry-point group, with their package, grammar, axes and task "
         "space. Exit status: 0, or 1 when some task cannot be built.",
@@ -32,8 +33,10 @@ def register_tasks(subparsers) -> None:
 
 def _space(space) -> list[dict]:
     units = tuple(space.units) + ("",) * (space.dim - len(space.units))
-    return [{"name": n, "low": lo, "high": hi, "unit": u}
-            for n, lo, hi, u in zip(space.names, space.low, space.high, units)]
+    return [
+        {"name": n, "low": lo, "high": hi, "unit": u}
+        for n, lo, hi, u in zip(space.names, space.low, space.high, units)
+    ]
 
 
 def describe_tasks() -> list[dict]:
@@ -54,10 +57,13 @@ def describe_tasks() -> list[dict]:
             rows.append(row)
             continue
         shipped = str(task.grammar) in list_grammars()
-        row.update(grammar=grammar.name,
-                   grammar_file=None if shipped else str(resolve(task.grammar)),
-                   axes=list(grammar.axes), task_space=_space(task.task_space),
-                   pictures=task.renderer is not None)
+        row.update(
+            grammar=grammar.name,
+            grammar_file=None if shipped else str(resolve(task.grammar)),
+            axes=list(grammar.axes),
+            task_space=_space(task.task_space),
+            pictures=task.renderer is not None,
+        )
         rows.append(row)
     for name, notes in shadowed().items():
         for row in rows:
@@ -68,9 +74,12 @@ def describe_tasks() -> list[dict]:
 
 def format_tasks(rows: list[dict]) -> str:
     """The table ``adverbs tasks`` prints."""
+
     def space(row):
-        return ", ".join(f"{c['name']} [{c['low']:g}, {c['high']:g}]"
-                         + (f" {c['unit']}" if c["unit"] else "") for c in row["task_space"])
+        return ", ".join(
+            f"{c['name']} [{c['low']:g}, {c['high']:g}]" + (f" {c['unit']}" if c["unit"] else "")
+            for c in row["task_space"]
+        )
 
     table = [("task", "package", "grammar", "axes", "task space", "pictures")]
     problems, files = [], []
@@ -79,14 +88,24 @@ def format_tasks(rows: list[dict]) -> str:
             table.append((row["name"], row["package"], "-", "-", "-", "-"))
             problems.append(f"{row['name']}: {row['error']}")
             continue
-        table.append((row["name"], row["package"], row["grammar"], ", ".join(row["axes"]),
-                      space(row), "yes" if row["pictures"] else "text only"))
+        table.append(
+            (
+                row["name"],
+                row["package"],
+                row["grammar"],
+                ", ".join(row["axes"]),
+                space(row),
+                "yes" if row["pictures"] else "text only",
+            )
+        )
         if row["grammar_file"]:
             files.append(f"  {row['name']}: {row['grammar_file']}")
         problems += [f"{row['name']}: {note}" for note in row.get("notes", ())]
     widths = [max(len(line[i]) for line in table) for i in range(len(table[0]) - 1)]
-    lines = ["  ".join(cell.ljust(width) for cell, width in zip(line, widths)) + "  " + line[-1]
-             for line in table]
+    lines = [
+        "  ".join(cell.ljust(width) for cell, width in zip(line, widths)) + "  " + line[-1]
+        for line in table
+    ]
     if files:
         lines += ["grammar files:", *files]
     return "\n".join(lines + problems) + "\n"

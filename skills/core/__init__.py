@@ -20,5 +20,16 @@ from adverbs.skills.core.protocols import (
 )
 from adverbs.skills.core.search import SearchResult, run_search
 
-__all__ = ["SkillError", "TaskParameterError", "TaskSpace", "Outcome", "Skill", "Labeller",
-           "Searcher", "Renderer", "Task", "SearchResult", "run_search"]
+__all__ = [
+    "SkillError",
+    "TaskParameterError",
+    "TaskSpace",
+    "Outcome",
+    "Skill",
+    "Labeller",
+    "Searcher",
+    "Renderer",
+    "Task",
+    "SearchResult",
+    "run_search",
+]

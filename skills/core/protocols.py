@@ -16,8 +16,9 @@ the error of an execution is a distance in T.
 
 from __future__ import annotations
 
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
-from typing import Any, Callable, Protocol, Sequence, runtime_checkable
+from typing import Any, Protocol, runtime_checkable
 
 import numpy as np
 
@@ -194,8 +195,9 @@ class Renderer(Protocol):
     (:mod:`adverbs.skills.human.pictures`).
     """
 
-    def execution(self, outcome: Outcome, target: np.ndarray | None, path: Any,
-                  title: str | None = None) -> Any:
+    def execution(
+        self, outcome: Outcome, target: np.ndarray | None, path: Any, title: str | None = None
+    ) -> Any:
         """One execution beside the target (``None`` when only the person knows it). An
         ``execution`` that also takes ``previous=`` is given the execution before (an
         Outcome, or None), to draw faded."""

@@ -25,8 +25,8 @@ evaluation (``K + 1`` executions) that would take it past the budget.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Callable
 
 import numpy as np
 
@@ -88,8 +88,16 @@ class SearchResult:
         }
 
 
-def run_search(searcher, skill, target: np.ndarray, error: Callable, converged: Callable,
-               labeller=None, max_episodes: int = 500, max_corrections: int = 20) -> SearchResult:
+def run_search(
+    searcher,
+    skill,
+    target: np.ndarray,
+    error: Callable,
+    converged: Callable,
+    labeller=None,
+    max_episodes: int = 500,
+    max_corrections: int = 20,
+) -> SearchResult:
     """Run ``searcher`` until the task's convergence test holds or the budget is spent.
 
     Parameters

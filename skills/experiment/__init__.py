@@ -38,18 +38,36 @@ whatever other levels are asked for.
 The parts: :mod:`~adverbs.skills.experiment.config` (the methods and an experiment's settings),
 :mod:`~adverbs.skills.experiment.methods` (each method's searcher for a trial),
 :mod:`~adverbs.skills.experiment.run` (trials and their seeds, on the backends of
-:mod:`adverbs.skills.runtime.parallel`), :mod:`~adverbs.skills.experiment.folder` (the output folder:
-the trial journal a rerun resumes from, and the files a run owns),
+:mod:`adverbs.skills.runtime.parallel`), :mod:`~adverbs.skills.experiment.folder` (the output
+folder: the trial journal a rerun resumes from, and the files a run owns),
 :mod:`~adverbs.skills.experiment.report` (the table and ``results.json``) and
 :mod:`~adverbs.skills.experiment.figures` (the plots).
 """
 
-from adverbs.skills.experiment.config import (ADVERB_METHODS, DEFAULT_NOISE, LABELS, METHODS,
-                                              REWARD_METHODS, ExperimentConfig)
+from adverbs.skills.experiment.config import (
+    ADVERB_METHODS,
+    DEFAULT_NOISE,
+    LABELS,
+    METHODS,
+    REWARD_METHODS,
+    ExperimentConfig,
+)
 from adverbs.skills.experiment.figures import plot_results
 from adverbs.skills.experiment.report import format_table, summarise, write_results
 from adverbs.skills.experiment.run import reward_searcher, run_experiment, run_trial
 
-__all__ = ["ExperimentConfig", "METHODS", "ADVERB_METHODS", "REWARD_METHODS", "DEFAULT_NOISE",
-           "LABELS", "run_experiment", "run_trial", "reward_searcher", "summarise",
-           "format_table", "write_results", "plot_results"]
+__all__ = [
+    "ExperimentConfig",
+    "METHODS",
+    "ADVERB_METHODS",
+    "REWARD_METHODS",
+    "DEFAULT_NOISE",
+    "LABELS",
+    "run_experiment",
+    "run_trial",
+    "reward_searcher",
+    "summarise",
+    "format_table",
+    "write_results",
+    "plot_results",
+]

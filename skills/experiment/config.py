@@ -6,24 +6,48 @@ from dataclasses import dataclass
 
 from adverbs.skills.core.errors import SkillError
 
-__all__ = ["ADVERB_METHODS", "REWARD_METHODS", "METHODS", "FLOOR", "STREAMS", "DEFAULT_NOISE",
-           "LABELS", "ExperimentConfig", "ExperimentConfigError"]
+__all__ = [
+    "ADVERB_METHODS",
+    "REWARD_METHODS",
+    "METHODS",
+    "FLOOR",
+    "STREAMS",
+    "DEFAULT_NOISE",
+    "LABELS",
+    "ExperimentConfig",
+    "ExperimentConfigError",
+]
 
 
 class ExperimentConfigError(SkillError, ValueError):
     """Settings that cannot be run together (the message says which)."""
 
+
 # Each method told phrases, by name, and the search it runs: an AdverbSearch update, the
 # posterior search, or the oracle (the floor, which knows the simulated person).
-ADVERB_METHODS = {"asg": "asg", "asg-halving": "halving", "asg-projected": "projected",
-                  "asg-posterior": "posterior", "oracle": "oracle"}
+ADVERB_METHODS = {
+    "asg": "asg",
+    "asg-halving": "halving",
+    "asg-projected": "projected",
+    "asg-posterior": "posterior",
+    "oracle": "oracle",
+}
 FLOOR = "oracle"
 REWARD_METHODS = ("pi2cma", "cmaes", "cem", "bo")
 METHODS = tuple(ADVERB_METHODS) + REWARD_METHODS
 # The spawn key of each method's random streams, fixed so that adding a method changes no
 # other method's numbers.
-STREAMS = {"asg": 0, "asg-halving": 1, "asg-projected": 2, "pi2cma": 3, "cmaes": 4, "cem": 5,
-           "asg-posterior": 6, "bo": 7, "oracle": 8}
+STREAMS = {
+    "asg": 0,
+    "asg-halving": 1,
+    "asg-projected": 2,
+    "pi2cma": 3,
+    "cmaes": 4,
+    "cem": 5,
+    "asg-posterior": 6,
+    "bo": 7,
+    "oracle": 8,
+}
 DEFAULT_NOISE = (0.0, 0.1, 0.2, 0.3)
 LABELS = {
     "asg": "ASG (paper's update)",
@@ -59,4 +83,3 @@ class ExperimentConfig:
     backend: str = "local"
     scheduler: str | None = None
     pairs: tuple[int, ...] = ()
-

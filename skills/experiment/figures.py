@@ -12,8 +12,15 @@ from adverbs.skills.experiment.config import ADVERB_METHODS, FLOOR, LABELS, REWA
 from adverbs.skills.runtime.plotting import label_steps, new_figure, save_png
 from adverbs.skills.tasks.registry import get_task
 
-__all__ = ["plot_results", "plot_error_curves", "plot_search", "plot_noise", "plot_pairs",
-           "representative_trial", "corrections"]
+__all__ = [
+    "plot_results",
+    "plot_error_curves",
+    "plot_search",
+    "plot_noise",
+    "plot_pairs",
+    "representative_trial",
+    "corrections",
+]
 
 DPI = 120
 LEAST_CORRECTIONS = 3
@@ -31,9 +38,17 @@ def _error_curves(runs: list[dict], horizon: int) -> np.ndarray:
     return curves
 
 
-COLOURS = {"asg": "tab:blue", "asg-halving": "tab:purple", "asg-projected": "tab:cyan",
-           "asg-posterior": "tab:red", "oracle": "black",
-           "pi2cma": "tab:green", "cmaes": "tab:orange", "cem": "tab:brown", "bo": "tab:olive"}
+COLOURS = {
+    "asg": "tab:blue",
+    "asg-halving": "tab:purple",
+    "asg-projected": "tab:cyan",
+    "asg-posterior": "tab:red",
+    "oracle": "black",
+    "pi2cma": "tab:green",
+    "cmaes": "tab:orange",
+    "cem": "tab:brown",
+    "bo": "tab:olive",
+}
 
 
 def _runs_of(results: dict, name: str) -> list[dict]:
@@ -75,8 +90,8 @@ def plot_results(results: dict, out_dir: str | Path, task: Task | None = None) -
 
     The search figure shows ``results["shown_trial"]`` when set, else
     :func:`representative_trial`. A task adds its own plots through its renderer's
-    ``plots(results, out_dir)`` (the :class:`~adverbs.skills.core.protocols.Renderer` protocol), which
-    gets ``results`` with that key set.
+    ``plots(results, out_dir)`` (the :class:`~adverbs.skills.core.protocols.Renderer` protocol),
+    which gets ``results`` with that key set.
     """
     task = task or get_task(results["task"])
     if results.get("shown_trial") is None:
@@ -88,8 +103,7 @@ def plot_results(results: dict, out_dir: str | Path, task: Task | None = None) -
     if all("trace" in _runs_of(results, m)[0] for m in methods):
         written.append(plot_error_curves(results, task, out_dir / "error_curves.png"))
     if task.task_space.dim == 2 and any("taus" in _runs_of(results, m)[0] for m in methods):
-        written.append(plot_search(results, task, out_dir / "search.png",
-                                   results["shown_trial"]))
+        written.append(plot_search(results, task, out_dir / "search.png", results["shown_trial"]))
     if any(m in ADVERB_METHODS for m in methods) and len(results["by_noise"]) >= 2:
         written.append(plot_noise(results, out_dir / "episodes_vs_noise.png"))
     if len(results.get("by_pairs", {})) > 1:
@@ -127,14 +141,23 @@ def plot_error_curves(results: dict, task: Task, path: Path) -> Path:
         ax.plot(x, mid, color=COLOURS.get(name), label=LABELS.get(name, name))
         ax.fill_between(x, low, high, color=COLOURS.get(name), alpha=0.2, linewidth=0)
         done = np.array([r["episodes"] if r["converged"] else np.inf for r in runs])
-        bx.step(x, (done[None, :] <= x[:, None]).mean(axis=1), where="post",
-                color=COLOURS.get(name))
+        bx.step(
+            x, (done[None, :] <= x[:, None]).mean(axis=1), where="post", color=COLOURS.get(name)
+        )
     line = task.convergence_error
     ax.axhline(line, color="red", linestyle="--", linewidth=1.2)
     # Labelled beside the axes, at the line's height, where no curve can run under the words.
-    ax.annotate(f"◂ converged\n   below {line:.3g}\n   (the task's test)", xy=(1.0, line),
-                xycoords=("axes fraction", "data"), xytext=(3, 0), textcoords="offset points",
-                color="red", fontsize=8, va="center", ha="left")
+    ax.annotate(
+        f"◂ converged\n   below {line:.3g}\n   (the task's test)",
+        xy=(1.0, line),
+        xycoords=("axes fraction", "data"),
+        xytext=(3, 0),
+        textcoords="offset points",
+        color="red",
+        fontsize=8,
+        va="center",
+        ha="left",
+    )
     for axis in (ax, bx):
         axis.set_xscale("log")
         axis.set_xlabel("episodes (every execution)")
@@ -147,8 +170,13 @@ def plot_error_curves(results: dict, task: Task, path: Path) -> Path:
     bx.set_ylabel("fraction of trials converged")
     bx.set_ylim(0, 1.02)
     bx.set_title("converged by the task's test")
-    fig.legend(*ax.get_legend_handles_labels(), loc="outside lower center",
-               ncol=min(len(methods), 6), fontsize=9, frameon=False)
+    fig.legend(
+        *ax.get_legend_handles_labels(),
+        loc="outside lower center",
+        ncol=min(len(methods), 6),
+        fontsize=9,
+        frameon=False,
+    )
     fig.suptitle(f"{results['task']}: {results['trials']} trials, noise {results['noise'][0]:g}")
     return save_png(fig, path, DPI)
 
@@ -168,8 +196,7 @@ def plot_search(results: dict, task: Task, path: Path, trial: int = 0) -> Path:
     gx = np.linspace(space.low[0], space.high[0], 90)
     gy = np.linspace(space.low[1], space.high[1], 90)
     error_grid = np.array([[task.error(np.array([a, b]), target) for a in gx] for b in gy])
-    inside = np.array([[float(task.converged(np.array([a, b]), target)) for a in gx]
-                       for b in gy])
+    inside = np.array([[float(task.converged(np.array([a, b]), target)) for a in gx] for b in gy])
     fig = new_figure((9.0, 7.4))
     fig.set_layout_engine("constrained")
     ax = fig.subplots()
@@ -190,43 +217,95 @@ def plot_search(results: dict, task: Task, path: Path, trial: int = 0) -> Path:
             continue
         main = name == adverb[0]
         said = corrections(run)
-        label = (f"{LABELS.get(name, name)}: {said} phrase{'' if said == 1 else 's'}"
-                 + ("" if run["converged"] else ", not converged"))
+        label = f"{LABELS.get(name, name)}: {said} phrase{'' if said == 1 else 's'}" + (
+            "" if run["converged"] else ", not converged"
+        )
         same = [other for other, taus in drawn.items() if taus == run["taus"]]
         drawn[name] = run["taus"]
         if same:  # drawn already: say so rather than hide one line under another
-            ax.plot([], [], color=COLOURS.get(name), linestyle="--", marker="o", markersize=4,
-                    label=f"{label} (the same path as {LABELS.get(same[0], same[0])})")
+            ax.plot(
+                [],
+                [],
+                color=COLOURS.get(name),
+                linestyle="--",
+                marker="o",
+                markersize=4,
+                label=f"{label} (the same path as {LABELS.get(same[0], same[0])})",
+            )
             continue
         taus = np.asarray(run["taus"])
-        ax.plot(taus[:, 0], taus[:, 1], marker="o", color=COLOURS.get(name), zorder=4 if main else 3,
-                linewidth=2.2 if main else 1.2, markersize=7 if main else 4,
-                linestyle="-" if main else "--", alpha=1.0 if main else 0.8, label=label)
+        ax.plot(
+            taus[:, 0],
+            taus[:, 1],
+            marker="o",
+            color=COLOURS.get(name),
+            zorder=4 if main else 3,
+            linewidth=2.2 if main else 1.2,
+            markersize=7 if main else 4,
+            linestyle="-" if main else "--",
+            alpha=1.0 if main else 0.8,
+            label=label,
+        )
         if main:
             for i, tau in enumerate(taus):
-                ax.annotate(str(i), tau, textcoords="offset points", xytext=(5, 5), fontsize=8,
-                            color=COLOURS.get(name), weight="bold", zorder=6)
+                ax.annotate(
+                    str(i),
+                    tau,
+                    textcoords="offset points",
+                    xytext=(5, 5),
+                    fontsize=8,
+                    color=COLOURS.get(name),
+                    weight="bold",
+                    zorder=6,
+                )
             label_steps(ax, taus, run.get("phrases", []))
             title += f": {LABELS.get(name, name)} took {said} phrase{'' if said == 1 else 's'}"
     if "pi2cma" in results["methods"]:
         run = _runs_of(results, "pi2cma")[trial]
         if "taus" in run:
             taus = np.asarray(run["taus"])
-            ax.scatter(taus[:, 0], taus[:, 1], s=9, color=COLOURS["pi2cma"], alpha=0.7, zorder=2,
-                       label=f"{LABELS['pi2cma']} samples ({run['paper_episodes']} to converge)")
+            ax.scatter(
+                taus[:, 0],
+                taus[:, 1],
+                s=9,
+                color=COLOURS["pi2cma"],
+                alpha=0.7,
+                zorder=2,
+                label=f"{LABELS['pi2cma']} samples ({run['paper_episodes']} to converge)",
+            )
             means = np.asarray(run["means"])
             ax.plot(means[:, 0], means[:, 1], color=COLOURS["pi2cma"], linewidth=1, zorder=2)
             title += f", {LABELS['pi2cma']} {run['paper_episodes']} reward samples"
-    ax.plot(*record["start"], marker="s", markersize=9, color="black", linestyle="none",
-            label="start τ₀", zorder=3.5)
-    ax.plot(*target, marker="*", markersize=16, color="red", markeredgecolor="black",
-            linestyle="none", label="target τ*", zorder=5)
+    ax.plot(
+        *record["start"],
+        marker="s",
+        markersize=9,
+        color="black",
+        linestyle="none",
+        label="start τ₀",
+        zorder=3.5,
+    )
+    ax.plot(
+        *target,
+        marker="*",
+        markersize=16,
+        color="red",
+        markeredgecolor="black",
+        linestyle="none",
+        label="target τ*",
+        zorder=5,
+    )
     ax.set_xlabel(_axis_label(space, 0))
     ax.set_ylabel(_axis_label(space, 1))
     ax.set_title(title, fontsize=10)
     # Two columns: with every adverb row, three of their labels are wider than the figure.
-    fig.legend(*ax.get_legend_handles_labels(), loc="outside lower center", ncol=2, fontsize=8,
-               frameon=False)
+    fig.legend(
+        *ax.get_legend_handles_labels(),
+        loc="outside lower center",
+        ncol=2,
+        fontsize=8,
+        frameon=False,
+    )
     return save_png(fig, path, DPI)
 
 
@@ -243,19 +322,31 @@ def plot_noise(results: dict, path: Path) -> Path:
         means = [results["by_noise"][lv][name]["paper_episodes_mean"] for lv in levels]
         sds = [results["by_noise"][lv][name]["paper_episodes_std"] for lv in levels]
         errors = np.asarray(sds) / math.sqrt(results["trials"])
-        ax.errorbar(xs, means, yerr=errors, marker="o", capsize=3, color=COLOURS.get(name),
-                    label=f"{LABELS.get(name, name)} (phrases)")
+        ax.errorbar(
+            xs,
+            means,
+            yerr=errors,
+            marker="o",
+            capsize=3,
+            color=COLOURS.get(name),
+            label=f"{LABELS.get(name, name)} (phrases)",
+        )
     for name in (m for m in methods if m in REWARD_METHODS):
-        ax.axhline(results["methods"][name]["paper_episodes_mean"], color=COLOURS.get(name),
-                   linestyle=":", label=f"{LABELS.get(name, name)} (reward samples; hears no phrase)")
+        ax.axhline(
+            results["methods"][name]["paper_episodes_mean"],
+            color=COLOURS.get(name),
+            linestyle=":",
+            label=f"{LABELS.get(name, name)} (reward samples; hears no phrase)",
+        )
     ax.set_yscale("log")
     _log_axis_in_plain_numbers(ax.yaxis)
     ax.set_xticks(xs)
     ax.set_xlabel("label noise of the simulated person (0: noiseless)")
     ax.set_ylabel("phrases or reward samples to converge (mean ± s.e.)")
     ax.set_title(f"{results['task']}: episodes to converge against label noise")
-    fig.legend(*ax.get_legend_handles_labels(), loc="outside right center", fontsize=8,
-               frameon=False)
+    fig.legend(
+        *ax.get_legend_handles_labels(), loc="outside right center", fontsize=8, frameon=False
+    )
     return save_png(fig, path, DPI)
 
 
@@ -270,8 +361,15 @@ def plot_pairs(results: dict, path: Path) -> Path:
     for name in by_pairs[counts[0]]:
         means = [by_pairs[n][name]["paper_episodes_mean"] for n in counts]
         sds = [by_pairs[n][name]["paper_episodes_std"] for n in counts]
-        ax.errorbar(xs, means, yerr=np.asarray(sds) / math.sqrt(results["trials"]), marker="o",
-                    capsize=3, color=COLOURS.get(name), label=LABELS.get(name, name))
+        ax.errorbar(
+            xs,
+            means,
+            yerr=np.asarray(sds) / math.sqrt(results["trials"]),
+            marker="o",
+            capsize=3,
+            color=COLOURS.get(name),
+            label=LABELS.get(name, name),
+        )
     if results.get("floor"):
         floor = results["floor"][f"{results['noise'][0]:g}"]["paper_episodes_mean"]
         ax.axhline(floor, color=COLOURS[FLOOR], linestyle="--", label=LABELS[FLOOR])

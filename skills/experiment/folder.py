@@ -27,8 +27,9 @@ from __future__ import annotations
 import hashlib
 import json
 import os
+from collections.abc import Callable
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any
 
 from adverbs.skills.core.errors import SkillError
 from adverbs.skills.storage.file_kinds import TRIAL_JOURNAL, check_output_kind
@@ -40,8 +41,19 @@ __all__ = ["JOURNAL", "RESULTS", "ExperimentFolderError", "ExperimentFolder", "f
 JOURNAL = "trials.jsonl"
 RESULTS = "results.json"
 VERSION = 1
-COMPARED = ("task", "seed", "trials", "methods", "regressor", "noise", "labels", "model",
-            "keep_traces", "pairs", "versions")
+COMPARED = (
+    "task",
+    "seed",
+    "trials",
+    "methods",
+    "regressor",
+    "noise",
+    "labels",
+    "model",
+    "keep_traces",
+    "pairs",
+    "versions",
+)
 LOCKED_HINT = "wait for that run to end, or choose another --out"
 
 
@@ -93,8 +105,14 @@ class ExperimentFolder:
         Told about repairs and about what ``force`` removed.
     """
 
-    def __init__(self, folder: str | os.PathLike[str], settings: dict, trials: int,
-                 force: bool = False, say: Callable[[str], None] | None = None) -> None:
+    def __init__(
+        self,
+        folder: str | os.PathLike[str],
+        settings: dict,
+        trials: int,
+        force: bool = False,
+        say: Callable[[str], None] | None = None,
+    ) -> None:
         self.folder = Path(folder)
         self.journal_path = self.folder / JOURNAL
         self.settings = settings
@@ -113,26 +131,31 @@ class ExperimentFolder:
         """Refuse (``ExperimentFolderError``) a folder holding another run, unless ``force``,
         and (``OutputPathError``) a ``trials.jsonl`` or ``results.json`` that is no file of
         this kind."""
-        check_output_kind(self.journal_path, "--out", "the trial journal of a run",
-                          {"trials", "cut"})
+        check_output_kind(
+            self.journal_path, "--out", "the trial journal of a run", {"trials", "cut"}
+        )
         check_output_kind(self.folder / RESULTS, "--out", "a run's results", {"results"})
         if not self.journal_path.exists():
             if (self.folder / RESULTS).exists():
-                self._refuse(f"{self.folder} holds {RESULTS} but no {JOURNAL}, so its run "
-                             "cannot be checked or resumed")
+                self._refuse(
+                    f"{self.folder} holds {RESULTS} but no {JOURNAL}, so its run "
+                    "cannot be checked or resumed"
+                )
             return
         try:
             entries, _ = split_entries(self.journal_path.read_bytes(), self.journal_path, True)
         except JournalError as error:
-            raise ExperimentFolderError(f"{error}; pass --force to start afresh, or choose "
-                                        "another --out") from None
+            raise ExperimentFolderError(
+                f"{error}; pass --force to start afresh, or choose another --out"
+            ) from None
         entries = [entry for entry in entries if not entry.comment]
         if not entries:
             return
         found = differences(entries[0].record.get("experiment") or {}, self.settings)
         if found:
-            self._refuse(f"{self.journal_path} holds the trials of another run: "
-                         + "; ".join(found))
+            self._refuse(
+                f"{self.journal_path} holds the trials of another run: " + "; ".join(found)
+            )
 
     def _refuse(self, message: str) -> None:
         if self.force:
@@ -140,7 +163,8 @@ class ExperimentFolder:
             return
         raise ExperimentFolderError(
             f"{message}. Rerun with the same settings to go on, pass --force to start afresh "
-            f"(its trials, results and plots are removed), or choose another --out")
+            f"(its trials, results and plots are removed), or choose another --out"
+        )
 
     # The run ----------------------------------------------------------------------------------
 
@@ -176,8 +200,11 @@ class ExperimentFolder:
         if not entries:
             # Written with the first trial, so a run that fails before any (a scheduler out
             # of reach) leaves no journal, nor a folder it made.
-            self._header = {"experiment": self.settings, "format": TRIAL_JOURNAL,
-                            "version": VERSION}
+            self._header = {
+                "experiment": self.settings,
+                "format": TRIAL_JOURNAL,
+                "version": VERSION,
+            }
             return {}
         done: dict[int, dict] = {}
         for entry in entries[1:]:
@@ -185,19 +212,26 @@ class ExperimentFolder:
             if trial is None:
                 continue
             index = trial.get("index") if isinstance(trial, dict) else None
-            if not isinstance(index, int) or isinstance(index, bool) \
-                    or not 0 <= index < self.trials \
-                    or not {"start", "target", "reward", "adverb"} <= set(trial):
+            if (
+                not isinstance(index, int)
+                or isinstance(index, bool)
+                or not 0 <= index < self.trials
+                or not {"start", "target", "reward", "adverb"} <= set(trial)
+            ):
                 raise ExperimentFolderError(
                     f"{self.journal_path}:{entry.line}: not a trial of this run; pass --force "
-                    "to start afresh")
+                    "to start afresh"
+                )
             done.setdefault(index, trial)
         return done
 
     def kept(self) -> set[int]:
         """The indices of the trials the journal holds now."""
-        return {entry.record["trial"].get("index") for entry in self._entries()
-                if isinstance(entry.record.get("trial"), dict)}
+        return {
+            entry.record["trial"].get("index")
+            for entry in self._entries()
+            if isinstance(entry.record.get("trial"), dict)
+        }
 
     def keep(self, trial: dict) -> None:
         """Append one finished trial; it is on disk when this returns."""
@@ -224,10 +258,10 @@ class ExperimentFolder:
         self._journal.close()
         for name in sorted(names | {RESULTS}):
             self._remove(name)
-        self._journal = JsonLinesJournal(self.journal_path, non_finite=True).lock(
-            hint=LOCKED_HINT)
-        self.say(f"--force: removed the earlier run's {JOURNAL}, {RESULTS} and plots from "
-                 f"{self.folder}")
+        self._journal = JsonLinesJournal(self.journal_path, non_finite=True).lock(hint=LOCKED_HINT)
+        self.say(
+            f"--force: removed the earlier run's {JOURNAL}, {RESULTS} and plots from {self.folder}"
+        )
         self._stale = False
 
     # After the results are written ------------------------------------------------------------
@@ -254,7 +288,10 @@ class ExperimentFolder:
         this one did not; return the removed ones."""
         names = sorted({Path(p).name for p in written})
         with self._journal.lock(hint=LOCKED_HINT):
-            removed = [path for name in sorted(self._recorded() - set(names))
-                       if (path := self._remove(name)) is not None]
+            removed = [
+                path
+                for name in sorted(self._recorded() - set(names))
+                if (path := self._remove(name)) is not None
+            ]
             self._journal.append({"outputs": names})
         return removed

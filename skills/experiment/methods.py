@@ -31,14 +31,27 @@ def reward_searcher(name: str, task: Task, start: np.ndarray, rng: np.random.Gen
     bounds = (space.lower, space.upper)
     k = task.rollouts_per_update
     if name == "pi2cma":
-        return PI2CMA(start, std=initial * space.span, rollouts=k, eliteness=10.0,
-                      min_std=smallest * space.span, max_std=largest * space.span,
-                      bounds=bounds, seed=rng)
+        return PI2CMA(
+            start,
+            std=initial * space.span,
+            rollouts=k,
+            eliteness=10.0,
+            min_std=smallest * space.span,
+            max_std=largest * space.span,
+            bounds=bounds,
+            seed=rng,
+        )
     if name == "cmaes":
         return CMAES(start, std=initial * space.span, popsize=k, bounds=bounds, seed=rng)
     if name == "cem":
-        return CEM(start, std=initial * space.span, rollouts=k,
-                   min_std=smallest * space.span, bounds=bounds, seed=rng)
+        return CEM(
+            start,
+            std=initial * space.span,
+            rollouts=k,
+            min_std=smallest * space.span,
+            bounds=bounds,
+            seed=rng,
+        )
     if name == "bo":
         from adverbs.skills.searchers.bayesopt import BayesOpt
 
@@ -48,8 +61,17 @@ def reward_searcher(name: str, task: Task, start: np.ndarray, rng: np.random.Gen
     raise ValueError(f"unknown reward-based method {name!r}; known: {', '.join(REWARD_METHODS)}")
 
 
-def adverb_searcher(name: str, task: Task, grammar, start: np.ndarray, grounding, skill,
-                    noise: float, rng: np.random.Generator, level_model=None):
+def adverb_searcher(
+    name: str,
+    task: Task,
+    grammar,
+    start: np.ndarray,
+    grounding,
+    skill,
+    noise: float,
+    rng: np.random.Generator,
+    level_model=None,
+):
     """A searcher told phrases, by name.
 
     ``grounding`` serves the paper's update and its variants; ``level_model`` (fitted on the
@@ -62,10 +84,15 @@ def adverb_searcher(name: str, task: Task, grammar, start: np.ndarray, grounding
     if kind == "oracle":
         from adverbs.skills.searchers.oracle import OracleSearch
 
-        return OracleSearch(lambda stream: task.make_labeller(noise, stream), grammar,
-                            task.task_space, start,
-                            outcome_of=lambda tau: skill.execute(tau).result,
-                            copies=1 if noise == 0 else ORACLE_COPIES, rng=rng)
+        return OracleSearch(
+            lambda stream: task.make_labeller(noise, stream),
+            grammar,
+            task.task_space,
+            start,
+            outcome_of=lambda tau: skill.execute(tau).result,
+            copies=1 if noise == 0 else ORACLE_COPIES,
+            rng=rng,
+        )
     if kind == "posterior":
         from adverbs.skills.searchers.posterior import PosteriorSearch
 

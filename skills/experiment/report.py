@@ -3,15 +3,20 @@
 from __future__ import annotations
 
 import inspect
+from collections.abc import Sequence
 from pathlib import Path
-from typing import Sequence
 
 import numpy as np
 
 from adverbs.io.atomic import write_json
 from adverbs.skills.core.protocols import Task
-from adverbs.skills.experiment.config import (ADVERB_METHODS, FLOOR, LABELS, REWARD_METHODS,
-                                              ExperimentConfig)
+from adverbs.skills.experiment.config import (
+    ADVERB_METHODS,
+    FLOOR,
+    LABELS,
+    REWARD_METHODS,
+    ExperimentConfig,
+)
 
 __all__ = ["summarise", "adverb_worth", "format_table", "write_results"]
 
@@ -21,7 +26,10 @@ def _stats(runs: list[dict]) -> dict:
     paper = np.array([r["paper_episodes"] for r in runs], dtype=float)
     converged = np.array([r["converged"] for r in runs], dtype=bool)
     paper_converged = np.array([r["paper_converged"] for r in runs], dtype=bool)
-    sd = (lambda a: float(a.std(ddof=1)) if a.size > 1 else 0.0)
+
+    def sd(a):
+        return float(a.std(ddof=1)) if a.size > 1 else 0.0
+
     return {
         "episodes_mean": float(episodes.mean()),
         "episodes_median": float(np.median(episodes)),
@@ -60,9 +68,16 @@ def adverb_worth(stats: dict, methods: Sequence[str]) -> tuple[dict, dict]:
     return worth, withheld
 
 
-def summarise(task: Task, config: ExperimentConfig, trials: int, regressor: str,
-              methods: Sequence[str], noise: Sequence[float], per_trial: list[dict],
-              pairs: Sequence[int] = ()) -> dict:
+def summarise(
+    task: Task,
+    config: ExperimentConfig,
+    trials: int,
+    regressor: str,
+    methods: Sequence[str],
+    noise: Sequence[float],
+    per_trial: list[dict],
+    pairs: Sequence[int] = (),
+) -> dict:
     """The results of an experiment (``results.json`` but for its ``run`` timings): every
     method's figures at every noise level, what one adverb is worth in reward samples, the
     task's settings and each trial's counts."""
@@ -82,15 +97,19 @@ def summarise(task: Task, config: ExperimentConfig, trials: int, regressor: str,
     if FLOOR in methods:
         for level, stats in by_noise.items():
             floor = stats[FLOOR]["paper_episodes_mean"]
-            ratio[level] = {m: (stats[m]["paper_episodes_mean"] / floor if floor else None)
-                            for m in methods if m in ADVERB_METHODS and m != FLOOR}
+            ratio[level] = {
+                m: (stats[m]["paper_episodes_mean"] / floor if floor else None)
+                for m in methods
+                if m in ADVERB_METHODS and m != FLOOR
+            }
     by_pairs = {}
     if len(pairs) > 1:
         learners = [m for m in methods if m in ADVERB_METHODS and m != FLOOR]
         by_pairs[str(pairs[0])] = {m: methods_stats[m] for m in learners}
         for n in pairs[1:]:
-            by_pairs[str(n)] = {m: _stats([t["by_pairs"][str(n)][m] for t in per_trial])
-                                for m in learners}
+            by_pairs[str(n)] = {
+                m: _stats([t["by_pairs"][str(n)][m] for t in per_trial]) for m in learners
+            }
     return {
         "task": task.name,
         "seed": config.seed,
@@ -102,7 +121,9 @@ def summarise(task: Task, config: ExperimentConfig, trials: int, regressor: str,
         "pairs": list(pairs),
         "methods": methods_stats,
         "by_noise": by_noise,
-        "floor": {level: stats[FLOOR] for level, stats in by_noise.items()} if FLOOR in methods else {},
+        "floor": {level: stats[FLOOR] for level, stats in by_noise.items()}
+        if FLOOR in methods
+        else {},
         "ratio_to_floor": ratio,
         "by_pairs": by_pairs,
         "adverb_worth": worth,
@@ -115,8 +136,6 @@ def summarise(task: Task, config: ExperimentConfig, trials: int, regressor: str,
         "budget": {"max_episodes": task.max_episodes, "max_corrections": task.max_corrections},
         "per_trial": per_trial,
     }
-
-
 
 
 def _fmt(mean: float, sd: float) -> str:
@@ -141,7 +160,8 @@ def format_table(results: dict) -> str:
         times = ratio.get(name)
         lines.append(
             f"{LABELS.get(name, name):<28} {_fmt(s['episodes_mean'], s['episodes_std']):>20} "
-            f"{s['episodes_median']:6.1f}  {_fmt(s['paper_episodes_mean'], s['paper_episodes_std']):>16} "
+            f"{s['episodes_median']:6.1f}  "
+            f"{_fmt(s['paper_episodes_mean'], s['paper_episodes_std']):>16} "
             f"{s['paper_episodes_median']:6.1f}  {s['converged_fraction']:9.2f}  "
             f"{'' if figure is None else f'{figure:5.1f}':>5}  "
             f"{'' if times is None else f'{times:8.2f}':>8}"
@@ -150,18 +170,23 @@ def format_table(results: dict) -> str:
         reward, adverb = key.split("/")
         if value is None or reward == "cem":
             continue
-        line = (f"one adverb ({LABELS.get(adverb, adverb)}) is worth {value:.1f} "
-                f"{LABELS.get(reward, reward)} reward samples")
+        line = (
+            f"one adverb ({LABELS.get(adverb, adverb)}) is worth {value:.1f} "
+            f"{LABELS.get(reward, reward)} reward samples"
+        )
         if reward == "pi2cma" and adverb == "asg" and "adverb_worth" in paper:
             line += f" (paper: {paper['adverb_worth']:.1f})"
         lines.append(line)
-    unconverged = dict.fromkeys(m for names in results.get("adverb_worth_withheld", {}).values()
-                                for m in names)
+    unconverged = dict.fromkeys(
+        m for names in results.get("adverb_worth_withheld", {}).values() for m in names
+    )
     for name in unconverged:
         converged = round(results["methods"][name]["converged_fraction"] * results["trials"])
-        line = (f"no adverb-worth figure with {LABELS.get(name, name)}: it converged in "
-                f"{converged} of {results['trials']} trials, and a search that does not "
-                f"converge has no count to compare")
+        line = (
+            f"no adverb-worth figure with {LABELS.get(name, name)}: it converged in "
+            f"{converged} of {results['trials']} trials, and a search that does not "
+            f"converge has no count to compare"
+        )
         if name == "asg" and "adverb_worth" in paper:
             line += f" (paper: {paper['adverb_worth']:.1f} PI²-CMA reward samples)"
         lines.append(line)
@@ -171,17 +196,24 @@ def format_table(results: dict) -> str:
         lines.append(_grid_table("noise", adverb, results["by_noise"]))
     if len(results.get("by_pairs", {})) > 1:
         lines.append(f"paper_episodes (converged fraction) by labelled pairs, noise {first}:")
-        lines.append(_grid_table("pairs", list(next(iter(results["by_pairs"].values()))),
-                                 results["by_pairs"]))
+        lines.append(
+            _grid_table(
+                "pairs", list(next(iter(results["by_pairs"].values()))), results["by_pairs"]
+            )
+        )
     return "\n".join(lines)
 
 
 def _grid_table(key: str, methods: list[str], rows: dict) -> str:
     lines = [f"{key:>7} " + " ".join(f"{LABELS.get(m, m):>28}" for m in methods)]
     for value, stats in rows.items():
-        lines.append(f"{value:>7} " + " ".join(
-            f"{stats[m]['paper_episodes_mean']:20.2f} ({stats[m]['converged_fraction']:.2f})"
-            for m in methods))
+        lines.append(
+            f"{value:>7} "
+            + " ".join(
+                f"{stats[m]['paper_episodes_mean']:20.2f} ({stats[m]['converged_fraction']:.2f})"
+                for m in methods
+            )
+        )
     return "\n".join(lines)
 
 
@@ -190,5 +222,3 @@ def write_results(out_dir: str | Path, results: dict) -> Path:
     path = Path(out_dir) / "results.json"
     write_json(path, results)
     return path
-
-

@@ -20,19 +20,26 @@ import os
 import sys
 import threading
 import time
-from functools import lru_cache
-from typing import Sequence
+from collections.abc import Sequence
+from functools import cache
 
 import numpy as np
 
 from adverbs.skills.core.protocols import Task
-from adverbs.skills.experiment.config import (ADVERB_METHODS, FLOOR, METHODS, REWARD_METHODS,
-                                              STREAMS, ExperimentConfig, ExperimentConfigError)
+from adverbs.skills.core.search import run_search
+from adverbs.skills.experiment.config import (
+    ADVERB_METHODS,
+    FLOOR,
+    METHODS,
+    REWARD_METHODS,
+    STREAMS,
+    ExperimentConfig,
+    ExperimentConfigError,
+)
 from adverbs.skills.experiment.folder import ExperimentFolder, fingerprint
 from adverbs.skills.experiment.methods import adverb_searcher, reward_searcher
 from adverbs.skills.experiment.report import summarise
 from adverbs.skills.runtime.parallel import Backend, WorkerLostError, unordered
-from adverbs.skills.core.search import run_search
 from adverbs.skills.tasks.registry import TaskSource, adopt, task_source
 
 __all__ = ["run_experiment", "run_trial", "reward_searcher"]
@@ -54,12 +61,12 @@ def _skill(source: TaskSource):
     return _thread_skill(source, threading.get_ident())
 
 
-@lru_cache(maxsize=None)
+@cache
 def _thread_skill(source: TaskSource, thread: int):
     return adopt(source).make_skill()
 
 
-@lru_cache(maxsize=None)
+@cache
 def _grammar(source: TaskSource):
     from adverbs import load_grammar
 
@@ -86,13 +93,22 @@ def _summary(result, keep_trace: bool, keep_path: bool, phrases: bool = False) -
     return out
 
 
-def run_trial(task: str | TaskSource, index: int, seed: int, noise: Sequence[float],
-              regressor: str, methods: Sequence[str], grounding=None,
-              keep_trace: bool = True, pairs: Sequence[int] = ()) -> dict:
+def run_trial(
+    task: str | TaskSource,
+    index: int,
+    seed: int,
+    noise: Sequence[float],
+    regressor: str,
+    methods: Sequence[str],
+    grounding=None,
+    keep_trace: bool = True,
+    pairs: Sequence[int] = (),
+) -> dict:
     """One trial: the same start and target for every method, every noise level.
 
-    ``task`` is a task's name or, in a worker, the :class:`~adverbs.skills.tasks.registry.TaskSource`
-    the job brought (so a task registered in the parent process is known here too).
+    ``task`` is a task's name or, in a worker, the
+    :class:`~adverbs.skills.tasks.registry.TaskSource` the job brought (so a task registered in the
+    parent process is known here too).
 
     ``pairs`` are the numbers of labelled pairs the adverb methods are trained on: the first
     at every noise level (``out["adverb"]``), the others at the first noise level only
@@ -110,34 +126,81 @@ def run_trial(task: str | TaskSource, index: int, seed: int, noise: Sequence[flo
     # Every trial keeps the paths the search figure draws (the adverb searches', PI²-CMA's),
     # so that it can show any trial; trial 0 keeps every method's.
     kept_paths = set(METHODS) if index == 0 else set(ADVERB_METHODS) | {"pi2cma"}
-    out = {"index": index, "start": start.tolist(), "target": target.tolist(),
-           "reward": {}, "adverb": []}
+    out = {
+        "index": index,
+        "start": start.tolist(),
+        "target": target.tolist(),
+        "reward": {},
+        "adverb": [],
+    }
     for name in methods:
         if name in REWARD_METHODS:
             rng = np.random.default_rng(_child(trial_seq, 1, STREAMS[name]))
             searcher = reward_searcher(name, task, start, rng)
-            result = run_search(searcher, skill, target, task.error, task.converged,
-                                max_episodes=task.max_episodes)
+            result = run_search(
+                searcher, skill, target, task.error, task.converged, max_episodes=task.max_episodes
+            )
             out["reward"][name] = _summary(result, keep_trace, name in kept_paths)
     adverb = [m for m in methods if m in ADVERB_METHODS]
     counts = tuple(pairs) or (task.training_pairs,)
     for level_index, level in enumerate(noise):
         first = level_index == 0
-        out["adverb"].append(_adverb_runs(source, task, skill, trial_seq, level, start, target,
-                                          adverb, regressor, grounding, counts[0],
-                                          keep_trace and first, kept_paths if first else set()))
+        out["adverb"].append(
+            _adverb_runs(
+                source,
+                task,
+                skill,
+                trial_seq,
+                level,
+                start,
+                target,
+                adverb,
+                regressor,
+                grounding,
+                counts[0],
+                keep_trace and first,
+                kept_paths if first else set(),
+            )
+        )
         if first and len(counts) > 1:
             learners = [m for m in adverb if m != FLOOR]
             out["by_pairs"] = {
-                str(n): _adverb_runs(source, task, skill, trial_seq, level, start, target,
-                                     learners, regressor, grounding, n, False, set())
-                for n in counts[1:]}
+                str(n): _adverb_runs(
+                    source,
+                    task,
+                    skill,
+                    trial_seq,
+                    level,
+                    start,
+                    target,
+                    learners,
+                    regressor,
+                    grounding,
+                    n,
+                    False,
+                    set(),
+                )
+                for n in counts[1:]
+            }
     out["cpu_s"] = time.process_time() - cpu_started
     return out
 
 
-def _adverb_runs(source, task, skill, trial_seq, level, start, target, names, regressor,
-                 grounding, n_pairs, keep_trace, kept_paths) -> dict:
+def _adverb_runs(
+    source,
+    task,
+    skill,
+    trial_seq,
+    level,
+    start,
+    target,
+    names,
+    regressor,
+    grounding,
+    n_pairs,
+    keep_trace,
+    kept_paths,
+) -> dict:
     """Every adverb method of ``names`` at one noise level, trained on ``n_pairs`` pairs;
     those in ``kept_paths`` keep their executions and phrases."""
     from adverbs.skills.labels.labelled import fit_grounding, generate_pairs
@@ -151,26 +214,41 @@ def _adverb_runs(source, task, skill, trial_seq, level, start, target, names, re
     label_rng = np.random.default_rng(_child(trial_seq, 2, level_key, 0))
     if grounding is None and any(m != FLOOR for m in names):
         labelled = generate_pairs(task, n=n_pairs, noise=level, rng=label_rng, skill=skill)
-        grounding = fit_grounding(labelled, grammar, task.task_space, regressor,
-                                  random_state=int(label_rng.integers(2**31 - 1)))
+        grounding = fit_grounding(
+            labelled,
+            grammar,
+            task.task_space,
+            regressor,
+            random_state=int(label_rng.integers(2**31 - 1)),
+        )
     level_model = None
     if "asg-posterior" in names:
         level_model = fit_level_model(grounding, task.task_space)
     for name in names:
         stream = STREAMS[name]
-        labeller = task.make_labeller(level, np.random.default_rng(
-            _child(trial_seq, 2, level_key, 1 + stream)))
+        labeller = task.make_labeller(
+            level, np.random.default_rng(_child(trial_seq, 2, level_key, 1 + stream))
+        )
         own = np.random.default_rng(_child(trial_seq, 3, level_key, stream))
-        searcher = adverb_searcher(name, task, grammar, start, grounding, skill, level, own,
-                                   level_model=level_model)
-        result = run_search(searcher, skill, target, task.error, task.converged,
-                            labeller=labeller, max_corrections=task.max_corrections)
+        searcher = adverb_searcher(
+            name, task, grammar, start, grounding, skill, level, own, level_model=level_model
+        )
+        result = run_search(
+            searcher,
+            skill,
+            target,
+            task.error,
+            task.converged,
+            labeller=labeller,
+            max_corrections=task.max_corrections,
+        )
         runs[name] = _summary(result, keep_trace, name in kept_paths, phrases=True)
     return runs
 
 
-def _fixed_grounding(config: ExperimentConfig, source: TaskSource, task: Task, regressor: str,
-                     methods: Sequence[str]):
+def _fixed_grounding(
+    config: ExperimentConfig, source: TaskSource, task: Task, regressor: str, methods: Sequence[str]
+):
     """The one grounding every trial uses when the user gives labels or a model.
 
     None when no adverb method runs: only adverb searches use a grounding, so the label or
@@ -188,8 +266,9 @@ def _fixed_grounding(config: ExperimentConfig, source: TaskSource, task: Task, r
         grammar = _grammar(source)
         pairs = load_labels(config.labels, grammar, task.task_space)
         rng = np.random.default_rng(_child(np.random.SeedSequence(config.seed), 2**31))
-        return fit_grounding(pairs, grammar, task.task_space, regressor,
-                             random_state=int(rng.integers(2**31 - 1)))
+        return fit_grounding(
+            pairs, grammar, task.task_space, regressor, random_state=int(rng.integers(2**31 - 1))
+        )
     return None
 
 
@@ -205,23 +284,38 @@ def _progress(done: int, total: int, started: float, stream) -> None:
     stream.flush()
 
 
-def _settings(config: ExperimentConfig, source: TaskSource, trials: int, regressor: str,
-              methods: Sequence[str], noise: Sequence[float], pairs: Sequence[int]) -> dict:
+def _settings(
+    config: ExperimentConfig,
+    source: TaskSource,
+    trials: int,
+    regressor: str,
+    methods: Sequence[str],
+    noise: Sequence[float],
+    pairs: Sequence[int],
+) -> dict:
     """What makes a run's numbers: a folder's journal holds these, and a rerun must agree."""
     from adverbs import __version__
 
     # Only adverb searches read a label or model file (see _fixed_grounding).
     reads = any(m in ADVERB_METHODS for m in methods)
-    return {"task": source.name, "seed": config.seed, "trials": trials,
-            "methods": list(methods), "regressor": regressor, "noise": list(noise),
-            "labels": fingerprint(config.labels) if reads else None,
-            "model": fingerprint(config.model) if reads else None,
-            "keep_traces": bool(config.keep_traces), "pairs": list(pairs),
-            "versions": {"adverbs": __version__, "task": source.origin}}
+    return {
+        "task": source.name,
+        "seed": config.seed,
+        "trials": trials,
+        "methods": list(methods),
+        "regressor": regressor,
+        "noise": list(noise),
+        "labels": fingerprint(config.labels) if reads else None,
+        "model": fingerprint(config.model) if reads else None,
+        "keep_traces": bool(config.keep_traces),
+        "pairs": list(pairs),
+        "versions": {"adverbs": __version__, "task": source.origin},
+    }
 
 
-def run_experiment(config: ExperimentConfig, progress="stderr", out=None,
-                   force: bool = False) -> dict:
+def run_experiment(
+    config: ExperimentConfig, progress="stderr", out=None, force: bool = False
+) -> dict:
     """Run every trial (through :mod:`adverbs.skills.runtime.parallel`) and gather the results.
 
     Progress goes to ``progress`` (a text stream; the default is the current ``sys.stderr``;
@@ -245,40 +339,70 @@ def run_experiment(config: ExperimentConfig, progress="stderr", out=None,
     noise = tuple(dict.fromkeys(float(n) + 0.0 for n in config.noise)) or (0.0,)
     if any(not math.isfinite(n) or n < 0 for n in noise):
         raise ValueError(f"noise levels must be non-negative numbers, got {list(noise)}")
-    if any(m in ADVERB_METHODS for m in methods) and config.regressor is not None and not config.model:
+    if (
+        any(m in ADVERB_METHODS for m in methods)
+        and config.regressor is not None
+        and not config.model
+    ):
         from adverbs.grounding.estimator import make_regressor
 
         make_regressor(regressor)
     pairs = tuple(dict.fromkeys(int(n) for n in config.pairs))
     if any(n < 2 for n in pairs):
-        raise ExperimentConfigError(f"--pairs: a grounding needs at least 2 labelled pairs, "
-                                    f"got {list(pairs)}")
+        raise ExperimentConfigError(
+            f"--pairs: a grounding needs at least 2 labelled pairs, got {list(pairs)}"
+        )
     if pairs and (config.labels or config.model):
-        raise ExperimentConfigError("--pairs sets how many pairs each trial draws; --labels and "
-                                    "--model give every trial the same ones")
+        raise ExperimentConfigError(
+            "--pairs sets how many pairs each trial draws; --labels and "
+            "--model give every trial the same ones"
+        )
     backend = Backend(config.backend, config.jobs, config.scheduler)
     backend.check()
     folder = None
     if out is not None:
         say = (lambda message: print(message, file=progress)) if progress else None
-        folder = ExperimentFolder(out, _settings(config, source, trials, regressor, methods,
-                                                 noise, pairs), trials, force=force, say=say)
+        folder = ExperimentFolder(
+            out,
+            _settings(config, source, trials, regressor, methods, noise, pairs),
+            trials,
+            force=force,
+            say=say,
+        )
         folder.check()
     grounding = _fixed_grounding(config, source, task, regressor, methods)
     done = folder.open() if folder is not None else {}
     try:
-        per_trial, cpu, wall = _run_trials(config, source, task, trials, regressor, methods,
-                                           noise, grounding, backend, folder, done, progress,
-                                           pairs)
+        per_trial, cpu, wall = _run_trials(
+            config,
+            source,
+            task,
+            trials,
+            regressor,
+            methods,
+            noise,
+            grounding,
+            backend,
+            folder,
+            done,
+            progress,
+            pairs,
+        )
     finally:
         if folder is not None:
             folder.release()
-    results = summarise(task, config, trials, regressor, methods, noise, per_trial,
-                        pairs or (task.training_pairs,))
+    results = summarise(
+        task, config, trials, regressor, methods, noise, per_trial, pairs or (task.training_pairs,)
+    )
     # Timings differ from run to run; everything else is the same for the same seed.
-    results["run"] = {"wall_time_s": wall, "trial_cpu_time_s": cpu, "jobs": config.jobs,
-                      "backend": backend.describe(), "resumed_trials": len(done),
-                      "load_average": list(os.getloadavg()) if hasattr(os, "getloadavg") else None}
+    results["run"] = {
+        "wall_time_s": wall,
+        "trial_cpu_time_s": cpu,
+        "jobs": config.jobs,
+        "backend": backend.describe(),
+        "resumed_trials": len(done),
+        "load_average": list(os.getloadavg()) if hasattr(os, "getloadavg") else None,
+    }
     return results
 
 
@@ -288,17 +412,34 @@ def _settled(trial: dict) -> dict:
     return json.loads(json.dumps(trial))
 
 
-def _run_trials(config, source, task, trials, regressor, methods, noise, grounding, backend,
-                folder, done, progress, pairs):
+def _run_trials(
+    config,
+    source,
+    task,
+    trials,
+    regressor,
+    methods,
+    noise,
+    grounding,
+    backend,
+    folder,
+    done,
+    progress,
+    pairs,
+):
     started = time.perf_counter()
     finished = {index: _settled(trial) for index, trial in done.items()}
     if progress is not None:
-        resumed = (f"; {len(done)} done before, kept in {folder.journal_path}"
-                   if done else "")
-        progress.write(f"{task.name}: {trials} trials x {len(methods)} methods, "
-                       f"noise {list(noise)}, with {backend.describe()}{resumed}\n")
-    calls = [(source, i, config.seed, noise, regressor, methods, grounding, config.keep_traces,
-              pairs) for i in range(trials) if i not in finished]
+        resumed = f"; {len(done)} done before, kept in {folder.journal_path}" if done else ""
+        progress.write(
+            f"{task.name}: {trials} trials x {len(methods)} methods, "
+            f"noise {list(noise)}, with {backend.describe()}{resumed}\n"
+        )
+    calls = [
+        (source, i, config.seed, noise, regressor, methods, grounding, config.keep_traces, pairs)
+        for i in range(trials)
+        if i not in finished
+    ]
     try:
         with unordered(run_trial, calls, backend) as results:
             for trial in results:
@@ -323,5 +464,7 @@ def _kept(folder, finished: dict, trials: int) -> str:
         return "no trial is kept without an output folder"
     # Read back rather than counted: an interrupt held back while a trial was written lands
     # just after the write, before the trial is counted here.
-    return (f"{len(folder.kept())} of {trials} trials are kept in {folder.journal_path}; the "
-            "same command again runs only the missing ones")
+    return (
+        f"{len(folder.kept())} of {trials} trials are kept in {folder.journal_path}; the "
+        "same command again runs only the missing ones"
+    )

@@ -72,10 +72,14 @@ def main(argv: list[str] | None = None) -> int:
         "command": skill.provenance.get("command"),
     }
     write_json(args.out / "accuracy.json", report)
-    accuracy_map(args.out / "accuracy_map.png", np.asarray(report["taus"]),
-                 np.asarray(report["distances"]), training=skill.outcomes,
-                 title=f"held-out error (K={skill.n_neighbors})\nmedian "
-                 f"{100 * report['median']:.1f} cm, 90th pct {100 * report['p90']:.1f} cm")
+    accuracy_map(
+        args.out / "accuracy_map.png",
+        np.asarray(report["taus"]),
+        np.asarray(report["distances"]),
+        training=skill.outcomes,
+        title=f"held-out error (K={skill.n_neighbors})\nmedian "
+        f"{100 * report['median']:.1f} cm, 90th pct {100 * report['p90']:.1f} cm",
+    )
     print(
         f"held-out goals {args.goals}: median {100 * report['median']:.2f} cm, "
         f"90th percentile {100 * report['p90']:.2f} cm, within 5 cm "

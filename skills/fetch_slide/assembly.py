@@ -9,8 +9,9 @@ command, the config, per-goal accuracy, the versions of the simulator and librar
 from __future__ import annotations
 
 import platform
+from collections.abc import Iterable
 from pathlib import Path
-from typing import Any, Iterable
+from typing import Any
 
 import numpy as np
 
@@ -26,6 +27,7 @@ MAX_KEPT_OUTCOME_STEP = 0.01
 KEPT_MARGIN = 0.03
 """Training pairs resting farther than this (metres) outside the goal region are dropped: no
 goal of the region has them as its nearest neighbour."""
+
 
 def training_pairs(records: Iterable[dict[str, Any]], cell: float = MAX_KEPT_OUTCOME_STEP):
     """Every on-table rollout of the records as (resting xy, theta), thinned to one per cell.
@@ -83,7 +85,10 @@ def versions() -> dict[str, str]:
 
 
 def provenance(
-    config: BuildConfig, records: dict[int, dict[str, Any]], grid: np.ndarray, command: str,
+    config: BuildConfig,
+    records: dict[int, dict[str, Any]],
+    grid: np.ndarray,
+    command: str,
     n_pairs: int,
 ) -> dict[str, Any]:
     per_goal = [
@@ -113,14 +118,20 @@ def provenance(
         "per_goal_summary": {
             "median_best_distance": float(np.median(finite)) if finite.size else None,
             "p90_best_distance": float(np.percentile(finite, 90)) if finite.size else None,
-            "within_success_radius": float(np.mean(finite < SUCCESS_RADIUS)) if finite.size else None,
+            "within_success_radius": float(np.mean(finite < SUCCESS_RADIUS))
+            if finite.size
+            else None,
         },
         "versions": versions(),
     }
 
 
 def write_skill(
-    out: Path, config: BuildConfig, records: dict[int, dict[str, Any]], grid: np.ndarray, command: str
+    out: Path,
+    config: BuildConfig,
+    records: dict[int, dict[str, Any]],
+    grid: np.ndarray,
+    command: str,
 ) -> FetchSlideSkill | None:
     rests, thetas = training_pairs(records.values())
     if len(rests) == 0:

@@ -11,15 +11,20 @@ from __future__ import annotations
 
 import sys
 import time
+from collections.abc import Callable
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any
 
 import numpy as np
 
 from adverbs.skills.fetch_slide.assembly import write_skill
 from adverbs.skills.fetch_slide.checkpoint import CheckpointError, open_checkpoint
-from adverbs.skills.fetch_slide.goal_search import (DEMONSTRATIONS, BuildConfig, goal_grid,
-                                                    search_goal)
+from adverbs.skills.fetch_slide.goal_search import (
+    DEMONSTRATIONS,
+    BuildConfig,
+    goal_grid,
+    search_goal,
+)
 from adverbs.skills.fetch_slide.skill import FetchSlideSkill
 from adverbs.skills.runtime.parallel import Backend, unordered
 
@@ -62,8 +67,10 @@ def build(
 
 def _run(config, out, journal, records, grid, backend, command, say, save_every):
     todo = [i for i in range(len(grid)) if i not in records]
-    say(f"fetch-slide build: {len(grid)} goals, {len(records)} done, {len(todo)} to search "
-        f"with {backend.describe()}")
+    say(
+        f"fetch-slide build: {len(grid)} goals, {len(records)} done, {len(todo)} to search "
+        f"with {backend.describe()}"
+    )
     started = time.perf_counter()
     calls = [(i, grid[i].tolist(), config) for i in todo]
     finished = 0

@@ -10,8 +10,9 @@ model) is refused before anything in it is read or repaired.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any
 
 from adverbs.skills.core.errors import SkillError
 from adverbs.skills.fetch_slide.goal_search import BuildConfig
@@ -49,14 +50,15 @@ def open_checkpoint(
     CheckpointError
         A line is not a JSON object, the header is missing or another build's, or a goal
         record lacks its index or samples (file and line in the message).
-    adverbs.cli.options.OutputPathError
+    adverbs.io.paths.OutputPathError
         The file is not a checkpoint.
     adverbs.skills.storage.file_lock.FileLockedError
         Another build is writing it.
     """
     # An unreached goal's best distance is infinite.
-    journal = JsonLinesJournal(path, non_finite=True).lock(hint="wait for that build to end, or pass another "
-                                               "--checkpoint")
+    journal = JsonLinesJournal(path, non_finite=True).lock(
+        hint="wait for that build to end, or pass another --checkpoint"
+    )
     try:
         return _read(journal, path, config, say)
     except BaseException:
@@ -81,7 +83,7 @@ def _read(journal: JsonLinesJournal, path: Path, config: BuildConfig, say):
     if "config" not in header.record:
         raise CheckpointError(
             f"{path}:{header.line}: the first line of a checkpoint must be its build's header "
-            f"{{\"config\": ...}}, found a line with {sorted(header.record)}; pass another "
+            f'{{"config": ...}}, found a line with {sorted(header.record)}; pass another '
             "--checkpoint"
         )
     if header.record["config"] != config.to_json():
@@ -96,7 +98,8 @@ def _read(journal: JsonLinesJournal, path: Path, config: BuildConfig, say):
             raise CheckpointError(f"{path}:{entry.line}: a goal record needs 'index' and 'samples'")
         index = entry.record["index"]
         if not isinstance(index, int) or isinstance(index, bool) or index < 0:
-            raise CheckpointError(f"{path}:{entry.line}: 'index' must be a goal number, got "
-                                  f"{index!r}")
+            raise CheckpointError(
+                f"{path}:{entry.line}: 'index' must be a goal number, got {index!r}"
+            )
         done[index] = entry.record
     return journal, done

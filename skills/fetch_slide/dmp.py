@@ -40,7 +40,8 @@ ALPHA_X = 4.0
 
 
 def basis_centres(n_basis: int, alpha_x: float = ALPHA_X) -> tuple[np.ndarray, np.ndarray]:
-    """Centres ``c_i`` and widths ``h_i`` of the Gaussian bases (eq. 3), evenly spaced in phase time.
+    """Centres ``c_i`` and widths ``h_i`` of the Gaussian bases (eq. 3), evenly spaced in phase
+    time.
 
     Parameters
     ----------

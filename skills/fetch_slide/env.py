@@ -17,8 +17,8 @@ from __future__ import annotations
 import os
 import threading
 import warnings
+from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Callable
 
 import numpy as np
 
@@ -101,8 +101,10 @@ def puck_off_table(position: np.ndarray) -> bool:
     )
 
 
-ADROIT_NOTICE = ("AdroitHandRelocateDense-v1, AdroitHandHammerDense-v1, AdroitHandDoorDense-v1 "
-                 "environment's reward functions were updated")
+ADROIT_NOTICE = (
+    "AdroitHandRelocateDense-v1, AdroitHandHammerDense-v1, AdroitHandDoorDense-v1 "
+    "environment's reward functions were updated"
+)
 """The start of the notice gymnasium-robotics 1.4 prints on stderr when it is imported, about
 environments this toolkit never uses; every Fetch command (and every worker process) would
 print it."""
@@ -122,8 +124,11 @@ def import_gymnasium_robotics():
         with contextlib.redirect_stderr(captured):
             import gymnasium_robotics
     finally:
-        kept = [line for line in captured.getvalue().splitlines(keepends=True)
-                if not line.startswith(ADROIT_NOTICE)]
+        kept = [
+            line
+            for line in captured.getvalue().splitlines(keepends=True)
+            if not line.startswith(ADROIT_NOTICE)
+        ]
         if kept:
             sys.stderr.write("".join(kept))
     return gymnasium_robotics
@@ -178,9 +183,7 @@ class FetchSlide:
         self._finger_qpos = [
             int(m.jnt_qposadr[name2id(m, mujoco.mjtObj.mjOBJ_JOINT, n)]) for n in _FINGER_JOINTS
         ]
-        welds = [
-            i for i in range(m.neq) if m.eq_type[i] == mujoco.mjtEq.mjEQ_WELD
-        ]
+        welds = [i for i in range(m.neq) if m.eq_type[i] == mujoco.mjtEq.mjEQ_WELD]
         if len(welds) != 1 or m.nmocap != 1 or m.nu != 0:
             raise RuntimeError(
                 f"{ENV_ID} changed shape (welds {len(welds)}, mocaps {m.nmocap}, actuators "

@@ -11,8 +11,9 @@ K-nearest-neighbours regression (:mod:`adverbs.skills.fetch_slide.assembly`).
 from __future__ import annotations
 
 import time
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any, Sequence
+from typing import Any
 
 import numpy as np
 
@@ -74,7 +75,9 @@ class BuildConfig:
         }
 
 
-def goal_grid(n_goals: int, low: Sequence[float] = GOAL_LOW, high: Sequence[float] = GOAL_HIGH) -> np.ndarray:
+def goal_grid(
+    n_goals: int, low: Sequence[float] = GOAL_LOW, high: Sequence[float] = GOAL_HIGH
+) -> np.ndarray:
     """About ``n_goals`` goals on a rectangular grid spanning the goal region, edges included."""
     if n_goals < 4:
         raise ValueError(f"a goal grid needs at least 4 goals, got {n_goals}")

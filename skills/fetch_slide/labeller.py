@@ -32,14 +32,22 @@ Noise, each a parameter (all zero gives the noiseless worker above):
 
 from __future__ import annotations
 
-from typing import Sequence
+from collections.abc import Sequence
 
 import numpy as np
 
 from adverbs.skills.fetch_slide.table import picture_axes
 from adverbs.skills.labels.wording import (
-    LARGE, SMALL, checked, degree_words, grammar_order, in_grammar_order, level, levels_of,
-    omit_one, omit_one_of_many,
+    LARGE,
+    SMALL,
+    checked,
+    degree_words,
+    grammar_order,
+    in_grammar_order,
+    level,
+    levels_of,
+    omit_one,
+    omit_one_of_many,
 )
 
 THRESHOLDS = (0.02, 0.07, 0.20)
@@ -125,10 +133,9 @@ class CrowdWorker:
         seen = picture_axes(np.asarray(second, dtype=float) - np.asarray(first, dtype=float))
         if self.perception:
             relative = self.perception / 0.1
-            seen = (
-                seen * np.exp(relative * self.rng.standard_normal(2))
-                + self.perception * self.rng.standard_normal(2)
-            )
+            seen = seen * np.exp(
+                relative * self.rng.standard_normal(2)
+            ) + self.perception * self.rng.standard_normal(2)
         return seen
 
     def levels(self, first: Sequence[float], second: Sequence[float]) -> tuple[int, int]:
@@ -138,8 +145,9 @@ class CrowdWorker:
         horizontal = int(np.sign(right)) * level(abs(right), self.thresholds)
         return omit_one((vertical, horizontal), self.omission, self.rng)
 
-    def sample_levels(self, first: Sequence[float], seconds: np.ndarray, copies: int,
-                      rng: np.random.Generator) -> np.ndarray:
+    def sample_levels(
+        self, first: Sequence[float], seconds: np.ndarray, copies: int, rng: np.random.Generator
+    ) -> np.ndarray:
         """What ``copies`` workers drawn from this worker's noise model (each with thresholds
         of their own) make of each of ``seconds`` seen after ``first``: signed levels of shape
         ``(copies, m, axes)`` in the grammar's axis order. :meth:`levels` vectorised (``rng``
@@ -148,13 +156,16 @@ class CrowdWorker:
         seen = np.broadcast_to(picture_axes(delta[:, :2]), (copies, len(delta), 2))
         if self.perception:
             relative = self.perception / 0.1
-            seen = (seen * np.exp(relative * rng.standard_normal(seen.shape))
-                    + self.perception * rng.standard_normal(seen.shape))
+            seen = seen * np.exp(
+                relative * rng.standard_normal(seen.shape)
+            ) + self.perception * rng.standard_normal(seen.shape)
         spread = np.ones(copies)
         if self.threshold_spread:
             spread = np.exp(self.threshold_spread * rng.standard_normal(copies))
         thresholds = [t * spread[:, None] for t in self.base_thresholds]
-        said = np.sign(seen).astype(int) * levels_of(np.abs(seen), [t[..., None] for t in thresholds])
+        said = np.sign(seen).astype(int) * levels_of(
+            np.abs(seen), [t[..., None] for t in thresholds]
+        )
         said = omit_one_of_many(said, self.omission, rng)
         out = np.zeros(said.shape[:-1] + (len(self.grammar.axes),), dtype=int)
         out[..., grammar_order(self.grammar, AXES)] = said
@@ -170,7 +181,9 @@ class CrowdWorker:
             if value == 0:
                 continue
             directions = DIRECTION_WORDS[(axis, int(np.sign(value)))]
-            direction = directions[self.rng.integers(len(directions))] if self._vary() else directions[0]
+            direction = (
+                directions[self.rng.integers(len(directions))] if self._vary() else directions[0]
+            )
             comparative = axis == "horizontal" and self._vary()
             if comparative:
                 direction = f"more {direction}"

@@ -12,26 +12,50 @@ labeller's view (``adverbs label``): the FIRST and the SECOND execution side by 
 with the question, the first puck faded in the second panel. :func:`search_picture` is one
 search (the paper's Fig. 2b) and :func:`accuracy_map` the skill's accuracy.
 
-Every function writes its PNG file atomically (through :func:`adverbs.skills.runtime.plotting.save_png`).
+Every function writes its PNG file atomically (through
+:func:`adverbs.skills.runtime.plotting.save_png`).
 """
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from pathlib import Path
-from typing import Sequence
 
 import numpy as np
 
 from adverbs.skills.fetch_slide.env import PUCK_START
-from adverbs.skills.fetch_slide.table import (FADED_ALPHA, PUCK_COLOUR, VIEW, add_legend,
-                                              draw_arrow, draw_puck, draw_strike, draw_table,
-                                              draw_target, in_words, picture_axes, to_picture,
-                                              to_world)
+from adverbs.skills.fetch_slide.table import (
+    FADED_ALPHA,
+    PUCK_COLOUR,
+    VIEW,
+    add_legend,
+    draw_arrow,
+    draw_puck,
+    draw_strike,
+    draw_table,
+    draw_target,
+    in_words,
+    picture_axes,
+    to_picture,
+    to_world,
+)
 from adverbs.skills.runtime.plotting import label_steps, new_figure, save_png
 
-__all__ = ["table_picture", "pair_picture", "search_picture", "accuracy_map", "describe",
-           "describe_target", "describe_step", "table_figure", "pair_figure", "picture_axes",
-           "to_picture", "to_world", "PUCK_COLOUR"]
+__all__ = [
+    "table_picture",
+    "pair_picture",
+    "search_picture",
+    "accuracy_map",
+    "describe",
+    "describe_target",
+    "describe_step",
+    "table_figure",
+    "pair_figure",
+    "picture_axes",
+    "to_picture",
+    "to_world",
+    "PUCK_COLOUR",
+]
 
 DPI = 100
 QUESTION = "How does the SECOND differ from the FIRST? (higher/lower, left/right)"
@@ -42,8 +66,10 @@ PANEL = (VIEW[0][1] - VIEW[0][0], VIEW[1][1] - VIEW[1][0])
 def describe(result: Sequence[float]) -> str:
     """Where the puck stopped, in the picture's words: ``"the puck stopped 38 cm higher and
     5 cm to the left of where it started"``."""
-    return f"the puck stopped {in_words(np.asarray(result[:2], dtype=float) - PUCK_START)} " \
-           f"of where it started"
+    return (
+        f"the puck stopped {in_words(np.asarray(result[:2], dtype=float) - PUCK_START)} "
+        f"of where it started"
+    )
 
 
 def describe_target(target: Sequence[float]) -> str:
@@ -113,7 +139,10 @@ def pair_figure(first, second, title: str | None = None):
 
 
 def pair_picture(
-    path: str | Path, first: Sequence[float], second: Sequence[float], dpi: int = DPI,
+    path: str | Path,
+    first: Sequence[float],
+    second: Sequence[float],
+    dpi: int = DPI,
     title: str | None = None,
 ) -> Path:
     """The labeller's view: the FIRST and the SECOND execution's puck side by side.
@@ -164,11 +193,27 @@ def accuracy_map(
     draw_table(ax, title)
     if training is not None and len(training):
         pts = to_picture(np.asarray(training))
-        ax.scatter(pts[:, 0], pts[:, 1], s=0.5, color="#444444", alpha=0.3, zorder=3,
-                   label="training outcomes")
+        ax.scatter(
+            pts[:, 0],
+            pts[:, 1],
+            s=0.5,
+            color="#444444",
+            alpha=0.3,
+            zorder=3,
+            label="training outcomes",
+        )
     pts = to_picture(np.asarray(taus))
     cm = 100 * np.asarray(distances)
-    sc = ax.scatter(pts[:, 0], pts[:, 1], c=cm, cmap="viridis_r", s=18, vmin=0,
-                    vmax=max(0.5, float(np.percentile(cm, 99))), zorder=4, edgecolors="none")
+    sc = ax.scatter(
+        pts[:, 0],
+        pts[:, 1],
+        c=cm,
+        cmap="viridis_r",
+        s=18,
+        vmin=0,
+        vmax=max(0.5, float(np.percentile(cm, 99))),
+        zorder=4,
+        edgecolors="none",
+    )
     fig.colorbar(sc, ax=ax, label="error (cm)", shrink=0.7)
     return save_png(fig, path, dpi)

@@ -22,16 +22,16 @@ paired with where its puck came to rest. The shipped model lives in ``skills/fet
 from __future__ import annotations
 
 import json
+from collections.abc import Sequence
 from importlib import resources
 from pathlib import Path
-from typing import Any, Sequence
+from typing import Any
 
 import numpy as np
 
 from adverbs.io.atomic import replacing, write_text
-
-from adverbs.skills.core.protocols import Outcome, TaskSpace
 from adverbs.skills.core.errors import SkillError
+from adverbs.skills.core.protocols import Outcome, TaskSpace
 from adverbs.skills.fetch_slide import dmp
 from adverbs.skills.fetch_slide.env import PUCK_START, Episode, FetchSlide, process_env
 
@@ -45,9 +45,7 @@ DURATION_RANGE = (0.15, 3.0)
 
 GOAL_LOW = (1.193, 0.449)
 GOAL_HIGH = (1.713, 1.049)
-TASK_SPACE = TaskSpace(
-    names=("x", "y"), low=GOAL_LOW, high=GOAL_HIGH, units=("m", "m")
-)
+TASK_SPACE = TaskSpace(names=("x", "y"), low=GOAL_LOW, high=GOAL_HIGH, units=("m", "m"))
 """The env's goal region (gripper start + (0.4, 0) +- 0.3) less the goals within 8 cm of the puck
 in x: x from the puck's x + 0.08 to 1.713, y from 0.449 to 1.049."""
 
@@ -72,7 +70,11 @@ def unpack(theta: Sequence[float]) -> tuple[np.ndarray, np.ndarray, float]:
 def pack(weights: np.ndarray, goal: Sequence[float], duration: float) -> np.ndarray:
     """The inverse of :func:`unpack`."""
     return np.concatenate(
-        [np.asarray(weights, dtype=float).reshape(-1), np.asarray(goal, dtype=float), [np.log(duration)]]
+        [
+            np.asarray(weights, dtype=float).reshape(-1),
+            np.asarray(goal, dtype=float),
+            [np.log(duration)],
+        ]
     )
 
 
@@ -151,7 +153,9 @@ class StrikePolicy:
         """The DMP's planned gripper xy at every control instant: shape ``(n_steps + 1, 2)``."""
         weights, goal, duration = unpack(theta)
         env = self.env
-        return dmp.rollout(self.start, goal, weights, duration, env.max_steps, env.dt, self.substeps)
+        return dmp.rollout(
+            self.start, goal, weights, duration, env.max_steps, env.dt, self.substeps
+        )
 
     def run(self, theta: Sequence[float], goal: Sequence[float]) -> Episode:
         """Strike with ``theta`` toward the env goal ``goal`` (only the env's reward uses it)."""
@@ -216,13 +220,19 @@ class FetchSlideSkill:
 
         outcomes = np.asarray(outcomes, dtype=float)
         thetas = np.asarray(thetas, dtype=float)
-        if outcomes.ndim != 2 or outcomes.shape[1] != 2 or thetas.shape != (len(outcomes), N_PARAMETERS):
+        if (
+            outcomes.ndim != 2
+            or outcomes.shape[1] != 2
+            or thetas.shape != (len(outcomes), N_PARAMETERS)
+        ):
             raise SkillFileError(
                 f"a skill needs outcomes of shape (n, 2) and thetas of shape (n, {N_PARAMETERS}), "
                 f"got {outcomes.shape} and {thetas.shape}"
             )
         if len(outcomes) < n_neighbors:
-            raise SkillFileError(f"{len(outcomes)} training pairs are too few for K = {n_neighbors}")
+            raise SkillFileError(
+                f"{len(outcomes)} training pairs are too few for K = {n_neighbors}"
+            )
         self.outcomes = outcomes
         self.thetas = thetas
         self.n_neighbors = int(n_neighbors)
@@ -238,8 +248,12 @@ class FetchSlideSkill:
         path = Path(path)
         provenance_path = Path(provenance_path) if provenance_path else path.with_suffix(".json")
         with replacing(path) as handle:
-            np.savez_compressed(handle, outcomes=self.outcomes, thetas=self.thetas,
-                                n_neighbors=np.array(self.n_neighbors))
+            np.savez_compressed(
+                handle,
+                outcomes=self.outcomes,
+                thetas=self.thetas,
+                n_neighbors=np.array(self.n_neighbors),
+            )
         write_text(provenance_path, json.dumps(self.provenance, indent=1, sort_keys=True) + "\n")
 
     @classmethod
@@ -248,7 +262,7 @@ class FetchSlideSkill:
         path: str | Path | None = None,
         n_neighbors: int | None = None,
         policy: StrikePolicy | None = None,
-    ) -> "FetchSlideSkill":
+    ) -> FetchSlideSkill:
         """Load a skill file (by default the shipped one) and its provenance beside it."""
         path = Path(path) if path is not None else _shipped_path(SHIPPED_SKILL)
         if not path.exists():

@@ -13,7 +13,7 @@ Convergence: the env's own success test, the puck resting within 5 cm of the tar
 
 from __future__ import annotations
 
-from functools import lru_cache
+from functools import cache
 from pathlib import Path
 
 import numpy as np
@@ -41,7 +41,7 @@ def make_skill():
     return FetchSlideSkill.load()
 
 
-@lru_cache(maxsize=None)
+@cache
 def _grammar():
     # Read once per process: a crowd of simulated workers shares one (immutable) grammar.
     from adverbs import load_grammar
@@ -81,14 +81,20 @@ def plot_search_from_above(results: dict, out_dir: str | Path, method: str = "as
         return []
     said = sum(phrase is not None for phrase in run["phrases"])
     path = Path(out_dir) / "search_from_above.png"
-    search_picture(path, run["results"], results["per_trial"][trial]["target"], run["phrases"],
-                   title=f"trial {trial}, {method}: {said} phrase{'' if said == 1 else 's'}"
-                         + ("" if run["converged"] else " (not converged)"))
+    search_picture(
+        path,
+        run["results"],
+        results["per_trial"][trial]["target"],
+        run["phrases"],
+        title=f"trial {trial}, {method}: {said} phrase{'' if said == 1 else 's'}"
+        + ("" if run["converged"] else " (not converged)"),
+    )
     return [path]
 
 
 class FetchSlideRenderer:
-    """Fetch Slide's pictures and words (the :class:`~adverbs.skills.core.protocols.Renderer` protocol):
+    """Fetch Slide's pictures and words (the :class:`~adverbs.skills.core.protocols.Renderer`
+    protocol):
     the table seen from above, drawn by :mod:`adverbs.skills.fetch_slide.render`, and the
     search seen from above as the experiment's own plot."""
 
@@ -97,8 +103,14 @@ class FetchSlideRenderer:
 
         trajectory = outcome.info.get("trajectory") or {}
         gripper = trajectory.get("gripper") if isinstance(trajectory, dict) else None
-        return table_picture(path, outcome.result, target, gripper_path=gripper, title=title,
-                             previous=None if previous is None else previous.result)
+        return table_picture(
+            path,
+            outcome.result,
+            target,
+            gripper_path=gripper,
+            title=title,
+            previous=None if previous is None else previous.result,
+        )
 
     def pair(self, first, second, path, title=None):
         from adverbs.skills.fetch_slide.render import pair_picture

@@ -1,13 +1,13 @@
 """How far people's labels agree, pair by pair: the files of ``adverbs label`` joined on ``pair``.
 
 Files labelled with the same task and seed hold answers about the same pairs ``(τ, τ')`` (pair
-``i`` is the ``i``-th draw of the seed, :func:`adverbs.skills.labels.label_file.pair_sequence`). For each
-file and a reference (the simulated person, say), the pairs both answered are split into those both
-gave a phrase for and those one side or both called "same" (the ``# {"same": true}`` comment
+``i`` is the ``i``-th draw of the seed, :func:`adverbs.skills.labels.label_file.pair_sequence`). For
+each file and a reference (the simulated person, say), the pairs both answered are split into those
+both gave a phrase for and those one side or both called "same" (the ``# {"same": true}`` comment
 lines). Every phrase is parsed through the task's grammar; on each axis a phrase has a *signed
 level*, its normalised value times 3 (Spiegel & Konidaris 2022, §3: "a little" 1, a bare adverb 2,
-"much" 3; minus for the negative pole word, 0 for an axis the phrase does not mention), and per
-axis the two sides agree
+"much" 3; minus for the negative pole word, 0 for an axis the phrase does not mention), and per axis
+the two sides agree
 
 * in sign when both levels are positive, both negative or both 0;
 * exactly when the levels are equal, within one when they differ by at most 1;
@@ -27,8 +27,16 @@ from adverbs.skills.core.protocols import Task
 from adverbs.skills.human.agreement_formats import agreement_csv, format_agreement
 from adverbs.skills.labels.label_file import LabelFileError, read_label_records
 
-__all__ = ["PairAnswers", "read_pair_answers", "signed_levels", "compare_answers",
-           "self_agreement", "agreement_report", "format_agreement", "agreement_csv"]
+__all__ = [
+    "PairAnswers",
+    "read_pair_answers",
+    "signed_levels",
+    "compare_answers",
+    "self_agreement",
+    "agreement_report",
+    "format_agreement",
+    "agreement_csv",
+]
 
 
 @dataclass(frozen=True)
@@ -56,8 +64,9 @@ def signed_levels(reading) -> tuple[Fraction, ...]:
     return tuple(3 * value for value in reading.normalized)
 
 
-def read_pair_answers(path: str | Path, task: Task, grammar, seed: int | None = None,
-                      reference: str | None = None) -> PairAnswers:
+def read_pair_answers(
+    path: str | Path, task: Task, grammar, seed: int | None = None, reference: str | None = None
+) -> PairAnswers:
     """Read a label file written by ``adverbs label`` for ``task``, without changing it.
 
     Every line is checked as :func:`adverbs.skills.labels.label_file.read_label_file` checks it for
@@ -89,35 +98,41 @@ def read_pair_answers(path: str | Path, task: Task, grammar, seed: int | None = 
     for answer in answers:
         if answer.pair is None:
             raise LabelFileError(
-                path, answer.line,
+                path,
+                answer.line,
                 "this line has no pair number and seed; only files written by 'adverbs label' "
-                "join on pairs")
+                "join on pairs",
+            )
         if answer.grammar is not None and answer.grammar != grammar.name:
             raise LabelFileError(
-                path, answer.line,
+                path,
+                answer.line,
                 f"labelled with the {answer.grammar!r} grammar, not the {task.name!r} task's "
-                f"{grammar.name!r}")
+                f"{grammar.name!r}",
+            )
         if seed is None:
             seed = answer.seed
         if answer.seed != seed:
             source = f"the reference {reference}" if reference else "its first label"
             raise LabelFileError(
-                path, answer.line,
+                path,
+                answer.line,
                 f"labelled on the pairs of seed {answer.seed!r}, but {source} has seed "
-                f"{seed!r}; files of different seeds share no pairs")
+                f"{seed!r}; files of different seeds share no pairs",
+            )
         if labeller is None and answer.labeller is not None:
             labeller = answer.labeller
         if answer.phrase is None:
             same.add(answer.pair)
         else:
             phrases[answer.pair] = answer.phrase
-    repeats = {answer.pair: answer.phrase for answer in records.repeats
-               if answer.seed == seed}
+    repeats = {answer.pair: answer.phrase for answer in records.repeats if answer.seed == seed}
     said = {*phrases.values(), *(p for p in repeats.values() if p is not None)}
     level_of = {phrase: signed_levels(grammar.parse(phrase)) for phrase in said}
     levels = {i: level_of[phrase] for i, phrase in phrases.items()}
-    return PairAnswers(str(path), labeller, seed, phrases, levels, frozenset(same),
-                       repeats, level_of)
+    return PairAnswers(
+        str(path), labeller, seed, phrases, levels, frozenset(same), repeats, level_of
+    )
 
 
 def _kappa(first: list[Fraction], second: list[Fraction]) -> float | None:
@@ -149,8 +164,9 @@ def compare_answers(answers: PairAnswers, reference: PairAnswers, axes) -> dict:
         theirs = [reference.levels[i][k] for i in compared]
         pairs = list(zip(mine, theirs))
         per_axis[axis] = {
-            "sign": _share(sum((a > 0) - (a < 0) == (b > 0) - (b < 0) for a, b in pairs),
-                           len(pairs)),
+            "sign": _share(
+                sum((a > 0) - (a < 0) == (b > 0) - (b < 0) for a, b in pairs), len(pairs)
+            ),
             "exact": _share(sum(a == b for a, b in pairs), len(pairs)),
             "within_one": _share(sum(abs(a - b) <= 1 for a, b in pairs), len(pairs)),
             "kappa": _kappa(mine, theirs),
@@ -168,11 +184,16 @@ def compare_answers(answers: PairAnswers, reference: PairAnswers, axes) -> dict:
         "only_here": len(answers.answered - reference.answered),
         "only_reference": len(reference.answered - answers.answered),
         "axes": per_axis,
-        "pairs": [{"pair": i, "phrase": answers.phrases[i],
-                   "reference_phrase": reference.phrases[i],
-                   "levels": [_number(v) for v in answers.levels[i]],
-                   "reference_levels": [_number(v) for v in reference.levels[i]]}
-                  for i in compared],
+        "pairs": [
+            {
+                "pair": i,
+                "phrase": answers.phrases[i],
+                "reference_phrase": reference.phrases[i],
+                "levels": [_number(v) for v in answers.levels[i]],
+                "reference_levels": [_number(v) for v in reference.levels[i]],
+            }
+            for i in compared
+        ],
     }
 
 
@@ -184,18 +205,30 @@ def self_agreement(answers: PairAnswers, axes) -> dict | None:
 
     def side(said: dict[int, str | None]) -> PairAnswers:
         phrases = {i: p for i, p in said.items() if p is not None}
-        return PairAnswers(answers.path, answers.labeller, answers.seed, phrases,
-                           {i: answers.level_of[p] for i, p in phrases.items()},
-                           frozenset(i for i, p in said.items() if p is None))
+        return PairAnswers(
+            answers.path,
+            answers.labeller,
+            answers.seed,
+            phrases,
+            {i: answers.level_of[p] for i, p in phrases.items()},
+            frozenset(i for i, p in said.items() if p is None),
+        )
 
     first = side({i: answers.phrases.get(i) for i in answers.repeats})
     again = side(answers.repeats)
     figures = compare_answers(again, first, axes)
-    return {"repeated": len(answers.repeats), "compared": figures["compared"],
-            "same_both": figures["same_both"], "same_first_only": figures["same_reference_only"],
-            "same_repeat_only": figures["same_here_only"], "axes": figures["axes"],
-            "pairs": [{"pair": p["pair"], "phrase": p["reference_phrase"],
-                       "repeat_phrase": p["phrase"]} for p in figures["pairs"]]}
+    return {
+        "repeated": len(answers.repeats),
+        "compared": figures["compared"],
+        "same_both": figures["same_both"],
+        "same_first_only": figures["same_reference_only"],
+        "same_repeat_only": figures["same_here_only"],
+        "axes": figures["axes"],
+        "pairs": [
+            {"pair": p["pair"], "phrase": p["reference_phrase"], "repeat_phrase": p["phrase"]}
+            for p in figures["pairs"]
+        ],
+    }
 
 
 def _number(value: Fraction) -> int | float:
@@ -218,11 +251,17 @@ def agreement_report(task: Task, grammar, paths, reference: str | Path | None = 
         "grammar": grammar.name,
         "axes": list(grammar.axes),
         "seed": base.seed,
-        "reference": {"path": base.path, "labeller": base.labeller,
-                      "labels": len(base.phrases), "same": len(base.same),
-                      "self": self_agreement(base, grammar.axes)},
-        "files": [{**compare_answers(f, base, grammar.axes),
-                   "self": self_agreement(f, grammar.axes)} for f in files],
+        "reference": {
+            "path": base.path,
+            "labeller": base.labeller,
+            "labels": len(base.phrases),
+            "same": len(base.same),
+            "self": self_agreement(base, grammar.axes),
+        },
+        "files": [
+            {**compare_answers(f, base, grammar.axes), "self": self_agreement(f, grammar.axes)}
+            for f in files
+        ],
     }
 
 

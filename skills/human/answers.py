@@ -21,11 +21,15 @@ from typing import Any
 from adverbs import AdverbError, PhraseError, RealiseError
 
 SESSION_WORDS = {
-    "good": "good", "done": "good",
-    "same": "same", "": "same",
+    "good": "good",
+    "done": "good",
+    "same": "same",
+    "": "same",
     "undo": "undo",
-    "quit": "quit", "exit": "quit",
-    "help": "help", "?": "help",
+    "quit": "quit",
+    "exit": "quit",
+    "help": "help",
+    "?": "help",
 }
 
 
@@ -72,8 +76,10 @@ def explain(text: str, error: AdverbError, indent: str = "  ") -> str:
 
 def error_record(error: AdverbError) -> dict[str, Any]:
     """A rejected phrase's error as JSON: its kind, message and column."""
-    record: dict[str, Any] = {"kind": type(error).__name__,
-                              "message": getattr(error, "message", str(error))}
+    record: dict[str, Any] = {
+        "kind": type(error).__name__,
+        "message": getattr(error, "message", str(error)),
+    }
     if isinstance(error, PhraseError):
         record["column"] = error.column
     return record

@@ -1,9 +1,10 @@
 """Groundings from label files, and the grounding a teaching session starts with.
 
 A grounding fitted here is the same estimator the experiments fit
-(:func:`adverbs.skills.labels.labelled.fit_grounding`), trained on any label file, simulated or written by
-people with ``adverbs label``, and saved with :meth:`adverbs.grounding.estimator.AdverbGrounding.save`,
-which records the grammar's axes so that the model refuses to load against another grammar.
+(:func:`adverbs.skills.labels.labelled.fit_grounding`), trained on any label file, simulated or
+written by people with ``adverbs label``, and saved with
+:meth:`adverbs.grounding.estimator.AdverbGrounding.save`, which records the grammar's axes so that
+the model refuses to load against another grammar.
 """
 
 from __future__ import annotations
@@ -18,8 +19,9 @@ from adverbs.skills.labels.labelled import fit_grounding, generate_pairs, load_l
 DEFAULT_LABEL_SEED = 0
 
 
-def fit_label_file(task: Task, grammar, labels: str | Path, regressor: str | None = None,
-                   random_state: int = 0):
+def fit_label_file(
+    task: Task, grammar, labels: str | Path, regressor: str | None = None, random_state: int = 0
+):
     """Fit a grounding on the labelled pairs of ``labels``.
 
     Returns
@@ -36,13 +38,15 @@ def fit_label_file(task: Task, grammar, labels: str | Path, regressor: str | Non
     """
     pairs = load_labels(labels, grammar, task.task_space)
     regressor = regressor or task.default_regressor
-    grounding = fit_grounding(pairs, grammar, task.task_space, regressor=regressor,
-                              random_state=random_state)
+    grounding = fit_grounding(
+        pairs, grammar, task.task_space, regressor=regressor, random_state=random_state
+    )
     return grounding, pairs
 
 
-def simulated_grounding(task: Task, grammar, seed: int = DEFAULT_LABEL_SEED,
-                        regressor: str | None = None):
+def simulated_grounding(
+    task: Task, grammar, seed: int = DEFAULT_LABEL_SEED, regressor: str | None = None
+):
     """A grounding fitted on the task's noiseless simulated labels of ``seed``.
 
     ``task.training_pairs`` pairs are drawn and labelled as the experiments do, with the
@@ -50,8 +54,13 @@ def simulated_grounding(task: Task, grammar, seed: int = DEFAULT_LABEL_SEED,
     """
     rng = np.random.default_rng(seed)
     pairs = generate_pairs(task, rng=rng)
-    return fit_grounding(pairs, grammar, task.task_space,
-                         regressor=regressor or task.default_regressor, random_state=seed)
+    return fit_grounding(
+        pairs,
+        grammar,
+        task.task_space,
+        regressor=regressor or task.default_regressor,
+        random_state=seed,
+    )
 
 
 PAIRS_PER_FOLD = 2
@@ -63,13 +72,16 @@ def holdout_skipped(pairs, folds: int = 5) -> str | None:
     needed = PAIRS_PER_FOLD * folds
     if len(pairs) >= needed:
         return None
-    return (f"{len(pairs)} labelled pair{'' if len(pairs) == 1 else 's'} are too few for "
-            f"{folds}-fold cross-validation, which needs at least {needed} ({PAIRS_PER_FOLD} "
-            f"per fold)")
+    return (
+        f"{len(pairs)} labelled pair{'' if len(pairs) == 1 else 's'} are too few for "
+        f"{folds}-fold cross-validation, which needs at least {needed} ({PAIRS_PER_FOLD} "
+        f"per fold)"
+    )
 
 
-def holdout_errors(task: Task, grammar, pairs, regressor: str | None = None, folds: int = 5,
-                   random_state: int = 0) -> dict | None:
+def holdout_errors(
+    task: Task, grammar, pairs, regressor: str | None = None, folds: int = 5, random_state: int = 0
+) -> dict | None:
     """How well a grounding fitted on part of ``pairs`` predicts the steps of the rest.
 
     Cross-validated mean absolute error of δτ per task coordinate (``mean_abs_error``), beside
@@ -87,19 +99,28 @@ def holdout_errors(task: Task, grammar, pairs, regressor: str | None = None, fol
     errors = np.zeros_like(y)
     for train, test in KFold(folds, shuffle=True, random_state=random_state).split(X):
         subset = [pairs[i] for i in train]
-        grounding = fit_grounding(subset, grammar, task.task_space,
-                                  regressor=regressor or task.default_regressor,
-                                  random_state=random_state)
+        grounding = fit_grounding(
+            subset,
+            grammar,
+            task.task_space,
+            regressor=regressor or task.default_regressor,
+            random_state=random_state,
+        )
         errors[test] = np.abs(grounding.predict(X[test]) - y[test])
-    return {"folds": folds, "mean_abs_error": errors.mean(axis=0).tolist(),
-            "no_step_mean_abs_error": np.abs(y).mean(axis=0).tolist()}
+    return {
+        "folds": folds,
+        "mean_abs_error": errors.mean(axis=0).tolist(),
+        "no_step_mean_abs_error": np.abs(y).mean(axis=0).tolist(),
+    }
 
 
 def holdout_report(task: Task, held_out: dict) -> str:
     """One line for :func:`holdout_errors`' figures."""
     names = task.task_space.names
-    parts = [f"{name} {m:.3g} (no step: {b:.3g})" for name, m, b in
-             zip(names, held_out["mean_abs_error"], held_out["no_step_mean_abs_error"])]
+    parts = [
+        f"{name} {m:.3g} (no step: {b:.3g})"
+        for name, m, b in zip(names, held_out["mean_abs_error"], held_out["no_step_mean_abs_error"])
+    ]
     return f"{held_out['folds']}-fold held-out mean |δτ error|: " + ", ".join(parts)
 
 
@@ -164,5 +185,6 @@ def sign_warnings(task: Task, grammar, grounding) -> list[str]:
                 f"{means[1][coordinate]:+.3g}{unit} on average over {len(taus)} task "
                 f"parameters, but '{positive}' should {'raise' if expected > 0 else 'lower'} "
                 f"{name} (as the task's simulated person uses the word); check the labels "
-                f"that say {positive} or {negative}")
+                f"that say {positive} or {negative}"
+            )
     return warnings

@@ -30,9 +30,9 @@ such as ``# {"pair": 40, "note": "skip this one"}``) is kept and decides nothing
 
 *Resuming.* A rerun with the same file reads it, drops a last line that a crash cut short (a
 record begun by this command; any other text without a line end is kept and the file refused,
-see :mod:`adverbs.skills.storage.journal`), checks that the file is a label file of the same grammar and
-seed, and goes on with the first pair of the sequence it holds no answer for, until N labels
-are there.
+see :mod:`adverbs.skills.storage.journal`), checks that the file is a label file of the same grammar
+and seed, and goes on with the first pair of the sequence it holds no answer for, until N labels are
+there.
 """
 
 from __future__ import annotations
@@ -51,9 +51,11 @@ from adverbs.skills.labels.label_file import pair_at, pair_sequence
 __all__ = ["label", "pair_sequence", "pair_at", "QUESTION", "INSTRUCTIONS", "said_undone"]
 
 QUESTION = "How does the SECOND execution differ from the FIRST?"
-INSTRUCTIONS = (f"{QUESTION} Answer with a phrase; an empty line or 'same' if you see no "
-                f"difference; 'undo' to take back your last answer; 'quit' to stop (a rerun "
-                f"goes on where you stopped).")
+INSTRUCTIONS = (
+    f"{QUESTION} Answer with a phrase; an empty line or 'same' if you see no "
+    f"difference; 'undo' to take back your last answer; 'quit' to stop (a rerun "
+    f"goes on where you stopped)."
+)
 
 
 def said_undone(undone) -> str:
@@ -123,26 +125,60 @@ def label(
     def note(text: str) -> None:
         print(text, file=stderr, flush=True)
 
-    with LabelSession.open(path, grammar, task.task_space, seed, who=who, order=order,
-                           repeat_every=repeat_every, block=n, defaults=defaults, wait=wait,
-                           waiting=note, hint="wait for it to end, or pass --wait") as session:
+    with LabelSession.open(
+        path,
+        grammar,
+        task.task_space,
+        seed,
+        who=who,
+        order=order,
+        repeat_every=repeat_every,
+        block=n,
+        defaults=defaults,
+        wait=wait,
+        waiting=note,
+        hint="wait for it to end, or pass --wait",
+    ) as session:
         for warning in session.warnings:
             note(f"warning: {warning}")
-        return _collect(session, task, grammar, n, reader, labeller, pictures,
-                        picture_folder, say, stderr, hide_numbers)
+        return _collect(
+            session,
+            task,
+            grammar,
+            n,
+            reader,
+            labeller,
+            pictures,
+            picture_folder,
+            say,
+            stderr,
+            hide_numbers,
+        )
 
 
-def _collect(session: LabelSession, task: Task, grammar, n: int, reader, labeller,
-             pictures: bool, picture_folder, say, stderr, hide_numbers: bool
-             ) -> tuple[str, int]:
+def _collect(
+    session: LabelSession,
+    task: Task,
+    grammar,
+    n: int,
+    reader,
+    labeller,
+    pictures: bool,
+    picture_folder,
+    say,
+    stderr,
+    hide_numbers: bool,
+) -> tuple[str, int]:
     """The labelling loop over an open session: one pair after another until ``n`` labels."""
-    path, space = session.path, task.task_space
+    path = session.path
     if session.done(n):
         say(f"{path} already holds {_labels(session.labels)} (asked for {n}).")
         return "complete", session.labels
     if session.history:
-        say(f"resuming {path}: {session.labels} of {_labels(n)} there, "
-            f"{len(session.answered) - session.labels} pair(s) seen as the same.")
+        say(
+            f"resuming {path}: {session.labels} of {_labels(n)} there, "
+            f"{len(session.answered) - session.labels} pair(s) seen as the same."
+        )
     folder = Path(picture_folder) if picture_folder else path.with_name(path.stem + "-pictures")
     drawer = Pictures(task, folder, enabled=pictures, stderr=stderr)
     skill = task.make_skill()
@@ -175,8 +211,10 @@ def _collect(session: LabelSession, task: Task, grammar, n: int, reader, labelle
     if status == "complete":
         say(f"{path} holds {_labels(labels)}.")
     else:
-        say(f"stopped ({status}): {path} holds {labels} of {_labels(n)}; run the same command "
-            f"again to go on.")
+        say(
+            f"stopped ({status}): {path} holds {labels} of {_labels(n)}; run the same command "
+            f"again to go on."
+        )
     return status, labels
 
 
@@ -191,8 +229,9 @@ def _record(session: LabelSession, shown: Shown, phrase: str | None, timed: bool
         session.add_label(shown.index, shown.tau, shown.tau_prime, phrase)
 
 
-def _ask(session: LabelSession, shown: Shown, grammar, reader: LineReader, say
-         ) -> tuple[str | None, str | None]:
+def _ask(
+    session: LabelSession, shown: Shown, grammar, reader: LineReader, say
+) -> tuple[str | None, str | None]:
     """Read lines until one answers ``shown`` (recorded; ``(None, phrase or None)``), takes
     the last answer back (``("undo", None)``: the loop shows what comes next) or stops
     (``("quit" or "end of input", None)``)."""
@@ -201,9 +240,11 @@ def _ask(session: LabelSession, shown: Shown, grammar, reader: LineReader, say
             text = reader.read("second vs first> ")
         except UndecodableLineError as error:
             say(f"  error: {error.message}; say it again in UTF-8")
-            session.reject(shown, error.text, {"kind": type(error).__name__,
-                                               "message": error.message,
-                                               "column": error.column})
+            session.reject(
+                shown,
+                error.text,
+                {"kind": type(error).__name__, "message": error.message, "column": error.column},
+            )
             continue
         if text is None:
             return "end of input", None
@@ -220,8 +261,10 @@ def _ask(session: LabelSession, shown: Shown, grammar, reader: LineReader, say
             session.answer(shown, None)
             return None, None
         if answer.kind == "help":
-            say(f"{QUESTION} A phrase such as 'a little higher', an empty line or 'same' for "
-                f"no difference, 'undo' to take back the last answer, 'quit' to stop.")
+            say(
+                f"{QUESTION} A phrase such as 'a little higher', an empty line or 'same' for "
+                f"no difference, 'undo' to take back the last answer, 'quit' to stop."
+            )
             continue
         if answer.kind == "good":
             say("  'good' ends a teaching session; here say how the second differs, or 'same'.")

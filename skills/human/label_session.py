@@ -33,19 +33,28 @@ shown next again.
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, replace
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any
 
 import numpy as np
 
 from adverbs.skills.core.protocols import TaskSpace
-from adverbs.skills.storage.file_kinds import check_output_kind
 from adverbs.skills.human.answers import error_record
 from adverbs.skills.human.study import StudyPlan, plain_plan
+from adverbs.skills.labels.label_file import (
+    REJECTED,
+    REPEAT,
+    WITHDRAWN,
+    LabelAnswer,
+    LabelFileError,
+    LabelRecords,
+    pair_at,
+    read_label_records,
+)
+from adverbs.skills.storage.file_kinds import check_output_kind
 from adverbs.skills.storage.journal import JournalError, JsonLinesJournal, now
-from adverbs.skills.labels.label_file import (REJECTED, REPEAT, WITHDRAWN, LabelAnswer, LabelFileError,
-                                       LabelRecords, pair_at, read_label_records)
 
 __all__ = ["LabelSession", "Shown", "answered_pairs"]
 
@@ -62,44 +71,80 @@ def answered_pairs(answers: list[LabelAnswer], path: Path, seed: int) -> dict[in
     answered: dict[int, bool] = {}
     for answer in answers:
         if answer.pair is None:
-            raise LabelFileError(path, answer.line,
-                                 "this line has no pair number and seed, so the file was not "
-                                 "written by 'adverbs label' and cannot be resumed; choose "
-                                 "another --out")
+            raise LabelFileError(
+                path,
+                answer.line,
+                "this line has no pair number and seed, so the file was not "
+                "written by 'adverbs label' and cannot be resumed; choose "
+                "another --out",
+            )
         if answer.seed != seed:
-            raise LabelFileError(path, answer.line,
-                                 f"the file holds pairs of seed {answer.seed}; rerun with --seed "
-                                 f"{answer.seed} or choose another --out")
+            raise LabelFileError(
+                path,
+                answer.line,
+                f"the file holds pairs of seed {answer.seed}; rerun with --seed "
+                f"{answer.seed} or choose another --out",
+            )
         answered[answer.pair] = answer.phrase is not None
     return answered
 
 
-def _plan(records: LabelRecords, path: Path, seed: int, who: str, order: str | None,
-          repeat_every: int | None, block: int, defaults: tuple[str, int]) -> StudyPlan:
+def _plan(
+    records: LabelRecords,
+    path: Path,
+    seed: int,
+    who: str,
+    order: str | None,
+    repeat_every: int | None,
+    block: int,
+    defaults: tuple[str, int],
+) -> StudyPlan:
     """The file's plan, or a new one from the options; options that contradict the file's
     plan are refused, saying what to pass instead."""
     if records.study is not None:
         plan = StudyPlan.from_record(records.study, path)
         line = records.study["line"]
         if plan.seed != seed:
-            raise LabelFileError(path, line, f"the file holds pairs of seed {plan.seed}; rerun "
-                                             f"with --seed {plan.seed} or choose another --out")
+            raise LabelFileError(
+                path,
+                line,
+                f"the file holds pairs of seed {plan.seed}; rerun "
+                f"with --seed {plan.seed} or choose another --out",
+            )
         if plan.labeller != who and not plan.plain:
-            raise LabelFileError(path, line, f"the file is {plan.labeller!r}'s, its pairs in "
-                                             f"the order drawn for that name; rerun with --who "
-                                             f"{plan.labeller!r} or choose another --out")
+            raise LabelFileError(
+                path,
+                line,
+                f"the file is {plan.labeller!r}'s, its pairs in "
+                f"the order drawn for that name; rerun with --who "
+                f"{plan.labeller!r} or choose another --out",
+            )
     elif records.answers or records.repeats or records.withdrawn:
         plan = plain_plan(who, seed)
     else:
-        return StudyPlan(order or defaults[0], who, seed, max(1, block),
-                         defaults[1] if repeat_every is None else repeat_every)
-    wrong = [f"--{name.replace('_', '-')} {value}" for name, value, given in
-             (("order", plan.order, order), ("repeat_every", plan.repeat_every, repeat_every))
-             if given is not None and given != value]
+        return StudyPlan(
+            order or defaults[0],
+            who,
+            seed,
+            max(1, block),
+            defaults[1] if repeat_every is None else repeat_every,
+        )
+    wrong = [
+        f"--{name.replace('_', '-')} {value}"
+        for name, value, given in (
+            ("order", plan.order, order),
+            ("repeat_every", plan.repeat_every, repeat_every),
+        )
+        if given is not None and given != value
+    ]
     if wrong:
-        raise LabelFileError(path, None, f"the file was begun with {' and '.join(wrong)}; "
-                                         f"rerun with those (or without the options), or "
-                                         f"choose another --out")
+        raise LabelFileError(
+            path,
+            None,
+            f"the file was begun with {' and '.join(wrong)}; "
+            f"rerun with those (or without the options), or "
+            f"choose another --out",
+        )
     return plan
 
 
@@ -118,7 +163,7 @@ class Shown:
         """Seconds since the pair was shown."""
         return round(time.monotonic() - self.shown_at, 3)
 
-    def restarted(self) -> "Shown":
+    def restarted(self) -> Shown:
         """The same pair, its clock started now (once its pictures are in front of the
         person)."""
         return replace(self, shown_at=time.monotonic())
@@ -133,8 +178,16 @@ class LabelSession:
     dropped).
     """
 
-    def __init__(self, journal: JsonLinesJournal, grammar, space: TaskSpace, seed: int,
-                 records: LabelRecords, plan: StudyPlan, warnings: list[str]) -> None:
+    def __init__(
+        self,
+        journal: JsonLinesJournal,
+        grammar,
+        space: TaskSpace,
+        seed: int,
+        records: LabelRecords,
+        plan: StudyPlan,
+        warnings: list[str],
+    ) -> None:
         self.journal, self.grammar, self.space, self.seed = journal, grammar, space, seed
         self.plan, self.who, self.warnings = plan, plan.labeller, warnings
         self.answered = answered_pairs(list(records.answers), journal.path, seed)
@@ -154,20 +207,32 @@ class LabelSession:
         return sum(self.answered.values())
 
     @classmethod
-    def open(cls, path: str | Path, grammar, space: TaskSpace, seed: int, who: str = "person",
-             order: str | None = None, repeat_every: int | None = None, block: int = 1,
-             defaults: tuple[str, int] = ("seed", 0), wait: bool = False, waiting: Callable[[str], None] | None = None,
-             hint: str = "") -> "LabelSession":
+    def open(
+        cls,
+        path: str | Path,
+        grammar,
+        space: TaskSpace,
+        seed: int,
+        who: str = "person",
+        order: str | None = None,
+        repeat_every: int | None = None,
+        block: int = 1,
+        defaults: tuple[str, int] = ("seed", 0),
+        wait: bool = False,
+        waiting: Callable[[str], None] | None = None,
+        hint: str = "",
+    ) -> LabelSession:
         """Lock ``path`` (creating it), repair a cut-off last line and read what it holds.
 
         ``order``, ``repeat_every`` and ``block`` set the plan of a new file (``None``: the
         ``defaults`` order and repeats, by default the seed's order and none); a file begun
-        already keeps its own, and naming another is refused. ``wait`` blocks while another process writes the file (``waiting`` is told
-        whom for); ``hint`` ends the message of the error raised otherwise.
+        already keeps its own, and naming another is refused. ``wait`` blocks while another process
+        writes the file (``waiting`` is told whom for); ``hint`` ends the message of the error
+        raised otherwise.
 
         Raises
         ------
-        adverbs.cli.options.OutputPathError
+        adverbs.io.paths.OutputPathError
             The file is not a label file (a model, a transcript, text).
         adverbs.skills.storage.file_lock.FileLockedError
             Another process writes it and ``wait`` is false.
@@ -196,7 +261,7 @@ class LabelSession:
         """Release the lock (a file that was created and got no record is removed)."""
         self.journal.close()
 
-    def __enter__(self) -> "LabelSession":
+    def __enter__(self) -> LabelSession:
         return self
 
     def __exit__(self, *exc_info) -> None:
@@ -207,8 +272,9 @@ class LabelSession:
     def _repeat_due(self) -> int | None:
         if self.plan.repeats_due(self.labels) <= len(self.repeated):
             return None
-        labelled = [pair for pair, repeat, phrase in self.history
-                    if not repeat and phrase is not None]
+        labelled = [
+            pair for pair, repeat, phrase in self.history if not repeat and phrase is not None
+        ]
         return self.plan.choose_repeat(labelled, set(self.repeated))
 
     def done(self, n: int) -> bool:
@@ -241,9 +307,14 @@ class LabelSession:
         self.journal.append(record, comment=comment, sync=sync)
 
     def _pair(self, index: int, tau, tau_prime, who: str | None) -> dict[str, Any]:
-        return {"pair": int(index), "seed": self.seed, "labeller": who or self.who,
-                "labelled_at": now(), "tau": [float(v) for v in tau],
-                "tau_prime": [float(v) for v in tau_prime]}
+        return {
+            "pair": int(index),
+            "seed": self.seed,
+            "labeller": who or self.who,
+            "labelled_at": now(),
+            "tau": [float(v) for v in tau],
+            "tau_prime": [float(v) for v in tau_prime],
+        }
 
     def _unanswered(self, index: int) -> None:
         if index in self.answered:
@@ -252,43 +323,74 @@ class LabelSession:
     def _timed(self, seconds: float | None) -> dict[str, Any]:
         return {} if seconds is None else {"seconds": seconds}
 
-    def add_label(self, index: int, tau, tau_prime, phrase: str, who: str | None = None,
-                  seconds: float | None = None) -> None:
+    def add_label(
+        self,
+        index: int,
+        tau,
+        tau_prime,
+        phrase: str,
+        who: str | None = None,
+        seconds: float | None = None,
+    ) -> None:
         """Append the phrase ``who`` gave for pair ``index`` (parsed first: a phrase the grammar
         rejects raises its :class:`~adverbs.AdverbError` and nothing is written)."""
         self.grammar.parse(phrase)
         self._unanswered(index)
         common = self._pair(index, tau, tau_prime, who)
         tau, tau_prime = common.pop("tau"), common.pop("tau_prime")
-        self._append({
-            "phrase": phrase, "tau": tau, "tau_prime": tau_prime,
-            "delta": [b - a for a, b in zip(tau, tau_prime)],
-            "grammar": self.grammar.name, "axes": list(self.grammar.axes), **common,
-            **self._timed(seconds)})
+        self._append(
+            {
+                "phrase": phrase,
+                "tau": tau,
+                "tau_prime": tau_prime,
+                "delta": [b - a for a, b in zip(tau, tau_prime)],
+                "grammar": self.grammar.name,
+                "axes": list(self.grammar.axes),
+                **common,
+                **self._timed(seconds),
+            }
+        )
         self.answered[int(index)] = True
         self.history.append((int(index), False, phrase))
 
-    def add_same(self, index: int, tau, tau_prime, who: str | None = None,
-                 seconds: float | None = None) -> None:
+    def add_same(
+        self, index: int, tau, tau_prime, who: str | None = None, seconds: float | None = None
+    ) -> None:
         """Append that ``who`` saw no difference worth a word in pair ``index``."""
         self._unanswered(index)
-        self._append({"kind": "same", "same": True, **self._pair(index, tau, tau_prime, who),
-                      "grammar": self.grammar.name, "axes": list(self.grammar.axes),
-                      **self._timed(seconds)}, comment=True)
+        self._append(
+            {
+                "kind": "same",
+                "same": True,
+                **self._pair(index, tau, tau_prime, who),
+                "grammar": self.grammar.name,
+                "axes": list(self.grammar.axes),
+                **self._timed(seconds),
+            },
+            comment=True,
+        )
         self.answered[int(index)] = False
         self.history.append((int(index), False, None))
 
-    def add_repeat(self, index: int, phrase: str | None, who: str | None = None,
-                   seconds: float | None = None) -> None:
+    def add_repeat(
+        self, index: int, phrase: str | None, who: str | None = None, seconds: float | None = None
+    ) -> None:
         """Append the answer to a consistency check of pair ``index`` (``None``: "same")."""
         if phrase is not None:
             self.grammar.parse(phrase)
         if index not in self.answered or index in self.repeated:
             raise ValueError(f"pair {index} has no answer to repeat, or is repeated already")
-        self._append({"kind": REPEAT, "phrase": phrase,
-                      **self._pair(index, *pair_at(self.space, self.seed, index), who),
-                      "grammar": self.grammar.name, "axes": list(self.grammar.axes),
-                      **self._timed(seconds)}, comment=True)
+        self._append(
+            {
+                "kind": REPEAT,
+                "phrase": phrase,
+                **self._pair(index, *pair_at(self.space, self.seed, index), who),
+                "grammar": self.grammar.name,
+                "axes": list(self.grammar.axes),
+                **self._timed(seconds),
+            },
+            comment=True,
+        )
         self.repeated[int(index)] = phrase is not None
         self.history.append((int(index), True, phrase))
 
@@ -306,8 +408,15 @@ class LabelSession:
         """Record an attempt at ``shown`` that the grammar refused (``error``: its
         :class:`~adverbs.AdverbError`, or an error record already made)."""
         record = error if isinstance(error, dict) else error_record(error)
-        self.add_comment(REJECTED, shown.index, None, phrase=text, error=record,
-                         repeat=shown.repeat, seconds=shown.seconds())
+        self.add_comment(
+            REJECTED,
+            shown.index,
+            None,
+            phrase=text,
+            error=record,
+            repeat=shown.repeat,
+            seconds=shown.seconds(),
+        )
         self.rejected += 1
 
     def undo(self) -> tuple[int, bool, str | None] | None:
@@ -316,9 +425,18 @@ class LabelSession:
         if not self.history:
             return None
         index, repeat, phrase = self.history[-1]
-        self._append({"kind": WITHDRAWN, "withdraws": "repeat" if repeat else "answer",
-                      "phrase": phrase, "pair": index, "seed": self.seed, "labeller": self.who,
-                      "at": now()}, comment=True)
+        self._append(
+            {
+                "kind": WITHDRAWN,
+                "withdraws": "repeat" if repeat else "answer",
+                "phrase": phrase,
+                "pair": index,
+                "seed": self.seed,
+                "labeller": self.who,
+                "at": now(),
+            },
+            comment=True,
+        )
         self.history.pop()
         if repeat:
             del self.repeated[index]
@@ -327,12 +445,28 @@ class LabelSession:
         self._position = 0
         return index, repeat, phrase
 
-    def add_comment(self, kind: str, index: int | None, who: str | None = None,
-                    sync: bool = False, **fields: Any) -> None:
+    def add_comment(
+        self,
+        kind: str,
+        index: int | None,
+        who: str | None = None,
+        sync: bool = False,
+        **fields: Any,
+    ) -> None:
         """Append a comment record that decides nothing (a rejected attempt, a remark): not of
         a kind a reader acts on (``same``, ``repeat``, ``withdrawn``, ``study``). It reaches
         the disk with the next answer, or within a second (``sync`` forces it at once)."""
         if kind in ("same", REPEAT, WITHDRAWN, "study"):
             raise ValueError(f"a {kind!r} record is written by its own method")
-        self._append({"kind": kind, **fields, "pair": index, "seed": self.seed,
-                      "labeller": who or self.who, "at": now()}, comment=True, sync=sync)
+        self._append(
+            {
+                "kind": kind,
+                **fields,
+                "pair": index,
+                "seed": self.seed,
+                "labeller": who or self.who,
+                "at": now(),
+            },
+            comment=True,
+            sync=sync,
+        )

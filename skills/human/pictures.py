@@ -1,12 +1,12 @@
 """The pictures a person judges, drawn by the task's own renderer.
 
-A :class:`~adverbs.skills.core.protocols.Task` names its renderer in ``task.renderer``, a callable that
-returns an object of the :class:`~adverbs.skills.core.protocols.Renderer` protocol: ``execution(outcome,
-target, path, title=None)`` (one execution beside the target, ``target`` possibly ``None``),
-``pair(first, second, path, title=None)`` (two executions side by side, the second to be
-described relative to the first), and optionally ``describe(outcome)``,
-``describe_target(target)`` and ``describe_step(delta)``, one line in words each. An
-``execution`` that takes a ``previous`` keyword is given the execution before (an
+A :class:`~adverbs.skills.core.protocols.Task` names its renderer in ``task.renderer``, a callable
+that returns an object of the :class:`~adverbs.skills.core.protocols.Renderer` protocol:
+``execution(outcome, target, path, title=None)`` (one execution beside the target, ``target``
+possibly ``None``), ``pair(first, second, path, title=None)`` (two executions side by side, the
+second to be described relative to the first), and optionally ``describe(outcome)``,
+``describe_target(target)`` and ``describe_step(delta)``, one line in words each. An ``execution``
+that takes a ``previous`` keyword is given the execution before (an
 :class:`~adverbs.skills.core.protocols.Outcome`), which it draws faded; one that does not is called
 without it. A task without a renderer works in text.
 
@@ -19,8 +19,9 @@ from __future__ import annotations
 
 import inspect
 import sys
+from collections.abc import Sequence
 from pathlib import Path
-from typing import IO, Any, Sequence
+from typing import IO, Any
 
 import numpy as np
 
@@ -56,8 +57,9 @@ class Pictures:
         Where a failure to draw is reported.
     """
 
-    def __init__(self, task: Task, folder: str | Path, enabled: bool = True,
-                 stderr: IO[str] | None = None) -> None:
+    def __init__(
+        self, task: Task, folder: str | Path, enabled: bool = True, stderr: IO[str] | None = None
+    ) -> None:
         self.task_name = task.name
         self.space = task.task_space
         self.folder = Path(folder)
@@ -67,14 +69,21 @@ class Pictures:
         self._reported: set[str] = set()
         if task.renderer is None:
             if enabled:
-                self._report("pictures", f"{task.name} has no renderer (Task.renderer)",
-                             "going on with text only")
+                self._report(
+                    "pictures",
+                    f"{task.name} has no renderer (Task.renderer)",
+                    "going on with text only",
+                )
             return
         try:
             self._renderer = task.renderer()
         except Exception as error:  # any failure inside another package's renderer
-            self._report("pictures", f"no pictures for {task.name}: making its renderer failed "
-                         f"({type(error).__name__}: {error})", "going on with text only")
+            self._report(
+                "pictures",
+                f"no pictures for {task.name}: making its renderer failed "
+                f"({type(error).__name__}: {error})",
+                "going on with text only",
+            )
 
     def _report(self, kind: str, message: str, going_on: str) -> None:
         """Say once per ``kind`` of failure what failed and how the session goes on."""
@@ -90,9 +99,12 @@ class Pictures:
         try:
             return str(describe(values))
         except DESCRIBE_FAILURES as error:
-            self._report(function, f"the {self.task_name} renderer's {function} failed "
-                         f"({type(error).__name__}: {error})",
-                         "going on with the task-space numbers")
+            self._report(
+                function,
+                f"the {self.task_name} renderer's {function} failed "
+                f"({type(error).__name__}: {error})",
+                "going on with the task-space numbers",
+            )
             return None
 
     def describe(self, outcome: Outcome) -> str:
@@ -114,19 +126,26 @@ class Pictures:
             return words
         return format_point(target, self.space)
 
-    def execution(self, outcome: Outcome, target: np.ndarray | None, name: str,
-                  title: str | None = None, previous: Outcome | None = None) -> Path | None:
+    def execution(
+        self,
+        outcome: Outcome,
+        target: np.ndarray | None,
+        name: str,
+        title: str | None = None,
+        previous: Outcome | None = None,
+    ) -> Path | None:
         """Draw ``outcome`` beside ``target`` (and ``previous``, faded, when the renderer
         draws it) as ``name``.png (and ``current.png``)."""
         before = {} if previous is None else {"previous": previous}
-        return self._draw(lambda path: self._call("execution", outcome, target, path,
-                                                  title=title, **before), name)
+        return self._draw(
+            lambda path: self._call("execution", outcome, target, path, title=title, **before), name
+        )
 
-    def pair(self, first: Outcome, second: Outcome, name: str, title: str | None = None
-             ) -> Path | None:
+    def pair(
+        self, first: Outcome, second: Outcome, name: str, title: str | None = None
+    ) -> Path | None:
         """Draw two outcomes side by side as ``name``.png (and ``current.png``)."""
-        return self._draw(lambda path: self._call("pair", first, second, path, title=title),
-                          name)
+        return self._draw(lambda path: self._call("pair", first, second, path, title=title), name)
 
     def _call(self, method: str, *arguments, **keywords):
         """The renderer's ``method``, given only the optional keywords it takes."""
@@ -146,13 +165,19 @@ class Pictures:
         try:
             render(path)
         except Exception as error:  # any failure inside a plotting library
-            self._report("pictures", f"drawing {path} failed ({type(error).__name__}: {error})",
-                         "going on with text only")
+            self._report(
+                "pictures",
+                f"drawing {path} failed ({type(error).__name__}: {error})",
+                "going on with text only",
+            )
             return None
         current = self.folder / "current.png"
         try:
             write_bytes(current, path.read_bytes())
         except OSError as error:
-            self._report("current", f"cannot update {current} ({error.strerror or error})",
-                         f"each picture is still written as its own file, such as {path.name}")
+            self._report(
+                "current",
+                f"cannot update {current} ({error.strerror or error})",
+                f"each picture is still written as its own file, such as {path.name}",
+            )
         return path

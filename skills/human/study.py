@@ -1,23 +1,22 @@
 """The order a participant sees the pairs in, and which pairs they see twice.
 
 *An order of their own.* Every participant labelling with one seed answers about the same pairs
-(:func:`adverbs.skills.labels.label_file.pair_sequence`), so their files join on ``pair``; shown in the
-seed's order, every participant would also meet them in the same order, and what is learnt
-along the way (the first pairs judged while still unsure, the later ones tired) would fall on
-the same pairs for everyone. With ``order="shuffled"`` the sequence is cut into blocks of
-``block`` pairs (the ``--pairs`` of the file's first run), and each block is shown in an order
-drawn from the seed and the participant's name: pairs ``0 .. block-1`` first, in an order of
-that person's, then the next block. A participant who calls no pair "same" sees exactly the
-first block. The order depends on nothing but the seed, the name and the block, so a rerun
-shows the pairs left in the same order.
+(:func:`adverbs.skills.labels.label_file.pair_sequence`), so their files join on ``pair``; shown in
+the seed's order, every participant would also meet them in the same order, and what is learnt along
+the way (the first pairs judged while still unsure, the later ones tired) would fall on the same
+pairs for everyone. With ``order="shuffled"`` the sequence is cut into blocks of ``block`` pairs
+(the ``--pairs`` of the file's first run), and each block is shown in an order drawn from the seed
+and the participant's name: pairs ``0 .. block-1`` first, in an order of that person's, then the
+next block. A participant who calls no pair "same" sees exactly the first block. The order depends
+on nothing but the seed, the name and the block, so a rerun shows the pairs left in the same order.
 
 *Consistency checks.* With ``repeat_every = k`` (:data:`REPEAT_EVERY`, 10, for a person), after
 every ``k``-th label the next pair shown is one labelled before, drawn from the same seed and
 name among the pairs labelled and not yet repeated, never the one just labelled. The person is
 not told which pairs are repeats; the answer is kept as a ``repeat`` record
-(:mod:`adverbs.skills.labels.label_file`) and counts toward no label, so 30 labels with ``k = 10`` take
-33 answers (more with "same"). ``adverbs agreement`` compares each repeat with the first answer:
-a person's agreement with themselves.
+(:mod:`adverbs.skills.labels.label_file`) and counts toward no label, so 30 labels with ``k = 10``
+take 33 answers (more with "same"). ``adverbs agreement`` compares each repeat with the first
+answer: a person's agreement with themselves.
 
 The plan is kept in the label file as its ``study`` record, written before the file's first
 answer; a file without one (written by ``adverbs label --simulated``, with ``--order seed
@@ -34,8 +33,8 @@ from typing import Any
 
 import numpy as np
 
-from adverbs.skills.storage.journal import now
 from adverbs.skills.labels.label_file import STUDY, LabelFileError
+from adverbs.skills.storage.journal import now
 
 __all__ = ["StudyPlan", "ORDERS", "REPEAT_EVERY", "plain_plan"]
 
@@ -47,7 +46,7 @@ REPEAT_EVERY = 10
 def _name_words(name: str) -> list[int]:
     """Four 32-bit words of the name's SHA-256: the participant's part of every seed here."""
     digest = hashlib.sha256(name.encode("utf-8")).digest()
-    return [int.from_bytes(digest[i:i + 4], "little") for i in range(0, 16, 4)]
+    return [int.from_bytes(digest[i : i + 4], "little") for i in range(0, 16, 4)]
 
 
 @lru_cache(maxsize=64)
@@ -83,8 +82,9 @@ class StudyPlan:
         if self.order == "seed":
             return position
         block, offset = divmod(position, self.block)
-        return block * self.block + _block_order(self.seed, self.labeller, self.block,
-                                                 block)[offset]
+        return (
+            block * self.block + _block_order(self.seed, self.labeller, self.block, block)[offset]
+        )
 
     def repeats_due(self, labels: int) -> int:
         """How many consistency checks ``labels`` labels call for."""
@@ -106,7 +106,7 @@ class StudyPlan:
         return {"kind": STUDY, **asdict(self), "at": now()}
 
     @classmethod
-    def from_record(cls, record: dict[str, Any], path: Path) -> "StudyPlan":
+    def from_record(cls, record: dict[str, Any], path: Path) -> StudyPlan:
         """The plan of a label file's study record.
 
         Raises
@@ -119,10 +119,13 @@ class StudyPlan:
         for name, kind in fields.items():
             value = record.get(name)
             if not isinstance(value, kind) or isinstance(value, bool):
-                raise LabelFileError(path, record.get("line"),
-                                     f"the study record's {name!r} must be "
-                                     f"{'text' if kind is str else 'a whole number'}, got "
-                                     f"{value!r}")
+                raise LabelFileError(
+                    path,
+                    record.get("line"),
+                    f"the study record's {name!r} must be "
+                    f"{'text' if kind is str else 'a whole number'}, got "
+                    f"{value!r}",
+                )
             values[name] = value
         try:
             return cls(**values)

@@ -44,10 +44,15 @@ def help_text(grammar, knows_target: bool) -> str:
     poles = "; ".join(f"{positive}/{negative}" for positive, negative in grammar.poles.values())
     examples = " or ".join(f"'{e}'" for e in example_phrases(grammar))
     verb = grammar.verbs[0] if grammar.verbs else "execution"
-    first = (f"Say how the next {verb} should differ from this one ({poles}; 'a little' and "
-             f"'much' set the degree)" + (f", e.g. {examples}." if examples else "."))
-    ending = (" (the session also ends once the target counts as reached by the experiments' "
-              "own test)") if knows_target else ""
+    first = (
+        f"Say how the next {verb} should differ from this one ({poles}; 'a little' and "
+        f"'much' set the degree)" + (f", e.g. {examples}." if examples else ".")
+    )
+    ending = (
+        (" (the session also ends once the target counts as reached by the experiments' own test)")
+        if knows_target
+        else ""
+    )
     return f"{first}\nType 'good' when it is right{ending}, 'quit' to stop, 'help' for this."
 
 
@@ -110,19 +115,32 @@ def teach(
     def say(text: str = "") -> None:
         print(text, file=stdout, flush=True)
 
-    with TeachingSession(task, grammar, grounding, out, target, start, header=header,
-                         pictures=pictures, update=update, stderr=stderr) as session:
+    with TeachingSession(
+        task,
+        grammar,
+        grounding,
+        out,
+        target,
+        start,
+        header=header,
+        pictures=pictures,
+        update=update,
+        stderr=stderr,
+    ) as session:
         status = _loop(session, reader, max_steps, say, hide_numbers)
         return status, session.transcript
 
 
-def _loop(session: TeachingSession, reader: LineReader, max_steps: int, say,
-          hide_numbers: bool = False) -> str:
+def _loop(
+    session: TeachingSession, reader: LineReader, max_steps: int, say, hide_numbers: bool = False
+) -> str:
     """Execute, show, ask, step, until the session ends; return how it ended."""
     out, target, transcript = session.out, session.target, session.transcript
     if transcript.resumed and transcript.steps:
-        say(f"continuing the session in {out}: {len(transcript.steps)} execution(s), "
-            f"{session.corrections} correction(s) so far")
+        say(
+            f"continuing the session in {out}: {len(transcript.steps)} execution(s), "
+            f"{session.corrections} correction(s) so far"
+        )
     say(help_text(session.grammar, target is not None))
     say(f"transcript: {transcript.path}")
     if session.drawer.enabled:
@@ -140,8 +158,10 @@ def _loop(session: TeachingSession, reader: LineReader, max_steps: int, say,
             if not hide_numbers:
                 line += f": {step['summary']}"
             if target is not None and not hide_numbers:
-                line += (f" | target: {session.drawer.describe_target(target)} | error "
-                         f"{step['error']:.3g}")
+                line += (
+                    f" | target: {session.drawer.describe_target(target)} | error "
+                    f"{step['error']:.3g}"
+                )
             say(line)
             if step["picture"] is not None and session.drawer.enabled:
                 say(f"  picture: {out / step['picture']}")
@@ -190,8 +210,13 @@ def _ask(session: TeachingSession, reader: LineReader, say, hide_numbers: bool) 
             say(explain(text, reply.error))
         else:
             words = session.drawer.describe_step(reply.step)
-            step = "" if hide_numbers else (
-                f": δτ = [{', '.join(f'{d:+.3g}' for d in reply.step)}]"
-                + (f" ({words})" if words else ""))
+            step = (
+                ""
+                if hide_numbers
+                else (
+                    f": δτ = [{', '.join(f'{d:+.3g}' for d in reply.step)}]"
+                    + (f" ({words})" if words else "")
+                )
+            )
             say(f"  {reply.reading.meaning}{step}")
             return None

@@ -85,29 +85,46 @@ class TeachingSession:
         grounding gives.
     """
 
-    def __init__(self, task: Task, grammar, grounding, out: str | Path,
-                 target: np.ndarray | None, start: np.ndarray, header: dict[str, Any] | None = None,
-                 pictures: bool = True, update: str = "posterior",
-                 stderr: IO[str] | None = None):
+    def __init__(
+        self,
+        task: Task,
+        grammar,
+        grounding,
+        out: str | Path,
+        target: np.ndarray | None,
+        start: np.ndarray,
+        header: dict[str, Any] | None = None,
+        pictures: bool = True,
+        update: str = "posterior",
+        stderr: IO[str] | None = None,
+    ):
         self.task, self.grammar, self.target = task, grammar, target
         self.out = Path(out)
         space = task.task_space
         self.tau = space.check(start)
         self.search = make_search(update, grounding, grammar, space, self.tau)
         self.skill = task.make_skill()
-        self.drawer = Pictures(task, self.out, enabled=pictures,
-                               stderr=stderr if stderr is not None else sys.stderr)
-        self.transcript = Transcript.open(self.out, {
-            "task": task.name,
-            "grammar": grammar.name,
-            "axes": list(grammar.axes),
-            "task_space": {"names": list(space.names), "low": _floats(space.low),
-                           "high": _floats(space.high), "units": list(space.units)},
-            "target": None if target is None else _floats(target),
-            "start": _floats(start),
-            "update": update,
-            **(header or {}),
-        })
+        self.drawer = Pictures(
+            task, self.out, enabled=pictures, stderr=stderr if stderr is not None else sys.stderr
+        )
+        self.transcript = Transcript.open(
+            self.out,
+            {
+                "task": task.name,
+                "grammar": grammar.name,
+                "axes": list(grammar.axes),
+                "task_space": {
+                    "names": list(space.names),
+                    "low": _floats(space.low),
+                    "high": _floats(space.high),
+                    "units": list(space.units),
+                },
+                "target": None if target is None else _floats(target),
+                "start": _floats(start),
+                "update": update,
+                **(header or {}),
+            },
+        )
         self.pending: dict[str, Any] | None = None
         try:
             if self.transcript.steps:
@@ -116,7 +133,7 @@ class TeachingSession:
             self.close()
             raise
 
-    def __enter__(self) -> "TeachingSession":
+    def __enter__(self) -> TeachingSession:
         return self
 
     def __exit__(self, *exc_info) -> None:
@@ -144,7 +161,8 @@ class TeachingSession:
                     f"{self.transcript.path}: for {phrase['text']!r} at execution "
                     f"{step['execution']} the grounding now steps to {_floats(again)}, the "
                     f"session went to {phrase['next_tau']}: it was taught with another "
-                    f"grounding; rerun with its --model, or choose another --out")
+                    f"grounding; rerun with its --model, or choose another --out"
+                )
         last = self.transcript.steps[-1]
         if last["verdict"] == "corrected":
             self.tau = np.asarray(last["phrases"][-1]["next_tau"], dtype=float)
@@ -162,29 +180,37 @@ class TeachingSession:
         previous = None
         if self.transcript.steps:  # drawn faded beside this execution
             last = self.transcript.steps[-1]
-            previous = Outcome(np.asarray(last["tau"], dtype=float),
-                               np.asarray(last["result"], dtype=float))
+            previous = Outcome(
+                np.asarray(last["tau"], dtype=float), np.asarray(last["result"], dtype=float)
+            )
         outcome = self.skill.execute(self.tau)
         error = converged = None
         if self.target is not None:
             error = float(self.task.error(outcome.result, self.target))
             converged = bool(self.task.converged(outcome.result, self.target))
-        picture = self.drawer.execution(outcome, self.target, f"step-{index:02d}",
-                                        title=f"execution {index}", previous=previous)
-        self.transcript.execution({
-            "execution": index, "tau": _floats(outcome.tau), "result": _floats(outcome.result),
-            "summary": self.drawer.describe(outcome),
-            "picture": None if picture is None else picture.name,
-            "error": error, "converged": converged,
-        })
+        picture = self.drawer.execution(
+            outcome, self.target, f"step-{index:02d}", title=f"execution {index}", previous=previous
+        )
+        self.transcript.execution(
+            {
+                "execution": index,
+                "tau": _floats(outcome.tau),
+                "result": _floats(outcome.result),
+                "summary": self.drawer.describe(outcome),
+                "picture": None if picture is None else picture.name,
+                "error": error,
+                "converged": converged,
+            }
+        )
         return self.transcript.steps[-1], False
 
     def tell(self, text: str) -> Reply:
         """Take one line the person said about the latest execution."""
         answer = interpret(text, self.grammar)
         if answer.kind == "rejected":
-            self.transcript.phrase({"text": text, "accepted": False,
-                                    "error": error_record(answer.error)})
+            self.transcript.phrase(
+                {"text": text, "accepted": False, "error": error_record(answer.error)}
+            )
             return Reply("rejected", text, error=answer.error)
         if answer.kind != "phrase":
             return Reply(answer.kind, text)
@@ -192,16 +218,31 @@ class TeachingSession:
         self.search.tell(self.tau[None, :], [text])
         next_tau = space.clip(self.search.mean)
         step = next_tau - self.tau
-        self.transcript.phrase({"text": text, "accepted": True, **reading_record(answer.reading),
-                                "delta_tau": _floats(step), "next_tau": _floats(next_tau)})
+        self.transcript.phrase(
+            {
+                "text": text,
+                "accepted": True,
+                **reading_record(answer.reading),
+                "delta_tau": _floats(step),
+                "next_tau": _floats(next_tau),
+            }
+        )
         self.tau = next_tau
         return Reply("phrase", text, reading=answer.reading, step=step)
 
     def refuse(self, error: UndecodableLineError) -> None:
         """Record a line that could not be read (not UTF-8), shown as its ``\\\\xNN`` text."""
-        self.transcript.phrase({"text": error.text, "accepted": False,
-                                "error": {"kind": type(error).__name__, "message": error.message,
-                                          "column": error.column}})
+        self.transcript.phrase(
+            {
+                "text": error.text,
+                "accepted": False,
+                "error": {
+                    "kind": type(error).__name__,
+                    "message": error.message,
+                    "column": error.column,
+                },
+            }
+        )
 
     def finish(self, status: str) -> None:
         """Record how the session (this run of it) ended."""

@@ -1,9 +1,9 @@
 """The transcript of a teaching session: a journal of everything shown and said, resumable.
 
-``DIR/transcript.jsonl`` is a journal (:mod:`adverbs.skills.storage.journal`): one JSON record a line,
-each appended and fsynced the moment it happens, so writing it costs the same for the
-4,000th line typed as for the first, and an interruption keeps everything said. The session
-folder is locked while a session writes it. Records, by ``kind``::
+``DIR/transcript.jsonl`` is a journal (:mod:`adverbs.skills.storage.journal`): one JSON record a
+line, each appended and fsynced the moment it happens, so writing it costs the same for the 4,000th
+line typed as for the first, and an interruption keeps everything said. The session folder is locked
+while a session writes it. Records, by ``kind``::
 
     {"kind": "session", "format": "adverbs-teach-journal", "version": 2,
      "task": "ball-throw", "grammar": "ball-throw", "axes": ["speed", "height"],
@@ -45,16 +45,33 @@ from adverbs.skills.core.errors import SkillError
 from adverbs.skills.storage.file_kinds import check_output_kind
 from adverbs.skills.storage.journal import JournalError, JsonLinesJournal, now, read_journal
 
-__all__ = ["Transcript", "TranscriptError", "read_transcript", "TRANSCRIPT", "FORMAT",
-           "VERSION", "ENDED_WELL"]
+__all__ = [
+    "Transcript",
+    "TranscriptError",
+    "read_transcript",
+    "TRANSCRIPT",
+    "FORMAT",
+    "VERSION",
+    "ENDED_WELL",
+]
 
 TRANSCRIPT = "transcript.jsonl"
 OLD_TRANSCRIPT = "transcript.json"
 FORMAT = "adverbs-teach-journal"
 VERSION = 2
 ENDED_WELL = ("good", "reached")
-COMPARED = ("task", "grammar", "axes", "task_space", "seed", "target", "target_source", "start",
-            "update", "grounding")
+COMPARED = (
+    "task",
+    "grammar",
+    "axes",
+    "task_space",
+    "seed",
+    "target",
+    "target_source",
+    "start",
+    "update",
+    "grounding",
+)
 """The session fields a rerun must repeat to continue a session."""
 
 
@@ -64,10 +81,16 @@ class TranscriptError(SkillError, ValueError):
 
 def _new_document(header: dict[str, Any]) -> dict[str, Any]:
     fields = {k: v for k, v in header.items() if k not in ("kind", "format", "version")}
-    return {"format": FORMAT, "version": VERSION, **fields,
-            "updated_at": header.get("started_at"), "status": "in progress", "corrections": 0,
-            "runs": [{"started_at": header.get("started_at"), "status": "in progress"}],
-            "steps": []}
+    return {
+        "format": FORMAT,
+        "version": VERSION,
+        **fields,
+        "updated_at": header.get("started_at"),
+        "status": "in progress",
+        "corrections": 0,
+        "runs": [{"started_at": header.get("started_at"), "status": "in progress"}],
+        "steps": [],
+    }
 
 
 def _apply(document: dict[str, Any], record: dict[str, Any]) -> None:
@@ -83,8 +106,9 @@ def _apply(document: dict[str, Any], record: dict[str, Any]) -> None:
         number = fields.pop("execution", len(steps) - 1)
         step = next((s for s in reversed(steps) if s.get("execution") == number), None)
         if step is None:
-            raise ValueError(f"a phrase about execution {number!r}, which the transcript does "
-                             f"not hold")
+            raise ValueError(
+                f"a phrase about execution {number!r}, which the transcript does not hold"
+            )
         step["phrases"].append(fields)
         if fields.get("accepted"):
             step["verdict"] = "corrected"
@@ -97,11 +121,15 @@ def _apply(document: dict[str, Any], record: dict[str, Any]) -> None:
             document["steps"][-1]["verdict"] = fields.get("status")
     elif kind == "resumed":
         document["status"] = "in progress"
-        document["runs"].append({"started_at": fields.get("at"), "status": "in progress",
-                                 "execution": fields.get("execution")})
+        document["runs"].append(
+            {
+                "started_at": fields.get("at"),
+                "status": "in progress",
+                "execution": fields.get("execution"),
+            }
+        )
         if document["steps"] and document["steps"][-1]["verdict"] != "corrected":
             document["steps"][-1]["verdict"] = None
-
 
 
 def fold(entries, path: Path) -> dict[str, Any]:
@@ -111,12 +139,16 @@ def fold(entries, path: Path) -> dict[str, Any]:
         raise TranscriptError(f"{path}: the transcript holds no record")
     first = records[0]
     if first.record.get("kind") != "session" or first.record.get("format") != FORMAT:
-        raise TranscriptError(f"{path}:{first.line}: the first record of a teaching transcript "
-                              f"is its session ({{\"kind\": \"session\", \"format\": "
-                              f"\"{FORMAT}\", ...}}); this file is something else")
+        raise TranscriptError(
+            f"{path}:{first.line}: the first record of a teaching transcript "
+            f'is its session ({{"kind": "session", "format": '
+            f'"{FORMAT}", ...}}); this file is something else'
+        )
     if first.record.get("version") != VERSION:
-        raise TranscriptError(f"{path}:{first.line}: a transcript of version "
-                              f"{first.record.get('version')!r}; this version reads {VERSION}")
+        raise TranscriptError(
+            f"{path}:{first.line}: a transcript of version "
+            f"{first.record.get('version')!r}; this version reads {VERSION}"
+        )
     document = _new_document(first.record)
     for entry in records[1:]:
         try:
@@ -139,8 +171,11 @@ def read_transcript(path: str | Path) -> dict[str, Any]:
 
 
 def _differences(recorded: dict[str, Any], header: dict[str, Any]) -> list[str]:
-    return [f"{key} {recorded.get(key)!r} there, {header.get(key)!r} now" for key in COMPARED
-            if recorded.get(key) != header.get(key)]
+    return [
+        f"{key} {recorded.get(key)!r} there, {header.get(key)!r} now"
+        for key in COMPARED
+        if recorded.get(key) != header.get(key)
+    ]
 
 
 class Transcript:
@@ -164,7 +199,7 @@ class Transcript:
         return self.document["steps"]
 
     @classmethod
-    def open(cls, folder: str | Path, header: dict[str, Any]) -> "Transcript":
+    def open(cls, folder: str | Path, header: dict[str, Any]) -> Transcript:
         """Start a session in ``folder``, or continue the one there.
 
         Raises
@@ -178,11 +213,14 @@ class Transcript:
         """
         folder = Path(folder)
         if (folder / OLD_TRANSCRIPT).exists():
-            raise TranscriptError(f"{folder} holds the {OLD_TRANSCRIPT} of an earlier version of "
-                                  f"'adverbs teach', which cannot be continued; choose another "
-                                  f"--out")
+            raise TranscriptError(
+                f"{folder} holds the {OLD_TRANSCRIPT} of an earlier version of "
+                f"'adverbs teach', which cannot be continued; choose another "
+                f"--out"
+            )
         journal = JsonLinesJournal(folder / TRANSCRIPT).lock(
-            hint="choose another --out, or wait for that session to end")
+            hint="choose another --out, or wait for that session to end"
+        )
         try:
             check_output_kind(journal.path, "--out", "a teaching transcript", {"transcript", "cut"})
             try:
@@ -197,19 +235,27 @@ class Transcript:
             journal.close()
             raise
         transcript = cls(journal, document, resumed=True)
-        transcript._append({"kind": "resumed", "execution": len(document["steps"]) - 1,
-                            "at": now()})
+        transcript._append(
+            {"kind": "resumed", "execution": len(document["steps"]) - 1, "at": now()}
+        )
         return transcript
 
     @classmethod
     def _start(cls, journal: JsonLinesJournal, folder: Path, header: dict[str, Any]):
         pictures = sorted(p.name for p in folder.glob("step-*.png"))
         if pictures or (folder / "current.png").exists():
-            raise TranscriptError(f"{folder} holds pictures of a teaching session "
-                                  f"({', '.join(pictures[:3]) or 'current.png'}...) but no "
-                                  f"{TRANSCRIPT}; they would be overwritten: choose another --out")
-        record = {"kind": "session", "format": FORMAT, "version": VERSION, **header,
-                  "started_at": now()}
+            raise TranscriptError(
+                f"{folder} holds pictures of a teaching session "
+                f"({', '.join(pictures[:3]) or 'current.png'}...) but no "
+                f"{TRANSCRIPT}; they would be overwritten: choose another --out"
+            )
+        record = {
+            "kind": "session",
+            "format": FORMAT,
+            "version": VERSION,
+            **header,
+            "started_at": now(),
+        }
         transcript = cls(journal, _new_document(record), resumed=False)
         journal.append(record)
         return transcript
@@ -219,13 +265,15 @@ class Transcript:
         if document["status"] in ENDED_WELL:
             raise TranscriptError(
                 f"{folder} holds a session that ended well ({document['status']}, after "
-                f"{document['corrections']} correction(s)); choose another --out")
+                f"{document['corrections']} correction(s)); choose another --out"
+            )
         differences = _differences(document, header)
         if differences:
             raise TranscriptError(
                 f"{folder} holds a session with other settings ({'; '.join(differences)}); "
                 f"to continue it, rerun its command (the same task, --seed, --target or "
-                f"--no-target, --start and --model); or choose another --out")
+                f"--no-target, --start and --model); or choose another --out"
+            )
 
     def close(self) -> None:
         self.journal.close()
@@ -244,10 +292,18 @@ class Transcript:
         A rejected line changes nothing in the session, so it is written at once but forced to
         disk with the next record that does (see :meth:`JsonLinesJournal.append`).
         """
-        self._append({"kind": "phrase", "execution": self.steps[-1]["execution"], **record,
-                      "at": now()}, sync=bool(record.get("accepted")))
+        self._append(
+            {"kind": "phrase", "execution": self.steps[-1]["execution"], **record, "at": now()},
+            sync=bool(record.get("accepted")),
+        )
 
     def finish(self, status: str) -> None:
         """Record how the session (this run of it) ended."""
-        self._append({"kind": "end", "status": status,
-                      "corrections": self.document["corrections"], "at": now()})
+        self._append(
+            {
+                "kind": "end",
+                "status": status,
+                "corrections": self.document["corrections"],
+                "at": now(),
+            }
+        )

@@ -2,8 +2,8 @@
 
 ``adverbs fit``, ``adverbs experiment --labels``, ``adverbs agreement`` and the resume of
 ``adverbs label`` all read label files through :func:`read_label_file`, so a file one accepts
-the others read alike. A label file is a journal (:mod:`adverbs.skills.storage.journal`: lines end at a
-line feed only, records read within bounds), one labelled pair per line::
+the others read alike. A label file is a journal (:mod:`adverbs.skills.storage.journal`: lines end
+at a line feed only, records read within bounds), one labelled pair per line::
 
     {"phrase": "a little faster and much higher", "tau": [2.1, -3.0],
      "tau_prime": [1.7, 9.5], "delta": [-0.4, 12.5],
@@ -47,16 +47,28 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
+
 import numpy as np
 
-from adverbs.skills.core.protocols import TaskSpace
 from adverbs.skills.core.errors import SkillError
-from adverbs.skills.storage.journal import Entry, JournalError, iter_journal
+from adverbs.skills.core.protocols import TaskSpace
 from adverbs.skills.labels.seed_pairs import pair_at, pair_sequence
+from adverbs.skills.storage.journal import Entry, JournalError, iter_journal
 
-__all__ = ["LabelFileError", "LabelledPair", "LabelAnswer", "LabelRecords", "pair_sequence",
-           "pair_at", "read_label_file", "read_label_records", "REPEAT", "WITHDRAWN", "REJECTED",
-           "STUDY"]
+__all__ = [
+    "LabelFileError",
+    "LabelledPair",
+    "LabelAnswer",
+    "LabelRecords",
+    "pair_sequence",
+    "pair_at",
+    "read_label_file",
+    "read_label_records",
+    "REPEAT",
+    "WITHDRAWN",
+    "REJECTED",
+    "STUDY",
+]
 
 REPEAT, WITHDRAWN, REJECTED, STUDY = "repeat", "withdrawn", "rejected", "study"
 """The kinds of comment record that say something to a reader (see the module docstring)."""
@@ -136,7 +148,9 @@ class LabelRecords:
 
 
 def _vector(value, name: str, path, lineno: int, dim: int | None) -> tuple[float, ...]:
-    if not isinstance(value, list) or not all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in value):
+    if not isinstance(value, list) or not all(
+        isinstance(v, (int, float)) and not isinstance(v, bool) for v in value
+    ):
         raise LabelFileError(path, lineno, f"{name!r} must be a list of numbers, got {value!r}")
     if dim is not None and len(value) != dim:
         raise LabelFileError(path, lineno, f"{name!r} must have {dim} entries, got {len(value)}")
@@ -148,8 +162,9 @@ def _vector(value, name: str, path, lineno: int, dim: int | None) -> tuple[float
 def _whole(record: dict, name: str, path, lineno: int) -> int:
     value = record[name]
     if not isinstance(value, int) or isinstance(value, bool) or value < 0:
-        raise LabelFileError(path, lineno, f"{name!r} must be a whole number of at least 0, got "
-                                           f"{value!r}")
+        raise LabelFileError(
+            path, lineno, f"{name!r} must be a whole number of at least 0, got {value!r}"
+        )
     return value
 
 
@@ -182,8 +197,11 @@ class _Reader:
             self._withdraw(entry)
         elif kind == STUDY:
             if self.study is not None:
-                self.fail(entry, f"a second study record (the first is on line "
-                                 f"{self.study['line']}); a file has one order of pairs")
+                self.fail(
+                    entry,
+                    f"a second study record (the first is on line "
+                    f"{self.study['line']}); a file has one order of pairs",
+                )
             self.study = {**record, "line": entry.line}
         elif kind == REJECTED:
             self.rejected.append({**record, "line": entry.line})
@@ -201,16 +219,20 @@ class _Reader:
         if missing:
             self.fail(entry, f"missing field(s) {', '.join(missing)}")
         if "axes" in record and record["axes"] != self.axes:
-            self.fail(entry, f"labelled for axes {record['axes']!r} (grammar "
-                             f"{record.get('grammar')!r}), not for the {self.grammar.name!r} "
-                             f"grammar's axes {self.axes!r}")
+            self.fail(
+                entry,
+                f"labelled for axes {record['axes']!r} (grammar "
+                f"{record.get('grammar')!r}), not for the {self.grammar.name!r} "
+                f"grammar's axes {self.axes!r}",
+            )
         if (phrase is not None or not (entry.comment or repeat)) and not isinstance(phrase, str):
             self.fail(entry, f"'phrase' must be text, got {phrase!r}")
         tau = tau_prime = None
         if "tau" in record or "tau_prime" in record:
             tau = _vector(record.get("tau"), "tau", self.path, entry.line, self.dim)
-            tau_prime = _vector(record.get("tau_prime"), "tau_prime", self.path, entry.line,
-                                len(tau))
+            tau_prime = _vector(
+                record.get("tau_prime"), "tau_prime", self.path, entry.line, len(tau)
+            )
             self._check_step(entry, tau, tau_prime)
         if phrase is not None:
             self._check_phrase(entry, phrase)
@@ -221,18 +243,26 @@ class _Reader:
         labeller = record.get("labeller") if isinstance(record.get("labeller"), str) else None
         grammar = record.get("grammar") if isinstance(record.get("grammar"), str) else None
         seconds = record.get("seconds")
-        seconds = float(seconds) if isinstance(seconds, (int, float)) and not isinstance(
-            seconds, bool) else None
-        return LabelAnswer(entry.line, phrase, tau, tau_prime, pair, seed, labeller, grammar,
-                           seconds, repeat)
+        seconds = (
+            float(seconds)
+            if isinstance(seconds, (int, float)) and not isinstance(seconds, bool)
+            else None
+        )
+        return LabelAnswer(
+            entry.line, phrase, tau, tau_prime, pair, seed, labeller, grammar, seconds, repeat
+        )
 
     def _numbered(self, entry: Entry) -> tuple[int, int]:
         record = entry.record
         if "pair" not in record or "seed" not in record:
-            self.fail(entry, "a line with a pair number needs its seed too, and one with a "
-                             "seed its pair number")
-        return (_whole(record, "pair", self.path, entry.line),
-                _whole(record, "seed", self.path, entry.line))
+            self.fail(
+                entry,
+                "a line with a pair number needs its seed too, and one with a seed its pair number",
+            )
+        return (
+            _whole(record, "pair", self.path, entry.line),
+            _whole(record, "seed", self.path, entry.line),
+        )
 
     def _check_step(self, entry: Entry, tau, tau_prime) -> None:
         record = entry.record
@@ -253,17 +283,25 @@ class _Reader:
             self.grammar.parse(phrase)
         except AdverbError as exc:
             column = getattr(exc, "column", None)
-            self.fail(entry, f"phrase {phrase!r}: {getattr(exc, 'message', exc)}"
-                             + (f" (column {column} of the phrase)" if column else ""))
+            self.fail(
+                entry,
+                f"phrase {phrase!r}: {getattr(exc, 'message', exc)}"
+                + (f" (column {column} of the phrase)" if column else ""),
+            )
 
     def _check_drawn(self, entry: Entry, pair: int, seed: int, tau, tau_prime) -> None:
         if self.space is None or tau is None:
             return
         drawn = pair_at(self.space, seed, pair)
-        if not all(np.allclose(np.asarray(v), d, rtol=0, atol=1e-9)
-                   for v, d in zip((tau, tau_prime), drawn)):
-            self.fail(entry, f"pair {pair} is not the pair seed {seed} draws for this task; the "
-                             f"file belongs to another task or was edited")
+        if not all(
+            np.allclose(np.asarray(v), d, rtol=0, atol=1e-9)
+            for v, d in zip((tau, tau_prime), drawn)
+        ):
+            self.fail(
+                entry,
+                f"pair {pair} is not the pair seed {seed} draws for this task; the "
+                f"file belongs to another task or was edited",
+            )
 
     @staticmethod
     def _keys(answer: LabelAnswer) -> list[tuple]:
@@ -280,10 +318,16 @@ class _Reader:
         for key in keys:
             first = self.first.get(key)
             if first is not None:
-                what = (f"pair {answer.pair}" if answer.pair is not None else
-                        f"the pair tau {list(answer.tau)}, tau_prime {list(answer.tau_prime)}")
-                self.fail(entry, f"{what} is answered a second time (first on line {first.line})"
-                                 f": {_compared(first.phrase, answer.phrase)}")
+                what = (
+                    f"pair {answer.pair}"
+                    if answer.pair is not None
+                    else f"the pair tau {list(answer.tau)}, tau_prime {list(answer.tau_prime)}"
+                )
+                self.fail(
+                    entry,
+                    f"{what} is answered a second time (first on line {first.line})"
+                    f": {_compared(first.phrase, answer.phrase)}",
+                )
         for key in keys:
             self.first[key] = answer
         self.standing[answer.line] = answer
@@ -295,8 +339,11 @@ class _Reader:
             self.fail(entry, f"a repeat of pair {answer.pair}, which has no answer before it")
         earlier = self.repeats.get((answer.seed, answer.pair))
         if earlier is not None:
-            self.fail(entry, f"pair {answer.pair} is repeated a second time (first repeat on "
-                             f"line {earlier.line})")
+            self.fail(
+                entry,
+                f"pair {answer.pair} is repeated a second time (first repeat on "
+                f"line {earlier.line})",
+            )
         self.repeats[(answer.seed, answer.pair)] = answer
         self.standing[answer.line] = answer
 
@@ -317,8 +364,11 @@ class _Reader:
             if target is None:
                 self.fail(entry, f"withdraws the answer of pair {pair}, which has none standing")
             if repeat is not None:
-                self.fail(entry, f"withdraws the answer of pair {pair} while its repeat on line "
-                                 f"{repeat.line} stands; withdraw the repeat first")
+                self.fail(
+                    entry,
+                    f"withdraws the answer of pair {pair} while its repeat on line "
+                    f"{repeat.line} stands; withdraw the repeat first",
+                )
             for key in self._keys(target):
                 del self.first[key]
         del self.standing[target.line]
@@ -326,9 +376,13 @@ class _Reader:
 
     def records(self) -> LabelRecords:
         standing = list(self.standing.values())
-        return LabelRecords(tuple(a for a in standing if not a.repeat),
-                            tuple(a for a in standing if a.repeat), tuple(self.rejected),
-                            self.study, self.withdrawn)
+        return LabelRecords(
+            tuple(a for a in standing if not a.repeat),
+            tuple(a for a in standing if a.repeat),
+            tuple(self.rejected),
+            self.study,
+            self.withdrawn,
+        )
 
 
 def _compared(first: str | None, second: str | None) -> str:
@@ -340,8 +394,12 @@ def _compared(first: str | None, second: str | None) -> str:
     return f"{said(first)} there, {said(second)} here; which one holds?"
 
 
-def read_label_file(path: str | Path, grammar, task_space: TaskSpace | None = None,
-                    entries: list[Entry] | None = None) -> list[LabelAnswer]:
+def read_label_file(
+    path: str | Path,
+    grammar,
+    task_space: TaskSpace | None = None,
+    entries: list[Entry] | None = None,
+) -> list[LabelAnswer]:
     """Every standing answer of a label file, one per pair, each line checked (see the module
     docstring); repeats and withdrawn answers are left out.
 
@@ -362,8 +420,12 @@ def read_label_file(path: str | Path, grammar, task_space: TaskSpace | None = No
     return list(read_label_records(path, grammar, task_space, entries).answers)
 
 
-def read_label_records(path: str | Path, grammar, task_space: TaskSpace | None = None,
-                       entries: list[Entry] | None = None) -> LabelRecords:
+def read_label_records(
+    path: str | Path,
+    grammar,
+    task_space: TaskSpace | None = None,
+    entries: list[Entry] | None = None,
+) -> LabelRecords:
     """Everything a label file says (:class:`LabelRecords`), checked as
     :func:`read_label_file` checks it."""
     path = Path(path)

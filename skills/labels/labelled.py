@@ -14,29 +14,43 @@ A label file is JSON Lines, one pair a line::
 ``phrase`` is the text the person wrote (it is parsed on loading, so labels from real people
 drop in unchanged), ``delta`` must equal ``tau_prime - tau``, and ``axes`` must be the axes of
 the grammar the file is loaded against. Blank lines and lines starting with ``#`` are skipped.
-:mod:`adverbs.skills.labels.label_file` reads and checks the files (the fields ``adverbs label`` adds,
-duplicates, bounds); this module draws, saves and fits.
+:mod:`adverbs.skills.labels.label_file` reads and checks the files (the fields ``adverbs label``
+adds, duplicates, bounds); this module draws, saves and fits.
 """
 
 from __future__ import annotations
 
+from collections.abc import Iterable, Sequence
 from pathlib import Path
-from typing import Iterable, Sequence
 
 import numpy as np
 
 from adverbs.io.atomic import write_bytes
 from adverbs.skills.core.protocols import Task, TaskSpace
-from adverbs.skills.storage.journal import record_line
 from adverbs.skills.labels.label_file import LabelFileError, LabelledPair, read_label_file
+from adverbs.skills.storage.journal import record_line
 
-__all__ = ["LabelledPair", "LabelFileError", "generate_pairs", "save_labels", "load_labels",
-           "training_arrays", "fit_grounding"]
+__all__ = [
+    "LabelledPair",
+    "LabelFileError",
+    "generate_pairs",
+    "save_labels",
+    "load_labels",
+    "training_arrays",
+    "fit_grounding",
+]
 
 
-def generate_pairs(task: Task, n: int | None = None, noise: float = 0.0, *,
-                   rng: np.random.Generator, skill=None, labeller=None,
-                   max_draws: int | None = None) -> list[LabelledPair]:
+def generate_pairs(
+    task: Task,
+    n: int | None = None,
+    noise: float = 0.0,
+    *,
+    rng: np.random.Generator,
+    skill=None,
+    labeller=None,
+    max_draws: int | None = None,
+) -> list[LabelledPair]:
     """Draw ``n`` labelled pairs (default ``task.training_pairs``) uniformly from the task space.
 
     Both task parameters of a pair are executed and the labeller compares the two outcomes.
@@ -75,25 +89,37 @@ def generate_pairs(task: Task, n: int | None = None, noise: float = 0.0, *,
         if phrase is not None:
             pairs.append(LabelledPair(phrase, tuple(map(float, tau)), tuple(map(float, tau_prime))))
     if len(pairs) < n:
-        raise RuntimeError(f"the labeller had something to say about {len(pairs)} of {max_draws} pairs")
+        raise RuntimeError(
+            f"the labeller had something to say about {len(pairs)} of {max_draws} pairs"
+        )
     return pairs
 
 
 def save_labels(path: str | Path, pairs: Iterable[LabelledPair], grammar) -> Path:
     """Write pairs as JSON Lines atomically, each line recording the grammar's name and axes."""
     path = Path(path)
-    write_bytes(path, b"".join(record_line({
-        "phrase": pair.phrase,
-        "tau": list(pair.tau),
-        "tau_prime": list(pair.tau_prime),
-        "delta": list(pair.delta),
-        "grammar": grammar.name,
-        "axes": list(grammar.axes),
-    }) for pair in pairs))
+    write_bytes(
+        path,
+        b"".join(
+            record_line(
+                {
+                    "phrase": pair.phrase,
+                    "tau": list(pair.tau),
+                    "tau_prime": list(pair.tau_prime),
+                    "delta": list(pair.delta),
+                    "grammar": grammar.name,
+                    "axes": list(grammar.axes),
+                }
+            )
+            for pair in pairs
+        ),
+    )
     return path
 
 
-def load_labels(path: str | Path, grammar, task_space: TaskSpace | None = None) -> list[LabelledPair]:
+def load_labels(
+    path: str | Path, grammar, task_space: TaskSpace | None = None
+) -> list[LabelledPair]:
     """The labelled pairs of a label file, every line checked against ``grammar`` (and
     ``task_space``) by :func:`adverbs.skills.labels.label_file.read_label_file`.
 
@@ -118,14 +144,23 @@ def training_arrays(pairs: Sequence[LabelledPair], grammar) -> tuple[np.ndarray,
     return X, y
 
 
-def fit_grounding(pairs: Sequence[LabelledPair], grammar, task_space: TaskSpace,
-                  regressor="mlp", random_state=None):
+def fit_grounding(
+    pairs: Sequence[LabelledPair],
+    grammar,
+    task_space: TaskSpace,
+    regressor="mlp",
+    random_state=None,
+):
     """A grounding fitted on ``pairs`` whose steps stay inside ``task_space``."""
     from adverbs.grounding.estimator import AdverbGrounding
 
     X, y = training_arrays(pairs, grammar)
     grounding = AdverbGrounding(
-        regressor=regressor, low=tuple(task_space.low), high=tuple(task_space.high),
-        axes=tuple(grammar.axes), grammar=grammar.name, random_state=random_state,
+        regressor=regressor,
+        low=tuple(task_space.low),
+        high=tuple(task_space.high),
+        axes=tuple(grammar.axes),
+        grammar=grammar.name,
+        random_state=random_state,
     )
     return grounding.fit(X, y)

@@ -1,12 +1,13 @@
 """The pairs of a seed: which two task parameters pair ``i`` of a labelling seed is.
 
 Every person labelling with the same seed sees the same pairs (``adverbs label``), and every
-reader of a label file checks a numbered pair against them (:mod:`adverbs.skills.labels.label_file`).
+reader of a label file checks a numbered pair against them
+(:mod:`adverbs.skills.labels.label_file`).
 """
 
 from __future__ import annotations
 
-from typing import Iterator
+from collections.abc import Iterator
 
 import numpy as np
 

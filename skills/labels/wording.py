@@ -9,8 +9,10 @@ Spiegel & Konidaris 2022, Algorithm 1.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from fractions import Fraction
-from typing import Sequence
+
+import numpy as np
 
 SMALL = Fraction(1, 2)
 """The scale of a small degree word: it makes a bare adverb's 2 into 1."""
@@ -34,11 +36,9 @@ def level(magnitude: float, thresholds: Sequence[float]) -> int:
     return 1
 
 
-def levels_of(magnitudes, thresholds) -> "np.ndarray":
+def levels_of(magnitudes, thresholds) -> np.ndarray:
     """:func:`level` of every entry of ``magnitudes`` (an array), against thresholds that
     broadcast against it (``thresholds[k]`` is the k-th of none, bare, much)."""
-    import numpy as np
-
     magnitudes = np.asarray(magnitudes, dtype=float)
     none, bare, much = (np.asarray(t, dtype=float) for t in thresholds)
     out = np.where(magnitudes > bare, 2, 1)
@@ -46,10 +46,8 @@ def levels_of(magnitudes, thresholds) -> "np.ndarray":
     return np.where(magnitudes <= none, 0, out)
 
 
-def omit_one_of_many(levels, probability: float, rng) -> "np.ndarray":
+def omit_one_of_many(levels, probability: float, rng) -> np.ndarray:
     """:func:`omit_one` for an array of level pairs (last axis of length 2), each drawn apart."""
-    import numpy as np
-
     levels = np.array(levels)
     if not probability:
         return levels

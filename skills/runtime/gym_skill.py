@@ -1,4 +1,5 @@
-"""A Gymnasium environment and a parameterized policy, as a :class:`~adverbs.skills.core.protocols.Skill`.
+"""A Gymnasium environment and a parameterized policy, as a
+:class:`~adverbs.skills.core.protocols.Skill`.
 
 A parameterized skill (Spiegel & Konidaris 2022, §2) is a map from a task parameter τ to the
 parameters θ of a policy, ``θ = Θ(τ)``, and the policy ``π_θ`` itself. Executing τ runs one
@@ -23,8 +24,9 @@ a DMP as the policy, a K-nearest-neighbours regression as Θ, the resting puck a
 
 from __future__ import annotations
 
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
-from typing import Any, Callable, Sequence
+from typing import Any
 
 import numpy as np
 
@@ -69,10 +71,17 @@ class GymnasiumSkill:
         End an episode after this many steps even if the environment has not.
     """
 
-    def __init__(self, make_env: Callable[[], Any], parameters: Callable[[np.ndarray], Any],
-                 policy: Callable[[Any, Any, int], Any], outcome: Callable[[Episode], Any],
-                 task_space: TaskSpace, seed: int = 0, reset_options: dict | None = None,
-                 max_steps: int | None = None) -> None:
+    def __init__(
+        self,
+        make_env: Callable[[], Any],
+        parameters: Callable[[np.ndarray], Any],
+        policy: Callable[[Any, Any, int], Any],
+        outcome: Callable[[Episode], Any],
+        task_space: TaskSpace,
+        seed: int = 0,
+        reset_options: dict | None = None,
+        max_steps: int | None = None,
+    ) -> None:
         self.make_env = make_env
         self.parameters = parameters
         self.policy = policy
@@ -111,9 +120,15 @@ class GymnasiumSkill:
         theta = self.parameters(tau)
         episode = self.rollout(theta)
         result = np.asarray(self.outcome(episode), dtype=float)
-        return Outcome(tau=tau, result=result,
-                       info={"theta": np.asarray(theta, dtype=float).tolist(),
-                             "steps": episode.steps, "return": float(sum(episode.rewards))})
+        return Outcome(
+            tau=tau,
+            result=result,
+            info={
+                "theta": np.asarray(theta, dtype=float).tolist(),
+                "steps": episode.steps,
+                "return": float(sum(episode.rewards)),
+            },
+        )
 
     def close(self) -> None:
         if self._env is not None:

@@ -17,14 +17,14 @@ from __future__ import annotations
 
 import logging
 import warnings
+from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass
-from typing import Any, Callable, Iterator, Sequence
+from typing import Any
 
 from adverbs.skills.core.errors import SkillError
 
-__all__ = ["Backend", "BackendError", "WorkerLostError", "BACKENDS", "DASK_INSTALL",
-           "unordered"]
+__all__ = ["Backend", "BackendError", "WorkerLostError", "BACKENDS", "DASK_INSTALL", "unordered"]
 
 BACKENDS = ("local", "dask")
 DASK_INSTALL = 'pip install "adverbs[dask]"'
@@ -70,14 +70,16 @@ def _distributed():
     try:
         import distributed
     except ImportError:
-        raise BackendError(f"--backend dask needs Dask, which is not installed: "
-                           f"{DASK_INSTALL}") from None
+        raise BackendError(
+            f"--backend dask needs Dask, which is not installed: {DASK_INSTALL}"
+        ) from None
     return distributed
 
 
 @contextmanager
-def unordered(function: Callable[..., Any], calls: Sequence[tuple], backend: Backend
-              ) -> Iterator[Iterator[Any]]:
+def unordered(
+    function: Callable[..., Any], calls: Sequence[tuple], backend: Backend
+) -> Iterator[Iterator[Any]]:
     """``function(*call)`` for every call, yielded as each finishes (in any order).
 
     A context manager, so that the workers (and a local Dask cluster) are stopped when the
@@ -93,8 +95,7 @@ def unordered(function: Callable[..., Any], calls: Sequence[tuple], backend: Bac
         finally:
             with warnings.catch_warnings():
                 # joblib says which jobs it dropped; the caller says what was kept.
-                warnings.filterwarnings("ignore", category=UserWarning,
-                                        module=r"joblib\.parallel")
+                warnings.filterwarnings("ignore", category=UserWarning, module=r"joblib\.parallel")
                 results.close()  # stops the workers' remaining jobs now, not when collected
     else:
         with _dask_client(backend) as client:
@@ -111,7 +112,8 @@ def _joblib(function, calls, jobs) -> Iterator[Any]:
 
     try:
         yield from Parallel(n_jobs=jobs, return_as="generator_unordered")(
-            delayed(function)(*call) for call in calls)
+            delayed(function)(*call) for call in calls
+        )
     except TerminatedWorkerError as error:
         raise WorkerLostError(f"a worker process was lost ({_first_line(error)})") from None
 
@@ -126,17 +128,22 @@ def _dask_client(backend: Backend):
         else:
             # On this machine only; its dashboard on a free port (it shows the trials'
             # progress to whoever opens client.dashboard_link).
-            cluster = distributed.LocalCluster(n_workers=backend.jobs, threads_per_worker=1,
-                                               processes=True, host="127.0.0.1",
-                                               dashboard_address="127.0.0.1:0",
-                                               silence_logs=logging.ERROR)
+            cluster = distributed.LocalCluster(
+                n_workers=backend.jobs,
+                threads_per_worker=1,
+                processes=True,
+                host="127.0.0.1",
+                dashboard_address="127.0.0.1:0",
+                silence_logs=logging.ERROR,
+            )
             client = distributed.Client(cluster)
     except (OSError, TimeoutError) as error:
         if cluster is not None:
             cluster.close()
         where = backend.scheduler or "a local cluster"
-        raise BackendError(f"cannot reach the Dask scheduler at {where}: "
-                           f"{_first_line(error)}") from None
+        raise BackendError(
+            f"cannot reach the Dask scheduler at {where}: {_first_line(error)}"
+        ) from None
     try:
         yield client
     finally:
@@ -153,8 +160,9 @@ def _dask(function, calls, client) -> Iterator[Any]:
             try:
                 yield future.result()
             except distributed.KilledWorker as error:
-                raise WorkerLostError(f"Dask workers died running a job ({_first_line(error)})"
-                                      ) from None
+                raise WorkerLostError(
+                    f"Dask workers died running a job ({_first_line(error)})"
+                ) from None
     finally:
         client.cancel([f for f in futures if not f.done()])
 

@@ -35,8 +35,9 @@ def save_png(figure, path: str | os.PathLike[str], dpi: int) -> Path:
     return path
 
 
-def label_steps(ax, points, phrases, outside: bool = False, gap: float = 0.06,
-                fontsize: float = 9) -> None:
+def label_steps(
+    ax, points, phrases, outside: bool = False, gap: float = 0.06, fontsize: float = 9
+) -> None:
     """Write ``phrases[i]``, the words that asked for the step from ``points[i]`` to
     ``points[i + 1]``, beside that step: in a column inside ``ax`` on the side away from the
     path (or, ``outside``, to the right of ``ax``), in the order of the steps' heights, none
@@ -46,8 +47,11 @@ def label_steps(ax, points, phrases, outside: bool = False, gap: float = 0.06,
 
     points = np.asarray(points, dtype=float).reshape(-1, 2)
     (x0, x1), (y0, y1) = ax.get_xlim(), ax.get_ylim()
-    steps = [(i, 0.5 * (points[i] + points[i + 1])) for i, phrase in enumerate(phrases)
-             if phrase and i + 1 < len(points)]
+    steps = [
+        (i, 0.5 * (points[i] + points[i + 1]))
+        for i, phrase in enumerate(phrases)
+        if phrase and i + 1 < len(points)
+    ]
     if not steps:
         return
     on_left = not outside and np.mean([(m[0] - x0) / (x1 - x0) for _, m in steps]) > 0.5
@@ -62,11 +66,16 @@ def label_steps(ax, points, phrases, outside: bool = False, gap: float = 0.06,
         if heights[0] < 0.05:
             heights = list(np.linspace(0.05, 0.95, len(heights)))
     for (i, middle), height in zip(steps, heights):
-        ax.annotate(f"{i}→{i + 1}: “{phrases[i]}”", xy=middle, xycoords="data",
-                    xytext=(column, height), textcoords="axes fraction",
-                    ha="left" if on_left or outside else "right",
-                    va="center", fontsize=fontsize, zorder=7,
-                    bbox=dict(facecolor="white", alpha=0.9, edgecolor="#999999",
-                              boxstyle="round,pad=0.25"),
-                    arrowprops=dict(arrowstyle="-", color="#555555", linewidth=0.8,
-                                    shrinkA=0, shrinkB=3))
+        ax.annotate(
+            f"{i}→{i + 1}: “{phrases[i]}”",
+            xy=middle,
+            xycoords="data",
+            xytext=(column, height),
+            textcoords="axes fraction",
+            ha="left" if on_left or outside else "right",
+            va="center",
+            fontsize=fontsize,
+            zorder=7,
+            bbox=dict(facecolor="white", alpha=0.9, edgecolor="#999999", boxstyle="round,pad=0.25"),
+            arrowprops=dict(arrowstyle="-", color="#555555", linewidth=0.8, shrinkA=0, shrinkB=3),
+        )

@@ -11,6 +11,7 @@ from adverbs.skills.searchers.pi2cma import PI2CMA
 
 __all__ = ["PI2CMA", "CMAES", "CEM", "BayesOpt", "AdverbSearch", "PosteriorSearch", "OracleSearch"]
 
+
 def __getattr__(name):
     # Each searcher's module (and the library it wraps) is imported only when it is asked for.
     if name in ("CMAES", "CEM"):

@@ -29,7 +29,8 @@ changed by it.
 
 from __future__ import annotations
 
-from typing import Any, Sequence
+from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
 
@@ -60,8 +61,9 @@ class AdverbSearch(PhraseSearch):
         The factor ``s_i`` is multiplied by on each sign flip (0.5 halves).
     """
 
-    def __init__(self, grounding, grammar, start: Sequence[float], update: str = "asg",
-                 shrink: float = 0.5) -> None:
+    def __init__(
+        self, grounding, grammar, start: Sequence[float], update: str = "asg", shrink: float = 0.5
+    ) -> None:
         if update not in UPDATES:
             raise ValueError(f"unknown update {update!r}; known updates: {', '.join(UPDATES)}")
         if not 0.0 < shrink <= 1.0:
@@ -116,7 +118,7 @@ class AdverbSearch(PhraseSearch):
         lower = getattr(self.grounding, "low", None)
         upper = getattr(self.grounding, "high", None)
         if self.update == "projected":
-            effects = steps[1 + len(shrunk):]
+            effects = steps[1 + len(shrunk) :]
             directions = 0.5 * (effects[0::2] - effects[1::2])
             delta = _project(delta, directions, lower, upper)
         if lower is not None or upper is not None:

@@ -14,7 +14,7 @@ One sample per ask: the search loop's ``K × updates`` is then the number of rew
 
 from __future__ import annotations
 
-from typing import Sequence
+from collections.abc import Sequence
 
 import numpy as np
 
@@ -40,26 +40,40 @@ class BayesOpt:
     feedback = "cost"
     rollouts = 1
 
-    def __init__(self, start: Sequence[float], bounds: tuple[Sequence[float], Sequence[float]],
-                 seed: int | np.random.Generator | None = None, xi: float = 0.01) -> None:
+    def __init__(
+        self,
+        start: Sequence[float],
+        bounds: tuple[Sequence[float], Sequence[float]],
+        seed: int | np.random.Generator | None = None,
+        xi: float = 0.01,
+    ) -> None:
         from bayes_opt import BayesianOptimization, acquisition
 
         self.lower = np.asarray(bounds[0], dtype=float)
         self.upper = np.asarray(bounds[1], dtype=float)
         start = np.asarray(start, dtype=float)
         if start.shape != self.lower.shape or not np.all(self.upper > self.lower):
-            raise ValueError(f"start {start.tolist()} and bounds must have one entry per coordinate, "
-                             "with low < high")
-        if not np.all(np.isfinite(start)) or np.any(start < self.lower) or np.any(start > self.upper):
+            raise ValueError(
+                f"start {start.tolist()} and bounds must have one entry per coordinate, "
+                "with low < high"
+            )
+        if (
+            not np.all(np.isfinite(start))
+            or np.any(start < self.lower)
+            or np.any(start > self.upper)
+        ):
             raise ValueError(f"start {start.tolist()} lies outside the bounds")
         if isinstance(seed, np.random.Generator):
             seed = int(seed.integers(2**31 - 1))
         # Zero-padded names keep the package's coordinate order the caller's for any dimension.
         self._names = [f"x{i:03d}" for i in range(start.size)]
         self.optimizer = BayesianOptimization(
-            f=None, pbounds={name: (0.0, 1.0) for name in self._names},
+            f=None,
+            pbounds={name: (0.0, 1.0) for name in self._names},
             acquisition_function=acquisition.ExpectedImprovement(xi=float(xi)),
-            random_state=seed, verbose=0, allow_duplicate_points=True,
+            random_state=seed,
+            verbose=0,
+            allow_duplicate_points=True,
         )
         self._start = start
         self._best = start.copy()
@@ -70,8 +84,11 @@ class BayesOpt:
         return (x - self.lower) / (self.upper - self.lower)
 
     def _from_unit(self, u: np.ndarray) -> np.ndarray:
-        return np.clip(self.lower + np.asarray(u, dtype=float) * (self.upper - self.lower),
-                       self.lower, self.upper)
+        return np.clip(
+            self.lower + np.asarray(u, dtype=float) * (self.upper - self.lower),
+            self.lower,
+            self.upper,
+        )
 
     def ask(self) -> np.ndarray:
         """The next sample, shape ``(1, n)``: the start first, then expected improvement's."""
@@ -90,8 +107,9 @@ class BayesOpt:
             if not np.isfinite(cost):
                 raise ValueError(f"costs must be finite, got {cost!r}")
             unit = self._to_unit(theta)
-            self.optimizer.register(params={n: float(v) for n, v in zip(self._names, unit)},
-                                    target=-cost)
+            self.optimizer.register(
+                params={n: float(v) for n, v in zip(self._names, unit)}, target=-cost
+            )
             if cost < self._best_cost:
                 self._best_cost, self._best = cost, theta.copy()
         self.updates += 1

@@ -4,12 +4,16 @@ interface as :class:`adverbs.skills.searchers.pi2cma.PI2CMA`, told costs (lower 
 from __future__ import annotations
 
 import warnings
-from typing import Sequence
+from collections.abc import Sequence
 
 import numpy as np
 
 from adverbs.skills.searchers.pi2cma import (
-    as_box, as_generator, clip_eigenvalues, sample_gaussian, weighted_covariance,
+    as_box,
+    as_generator,
+    clip_eigenvalues,
+    sample_gaussian,
+    weighted_covariance,
 )
 
 __all__ = ["CMAES", "CEM"]
@@ -95,7 +99,9 @@ class CMAES:
     def tell(self, thetas: np.ndarray, costs: Sequence[float]) -> None:
         costs = [float(c) for c in costs]
         if len(costs) != len(self._asked):
-            raise ValueError(f"one cost per asked sample: {len(self._asked)} asked, {len(costs)} told")
+            raise ValueError(
+                f"one cost per asked sample: {len(self._asked)} asked, {len(costs)} told"
+            )
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
             self.es.tell(self._asked, costs)
@@ -150,9 +156,11 @@ class CEM:
         self.elites = max(1, self.rollouts // 2 if elites is None else int(elites))
         if self.elites > self.rollouts:
             raise ValueError("elites must not exceed rollouts")
-        self._floor = None if min_std is None else np.broadcast_to(
-            np.asarray(min_std, dtype=float), (n,)
-        ).copy()
+        self._floor = (
+            None
+            if min_std is None
+            else np.broadcast_to(np.asarray(min_std, dtype=float), (n,)).copy()
+        )
         self.bounds = as_box(bounds, n)
         self.rng = as_generator(seed)
         self.updates = 0

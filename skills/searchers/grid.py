@@ -60,7 +60,9 @@ class GridBelief:
 
     def __init__(self, space: TaskSpace, points_per_axis: int | None = None) -> None:
         self.space = space
-        per_axis = default_points_per_axis(space.dim) if points_per_axis is None else points_per_axis
+        per_axis = (
+            default_points_per_axis(space.dim) if points_per_axis is None else points_per_axis
+        )
         self.points_per_axis = int(per_axis)
         self.points = grid_points(space, self.points_per_axis)
         self.log_weights = np.zeros(len(self.points))
@@ -73,8 +75,10 @@ class GridBelief:
         """
         log_likelihood = np.asarray(log_likelihood, dtype=float)
         if log_likelihood.shape != self.log_weights.shape:
-            raise ValueError(f"one log-likelihood per grid point ({self.log_weights.shape}), "
-                             f"got shape {log_likelihood.shape}")
+            raise ValueError(
+                f"one log-likelihood per grid point ({self.log_weights.shape}), "
+                f"got shape {log_likelihood.shape}"
+            )
         if not np.all(np.isfinite(log_likelihood)):
             raise ValueError("log-likelihoods must be finite (floor the probabilities)")
         combined = self.log_weights + log_likelihood
@@ -114,4 +118,4 @@ class GridBelief:
         count = int(np.searchsorted(cumulative, mass) + 1)
         if max_points is not None:
             count = min(count, int(max_points))
-        return order[:max(1, count)]
+        return order[: max(1, count)]

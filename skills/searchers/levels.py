@@ -27,7 +27,7 @@ of the penalties serves any task's units.
 from __future__ import annotations
 
 import warnings
-from typing import Sequence
+from collections.abc import Sequence
 
 import numpy as np
 from scipy.optimize import minimize
@@ -39,8 +39,15 @@ from threadpoolctl import threadpool_limits
 
 from adverbs.language.semantics import SCALE_OF_MAXIMUM
 
-__all__ = ["PhraseLevelModel", "phrase_levels", "pair_arrays", "grounding_arrays",
-           "fit_level_model", "MAGNITUDES", "LEVELS"]
+__all__ = [
+    "PhraseLevelModel",
+    "phrase_levels",
+    "pair_arrays",
+    "grounding_arrays",
+    "fit_level_model",
+    "MAGNITUDES",
+    "LEVELS",
+]
 
 MAGNITUDES = ("ordinal", "multinomial")
 TOP = int(SCALE_OF_MAXIMUM)
@@ -75,13 +82,15 @@ def grounding_arrays(grounding, space) -> tuple[np.ndarray, np.ndarray, np.ndarr
     deltas = np.asarray(grounding.y_train_, dtype=float).reshape(len(X), -1)
     n = space.dim
     if X.shape[1] <= n or deltas.shape[1] != n:
-        raise ValueError(f"the grounding was trained on {X.shape[1]} inputs and {deltas.shape[1]} "
-                         f"outputs, not on a {n}-coordinate task space and its axes")
+        raise ValueError(
+            f"the grounding was trained on {X.shape[1]} inputs and {deltas.shape[1]} "
+            f"outputs, not on a {n}-coordinate task space and its axes"
+        )
     levels = np.array([phrase_levels(vector) for vector in X[:, n:]])
     return space.to_unit(X[:, :n]), deltas / space.span, levels
 
 
-def fit_level_model(grounding, space, **params) -> "PhraseLevelModel":
+def fit_level_model(grounding, space, **params) -> PhraseLevelModel:
     """A :class:`PhraseLevelModel` fitted on the pairs ``grounding`` was trained on: the
     posterior search learns from exactly the labels the paper's update learns from."""
     return PhraseLevelModel(**params).fit(*grounding_arrays(grounding, space))
@@ -95,8 +104,8 @@ def _ordinal_cumulative(params: np.ndarray, x: np.ndarray, tau: np.ndarray) -> n
     """``P(|s| ≥ j)`` for ``j = 1..TOP`` (shape ``(m, TOP)``), non-increasing in ``j``."""
     n = tau.shape[1]
     alpha = params[0]
-    offsets = np.cumsum(np.concatenate([params[1:2], np.exp(params[2:TOP + 1])]))
-    slopes = params[TOP + 1:].reshape(TOP, n)
+    offsets = np.cumsum(np.concatenate([params[1:2], np.exp(params[2 : TOP + 1])]))
+    slopes = params[TOP + 1 :].reshape(TOP, n)
     eta = alpha * x[:, None] - offsets[None, :] - tau @ slopes.T
     return np.minimum.accumulate(expit(eta), axis=1)
 
@@ -107,7 +116,9 @@ def _class_probabilities(cumulative: np.ndarray) -> np.ndarray:
     return np.clip(upper - lower, _TINY, 1.0)
 
 
-def fit_ordinal(x: np.ndarray, tau: np.ndarray, magnitude: np.ndarray, penalty: float) -> np.ndarray:
+def fit_ordinal(
+    x: np.ndarray, tau: np.ndarray, magnitude: np.ndarray, penalty: float
+) -> np.ndarray:
     """Maximum penalised likelihood of the cumulative-logit model (see the module docstring).
 
     ``penalty`` is an L2 weight on ``α`` and the τ slopes (and, lightly, the first offset), so
@@ -115,14 +126,16 @@ def fit_ordinal(x: np.ndarray, tau: np.ndarray, magnitude: np.ndarray, penalty: 
     """
     n = tau.shape[1]
     spread = np.quantile(x, [0.25, 0.5, 0.75])
-    start = np.concatenate([[2.0, 2.0 * spread[0]], np.log(np.maximum(np.diff(2.0 * spread), 0.1)),
-                            np.zeros(TOP * n)])
+    start = np.concatenate(
+        [[2.0, 2.0 * spread[0]], np.log(np.maximum(np.diff(2.0 * spread), 0.1)), np.zeros(TOP * n)]
+    )
 
     def loss(params):
         probabilities = _class_probabilities(_ordinal_cumulative(params, x, tau))
         nll = -np.log(probabilities[np.arange(len(x)), magnitude]).sum()
-        return nll + penalty * (params[0] ** 2 / 100.0 + 1e-2 * params[1] ** 2
-                                + np.sum(params[TOP + 1:] ** 2))
+        return nll + penalty * (
+            params[0] ** 2 / 100.0 + 1e-2 * params[1] ** 2 + np.sum(params[TOP + 1 :] ** 2)
+        )
 
     result = minimize(loss, start, method="L-BFGS-B")
     return result.x
@@ -153,23 +166,32 @@ class PhraseLevelModel(BaseEstimator):
         Each axis's rate of signs against its direction.
     """
 
-    def __init__(self, magnitude: str = "ordinal", penalty: float = 0.3,
-                 magnitude_floor: float = 0.1, min_flip_rate: float = 1e-3) -> None:
+    def __init__(
+        self,
+        magnitude: str = "ordinal",
+        penalty: float = 0.3,
+        magnitude_floor: float = 0.1,
+        min_flip_rate: float = 1e-3,
+    ) -> None:
         self.magnitude = magnitude
         self.penalty = penalty
         self.magnitude_floor = magnitude_floor
         self.min_flip_rate = min_flip_rate
 
-    def fit(self, taus: np.ndarray, deltas: np.ndarray, levels: np.ndarray) -> "PhraseLevelModel":
+    def fit(self, taus: np.ndarray, deltas: np.ndarray, levels: np.ndarray) -> PhraseLevelModel:
         """Fit on unit-box ``taus``, range-scaled ``deltas`` (both ``(m, n)``) and signed
         ``levels`` (``(m, axes)``)."""
         if self.magnitude not in MAGNITUDES:
-            raise ValueError(f"unknown magnitude model {self.magnitude!r}; known: {', '.join(MAGNITUDES)}")
+            raise ValueError(
+                f"unknown magnitude model {self.magnitude!r}; known: {', '.join(MAGNITUDES)}"
+            )
         taus, deltas = np.atleast_2d(taus).astype(float), np.atleast_2d(deltas).astype(float)
         levels = np.atleast_2d(np.asarray(levels, dtype=int))
         if not (len(taus) == len(deltas) == len(levels)) or taus.shape != deltas.shape:
-            raise ValueError(f"taus, deltas and levels need one row per pair, got shapes "
-                             f"{taus.shape}, {deltas.shape}, {levels.shape}")
+            raise ValueError(
+                f"taus, deltas and levels need one row per pair, got shapes "
+                f"{taus.shape}, {deltas.shape}, {levels.shape}"
+            )
         if len(taus) < 2:
             raise ValueError(f"a level model needs at least 2 labelled pairs, got {len(taus)}")
         self.n_tau_, self.n_axes_ = taus.shape[1], levels.shape[1]
@@ -236,7 +258,7 @@ class PhraseLevelModel(BaseEstimator):
             eps = self.flip_rate_[axis]
             positive = agree * (1 - eps) + (1 - agree) * eps
             out[:, axis, TOP] = size[:, 0]
-            out[:, axis, TOP + 1:] = size[:, 1:] * positive
+            out[:, axis, TOP + 1 :] = size[:, 1:] * positive
             out[:, axis, :TOP] = (size[:, 1:] * (1 - positive))[:, ::-1]
         return np.log(np.clip(out, _TINY, 1.0))
 

@@ -27,7 +27,8 @@ estimate. A task that wants the exact floor gives its labeller a vectorised ``sa
 
 from __future__ import annotations
 
-from typing import Any, Callable, Sequence
+from collections.abc import Callable, Sequence
+from typing import Any
 
 import numpy as np
 
@@ -72,11 +73,17 @@ class OracleSearch(PhraseSearch):
         calls per phrase for a labeller without ``sample_levels``).
     """
 
-    def __init__(self, make_labeller: Callable[[np.random.Generator], Any], grammar,
-                 space: TaskSpace, start: Sequence[float],
-                 outcome_of: Callable[[np.ndarray], np.ndarray], copies: int = 1,
-                 rng: np.random.Generator | None = None,
-                 points_per_axis: int | None = None) -> None:
+    def __init__(
+        self,
+        make_labeller: Callable[[np.random.Generator], Any],
+        grammar,
+        space: TaskSpace,
+        start: Sequence[float],
+        outcome_of: Callable[[np.ndarray], np.ndarray],
+        copies: int = 1,
+        rng: np.random.Generator | None = None,
+        points_per_axis: int | None = None,
+    ) -> None:
         if int(copies) != copies or copies < 1:
             raise ValueError(f"copies must be a positive integer, got {copies!r}")
         self.copies = int(copies)
@@ -87,8 +94,9 @@ class OracleSearch(PhraseSearch):
             self.copies = min(self.copies, SLOW_COPIES)
             if points_per_axis is None:
                 points_per_axis = default_points_per_axis(space.dim, SLOW_CALLS // self.copies)
-        self.labellers = [first] + ([] if self._vectorised else
-                                    [make_labeller(self.rng) for _ in range(self.copies - 1)])
+        self.labellers = [first] + (
+            [] if self._vectorised else [make_labeller(self.rng) for _ in range(self.copies - 1)]
+        )
         self.grammar = grammar
         self.space = space
         self.outcome_of = outcome_of
@@ -108,7 +116,9 @@ class OracleSearch(PhraseSearch):
         result = np.asarray(self.outcome_of(tau), dtype=float)
         alive = np.flatnonzero(self.belief.log_weights > ALIVE)
         hits = np.zeros(len(alive))
-        for chunk in np.array_split(np.arange(len(alive)), max(1, len(alive) * self.copies // 200_000)):
+        for chunk in np.array_split(
+            np.arange(len(alive)), max(1, len(alive) * self.copies // 200_000)
+        ):
             hits[chunk] = self._hits(result, self.belief.points[alive[chunk]], heard)
         self._heard.append((result, heard))
         likelihood = np.full(len(self.belief.points), self.smallest)
@@ -136,22 +146,32 @@ class OracleSearch(PhraseSearch):
             consistent &= self._hits(result, candidates, heard) > 0
         if consistent.any():
             # The grid points were all just told they are inconsistent (weight `smallest`).
-            self.belief.extend(candidates[consistent],
-                               np.full(int(consistent.sum()), -np.log(self.smallest)))
+            self.belief.extend(
+                candidates[consistent], np.full(int(consistent.sum()), -np.log(self.smallest))
+            )
 
     def _hits(self, result: np.ndarray, candidates: np.ndarray, heard: np.ndarray) -> np.ndarray:
         """How many copies of the person say ``heard`` about each candidate target."""
         if self._vectorised:
             said = self.labellers[0].sample_levels(result, candidates, self.copies, self.rng)
             return np.all(said == heard, axis=-1).sum(axis=0)
-        return np.array([sum(self._levels(labeller, result, c) == tuple(heard)
-                             for labeller in self.labellers) for c in candidates], dtype=float)
+        return np.array(
+            [
+                sum(
+                    self._levels(labeller, result, c) == tuple(heard) for labeller in self.labellers
+                )
+                for c in candidates
+            ],
+            dtype=float,
+        )
 
     def _read(self, phrase: str | None) -> tuple[int, ...]:
         if phrase is None:
             return (0,) * len(self.grammar.axes)
         if phrase not in self._readings:
-            self._readings[phrase] = tuple(int(v) for v in phrase_levels(self.grammar.parse(phrase).vector))
+            self._readings[phrase] = tuple(
+                int(v) for v in phrase_levels(self.grammar.parse(phrase).vector)
+            )
         return self._readings[phrase]
 
     def _levels(self, labeller, result: np.ndarray, candidate: np.ndarray) -> tuple[int, ...]:

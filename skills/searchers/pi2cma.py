@@ -15,13 +15,18 @@ covariance can leave it indefinite).
 
 from __future__ import annotations
 
-from typing import Sequence
+from collections.abc import Sequence
 
 import numpy as np
 
 __all__ = [
-    "PI2CMA", "probability_weights", "weighted_covariance", "clip_eigenvalues", "sample_gaussian",
-    "as_box", "as_generator",
+    "PI2CMA",
+    "probability_weights",
+    "weighted_covariance",
+    "clip_eigenvalues",
+    "sample_gaussian",
+    "as_box",
+    "as_generator",
 ]
 
 
@@ -67,9 +72,7 @@ def clip_eigenvalues(
     scaled = cov / np.outer(d, d)
     values, vectors = np.linalg.eigh(scaled)
     values = np.clip(
-        values,
-        0.0 if min_var is None else min_var,
-        np.inf if max_var is None else max_var,
+        values, 0.0 if min_var is None else min_var, np.inf if max_var is None else max_var
     )
     clipped = (vectors * values) @ vectors.T
     clipped = 0.5 * (clipped + clipped.T)
@@ -91,8 +94,13 @@ def as_generator(seed) -> np.random.Generator:
     return seed if isinstance(seed, np.random.Generator) else np.random.default_rng(seed)
 
 
-def sample_gaussian(rng: np.random.Generator, mean: np.ndarray, covariance: np.ndarray, k: int,
-                    bounds: tuple[np.ndarray, np.ndarray] | None = None) -> np.ndarray:
+def sample_gaussian(
+    rng: np.random.Generator,
+    mean: np.ndarray,
+    covariance: np.ndarray,
+    k: int,
+    bounds: tuple[np.ndarray, np.ndarray] | None = None,
+) -> np.ndarray:
     """``k`` samples of N(mean, covariance), clipped into ``bounds``: shape ``(k, n)``."""
     samples = rng.multivariate_normal(mean, covariance, size=k, method="eigh")
     if bounds is not None:
@@ -181,7 +189,9 @@ class PI2CMA:
         self._scale, self._min_var, self._max_var = self._exploration_bounds(min_std, max_std, n)
         self.bounds = as_box(bounds, n)
         self.rng = as_generator(seed)
-        self.covariance = clip_eigenvalues(self.covariance, self._min_var, self._max_var, self._scale)
+        self.covariance = clip_eigenvalues(
+            self.covariance, self._min_var, self._max_var, self._scale
+        )
         self.updates = 0
 
     @staticmethod
@@ -215,9 +225,7 @@ class PI2CMA:
         thetas = np.asarray(thetas, dtype=float)
         costs = np.asarray(costs, dtype=float)
         if thetas.ndim != 2 or thetas.shape[1] != self.mean.size:
-            raise ValueError(
-                f"thetas must have shape (k, {self.mean.size}), got {thetas.shape}"
-            )
+            raise ValueError(f"thetas must have shape (k, {self.mean.size}), got {thetas.shape}")
         if costs.shape != (thetas.shape[0],):
             raise ValueError(f"one cost per sample: {thetas.shape[0]} samples, {costs.size} costs")
         weights = probability_weights(costs, self.eliteness)

@@ -23,7 +23,8 @@ nothing to say (``choose="accept"``), i.e. ``Σ_c p(c) Π_a P(s_a = 0 | x, c −
 
 from __future__ import annotations
 
-from typing import Any, Sequence
+from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
 
@@ -59,14 +60,25 @@ class PosteriorSearch(PhraseSearch):
         Grid points (by weight) considered by ``choose="accept"`` besides the mean.
     """
 
-    def __init__(self, model, grammar, space: TaskSpace, start: Sequence[float], floor: float = 1e-3,
-                 choose: str = "mean", points_per_axis: int | None = None, candidates: int = 48) -> None:
+    def __init__(
+        self,
+        model,
+        grammar,
+        space: TaskSpace,
+        start: Sequence[float],
+        floor: float = 1e-3,
+        choose: str = "mean",
+        points_per_axis: int | None = None,
+        candidates: int = 48,
+    ) -> None:
         if choose not in CHOICES:
             raise ValueError(f"unknown choice {choose!r}; known: {', '.join(CHOICES)}")
         if not 0.0 < floor < 1.0:
             raise ValueError(f"floor must lie in (0, 1), got {floor!r}")
         if getattr(model, "n_axes_", len(grammar.axes)) != len(grammar.axes):
-            raise ValueError(f"the level model has {model.n_axes_} axes, the grammar {len(grammar.axes)}")
+            raise ValueError(
+                f"the level model has {model.n_axes_} axes, the grammar {len(grammar.axes)}"
+            )
         self.model = model
         self.grammar = grammar
         self.space = space

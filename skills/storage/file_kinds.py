@@ -20,7 +20,9 @@ from adverbs.skills.storage.journal import JournalError, decode_line, is_cut_rec
 __all__ = ["FileKind", "file_kind", "check_output_kind"]
 
 LARGEST_SNIFF = 16 * 2**20
-"""Bytes read at most: the largest model file (:data:`adverbs.grounding.model_file.MAX_FILE_BYTES`)."""
+"""Bytes read at most: the largest model file
+(:data:`adverbs.grounding.model_file.MAX_FILE_BYTES`).
+"""
 
 TEACH_JOURNAL = "adverbs-teach-journal"
 TRIAL_JOURNAL = "adverbs-experiment-trials"  # trials.jsonl of adverbs experiment
@@ -68,8 +70,11 @@ def _document_kind(text: str) -> FileKind | None:
     if {"task", "methods", "per_trial"} <= set(document):
         return FileKind("results", "the results.json of an 'adverbs experiment' run")
     if document.get("format") == TEACH_TRANSCRIPT:
-        return FileKind("transcript", "a teaching transcript written by 'adverbs teach' (the "
-                                      "transcript.json of earlier versions)")
+        return FileKind(
+            "transcript",
+            "a teaching transcript written by 'adverbs teach' (the "
+            "transcript.json of earlier versions)",
+        )
     return FileKind("json", "a JSON document of another kind than the toolkit writes")
 
 
@@ -101,13 +106,14 @@ def file_kind(path: str | Path) -> FileKind:
             entry = decode_line(line.encode("utf-8"), number, path, non_finite=True)
         except JournalError as error:
             if number == len(lines) and is_cut_record(line.encode("utf-8")):
-                return FileKind("cut", "a record cut off by an interrupted write, and nothing "
-                                       "else")
+                return FileKind("cut", "a record cut off by an interrupted write, and nothing else")
             if line.lstrip().startswith("{"):
                 kind = _document_kind(text)  # one JSON document over several lines
                 where = f"{path}:{number}" + (f":{error.column}" if error.column else "")
-                return kind or FileKind("unreadable", f"a file whose line {number} cannot be "
-                                                      f"read ({where}: {error.message})")
+                return kind or FileKind(
+                    "unreadable",
+                    f"a file whose line {number} cannot be read ({where}: {error.message})",
+                )
             break
         if entry is None:
             continue
@@ -115,11 +121,19 @@ def file_kind(path: str | Path) -> FileKind:
         if kind is not None:
             return kind
     count = len([line for line in lines if line.strip()])
-    return FileKind("text", "a one-line text file" if count == 1 else f"a text file of {count} lines")
+    return FileKind(
+        "text", "a one-line text file" if count == 1 else f"a text file of {count} lines"
+    )
 
 
-def check_output_kind(path: str | Path, option: str, writes: str, allowed: set[str],
-                      replaces: str | None = None, force: bool = False) -> FileKind:
+def check_output_kind(
+    path: str | Path,
+    option: str,
+    writes: str,
+    allowed: set[str],
+    replaces: str | None = None,
+    force: bool = False,
+) -> FileKind:
     """Refuse to write ``path`` unless it is missing, empty or of a kind in ``allowed``.
 
     Parameters
@@ -141,9 +155,13 @@ def check_output_kind(path: str | Path, option: str, writes: str, allowed: set[s
     if kind.name in ("missing", "empty"):
         return kind
     if kind.name not in allowed:
-        raise OutputPathError(f"{option} {path}: this is {kind.description}, not {writes}; "
-                              f"writing {writes} there would destroy it: choose another {option}")
+        raise OutputPathError(
+            f"{option} {path}: this is {kind.description}, not {writes}; "
+            f"writing {writes} there would destroy it: choose another {option}"
+        )
     if kind.name == replaces and not force:
-        raise OutputPathError(f"{option} {path}: {kind.description} is there already; pass "
-                              f"--force to replace it, or choose another {option}")
+        raise OutputPathError(
+            f"{option} {path}: {kind.description} is there already; pass "
+            f"--force to replace it, or choose another {option}"
+        )
     return kind

@@ -18,8 +18,8 @@ removed an empty file it had created), and the open is tried again if not. Where
 from __future__ import annotations
 
 import os
+from collections.abc import Callable
 from pathlib import Path
-from typing import Callable
 
 from adverbs.skills.core.errors import SkillError
 
@@ -39,8 +39,10 @@ class FileLockedError(SkillError):
     def __init__(self, path: Path, holder: tuple[int, str] | None, hint: str = "") -> None:
         self.path = Path(path)
         self.pid, self.command = holder if holder else (None, None)
-        self.message = (f"{path} is being written by another process ({describe(holder)}); "
-                        f"one process at a time writes it" + (f"; {hint}" if hint else ""))
+        self.message = (
+            f"{path} is being written by another process ({describe(holder)}); "
+            f"one process at a time writes it" + (f"; {hint}" if hint else "")
+        )
         super().__init__(self.message)
 
 
@@ -103,8 +105,12 @@ def _still_there(fd: int, path: Path) -> bool:
     return (named.st_dev, named.st_ino) == (opened.st_dev, opened.st_ino)
 
 
-def acquire(path: str | os.PathLike[str], wait: bool = False,
-            waiting: Callable[[str], None] | None = None, hint: str = "") -> tuple[int, bool]:
+def acquire(
+    path: str | os.PathLike[str],
+    wait: bool = False,
+    waiting: Callable[[str], None] | None = None,
+    hint: str = "",
+) -> tuple[int, bool]:
     """Open ``path`` for appending and lock it; return the descriptor and whether it was created.
 
     Parameters
@@ -133,8 +139,9 @@ def acquire(path: str | os.PathLike[str], wait: bool = False,
                 if not wait:
                     raise FileLockedError(path, holder, hint) from None
                 if waiting is not None:
-                    waiting(f"waiting for {path}, which another process is writing "
-                            f"({describe(holder)})")
+                    waiting(
+                        f"waiting for {path}, which another process is writing ({describe(holder)})"
+                    )
                     waiting = None
                 fcntl.flock(fd, fcntl.LOCK_EX)
         except BaseException:

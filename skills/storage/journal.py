@@ -1,16 +1,16 @@
 """Append-only JSON Lines files that survive an interruption and have one writer at a time.
 
 Label files, teaching transcripts and build checkpoints are journals: a file that only ever
-grows, one JSON object per line (:mod:`adverbs.skills.storage.journal_lines` says what a line is), each
-record written the moment it is given and forced to disk (fsync) with it, or, for records that
+grows, one JSON object per line (:mod:`adverbs.skills.storage.journal_lines` says what a line is),
+each record written the moment it is given and forced to disk (fsync) with it, or, for records that
 change nothing (a phrase the grammar rejected), within a second (:meth:`JsonLinesJournal.append`).
-Appending costs the same however long the file is. A document rewritten whole (results, a
-model file) goes through :mod:`adverbs.io.atomic`.
+Appending costs the same however long the file is. A document rewritten whole (results, a model
+file) goes through :mod:`adverbs.io.atomic`.
 
 *The last line.* A crash can at worst cut the last record short. :meth:`JsonLinesJournal.recover`
 drops such a line only when it is the beginning of a record the journal writes
-(:func:`~adverbs.skills.storage.journal_lines.is_cut_record`); a whole record or a note that only lacks
-its line feed gets one; anything else (text no record begins with) is left as it is and the
+(:func:`~adverbs.skills.storage.journal_lines.is_cut_record`); a whole record or a note that only
+lacks its line feed gets one; anything else (text no record begins with) is left as it is and the
 file refused, since it is not the toolkit's to delete.
 
 *One writer.* :meth:`JsonLinesJournal.lock` takes an exclusive ``flock`` on the file for as
@@ -24,17 +24,37 @@ import os
 import signal
 import threading
 import time
+from collections.abc import Callable, Iterable
 from contextlib import contextmanager
 from pathlib import Path
-from typing import Any, Callable, Iterable
+from typing import Any
 
 from adverbs.skills.storage.file_lock import acquire, release
-from adverbs.skills.storage.journal_lines import (COMMENT, Entry, JournalError, decode_line,
-                                          is_cut_record, iter_journal, now, read_journal,
-                                          record_line, split_entries)
+from adverbs.skills.storage.journal_lines import (
+    COMMENT,
+    Entry,
+    JournalError,
+    decode_line,
+    is_cut_record,
+    iter_journal,
+    now,
+    read_journal,
+    record_line,
+    split_entries,
+)
 
-__all__ = ["JsonLinesJournal", "Entry", "JournalError", "COMMENT", "now", "record_line",
-           "decode_line", "is_cut_record", "iter_journal", "read_journal"]
+__all__ = [
+    "JsonLinesJournal",
+    "Entry",
+    "JournalError",
+    "COMMENT",
+    "now",
+    "record_line",
+    "decode_line",
+    "is_cut_record",
+    "iter_journal",
+    "read_journal",
+]
 
 LONGEST_UNSYNCED = 1.0
 """Seconds a record appended without ``sync`` waits at most before it is forced to disk."""
@@ -62,8 +82,9 @@ class JsonLinesJournal:
 
     # One writer ---------------------------------------------------------------------------
 
-    def lock(self, wait: bool = False, waiting: Callable[[str], None] | None = None,
-             hint: str = "") -> "JsonLinesJournal":
+    def lock(
+        self, wait: bool = False, waiting: Callable[[str], None] | None = None, hint: str = ""
+    ) -> JsonLinesJournal:
         """Hold an exclusive lock on the file until :meth:`close` (creating it if need be).
 
         Raises
@@ -83,7 +104,7 @@ class JsonLinesJournal:
             fd, self._fd = self._fd, None
             release(fd, self.path, remove_if_empty=self._created)
 
-    def __enter__(self) -> "JsonLinesJournal":
+    def __enter__(self) -> JsonLinesJournal:
         return self
 
     def __exit__(self, *exc_info) -> None:
@@ -122,15 +143,21 @@ class JsonLinesJournal:
                 handle.truncate(len(data) - len(tail))
                 handle.flush()
                 os.fsync(handle.fileno())
-            warnings.append(f"{self.path}:{number}: dropped a partially written last line "
-                            f"({len(tail)} bytes); the record it held was never complete")
+            warnings.append(
+                f"{self.path}:{number}: dropped a partially written last line "
+                f"({len(tail)} bytes); the record it held was never complete"
+            )
             return entries, warnings
         try:
             entry = decode_line(tail, number, self.path, self.non_finite)
         except JournalError as error:
-            raise JournalError(self.path, number, f"the last line has no line end and is not a "
-                               f"record this toolkit writes ({error.message}); it was left as it "
-                               f"is: end it with a line feed or remove it") from None
+            raise JournalError(
+                self.path,
+                number,
+                f"the last line has no line end and is not a "
+                f"record this toolkit writes ({error.message}); it was left as it "
+                f"is: end it with a line feed or remove it",
+            ) from None
         self._write(b"\n")
         entries.append(entry)
         if entry.comment and not entry.record:
@@ -152,8 +179,9 @@ class JsonLinesJournal:
         """
         self.extend([record], comment=comment, sync=sync)
 
-    def extend(self, records: Iterable[dict[str, Any]], comment: bool = False,
-               sync: bool = True) -> None:
+    def extend(
+        self, records: Iterable[dict[str, Any]], comment: bool = False, sync: bool = True
+    ) -> None:
         self._write(b"".join(record_line(r, comment, self.non_finite) for r in records), sync)
 
     def _write(self, data: bytes, sync: bool = True) -> None:
@@ -187,7 +215,7 @@ class JsonLinesJournal:
 def _write_all(fd: int, data: bytes) -> None:
     view = memoryview(data)
     while view:
-        view = view[os.write(fd, view):]
+        view = view[os.write(fd, view) :]
 
 
 @contextmanager

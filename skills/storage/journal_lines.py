@@ -28,16 +28,26 @@ import codecs
 import json
 import os
 import re
+from collections.abc import Iterator
 from dataclasses import dataclass
 from datetime import datetime, timezone
 from pathlib import Path
-from typing import Any, Iterator
+from typing import Any
 
 import adverbs.io.bounded_json as bounded_json
 from adverbs.skills.core.errors import SkillError
 
-__all__ = ["Entry", "JournalError", "now", "record_line", "decode_line", "is_cut_record",
-           "split_entries", "iter_journal", "read_journal"]
+__all__ = [
+    "Entry",
+    "JournalError",
+    "now",
+    "record_line",
+    "decode_line",
+    "is_cut_record",
+    "split_entries",
+    "iter_journal",
+    "read_journal",
+]
 
 COMMENT = "# "
 
@@ -85,8 +95,11 @@ def _unreadable(value, key: str = "") -> tuple[str, str] | None:
     """The key and description of the first value the bounded reader refused, if any."""
     if isinstance(value, bounded_json.Unreadable):
         return key, value.what
-    items = value.items() if isinstance(value, dict) else (
-        enumerate(value) if isinstance(value, list) else ())
+    items = (
+        value.items()
+        if isinstance(value, dict)
+        else (enumerate(value) if isinstance(value, list) else ())
+    )
     for name, item in items:
         found = _unreadable(item, f"{key}[{name!r}]" if key or isinstance(name, int) else name)
         if found:
@@ -116,8 +129,12 @@ def decode_line(raw: bytes, number: int, path: Path, non_finite: bool = False) -
     except UnicodeDecodeError as error:
         if comment:
             return note
-        raise JournalError(path, number, f"not UTF-8 text (byte 0x{body[error.start]:02x})",
-                           offset + error.start + 1) from None
+        raise JournalError(
+            path,
+            number,
+            f"not UTF-8 text (byte 0x{body[error.start]:02x})",
+            offset + error.start + 1,
+        ) from None
     try:
         record = bounded_json.loads(text, non_finite=non_finite)
     except bounded_json.BoundedJSONError as error:
@@ -165,9 +182,13 @@ def split_entries(data: bytes, path: Path, non_finite: bool) -> tuple[list[Entry
 
 
 def _cut_error(path: Path, number: int) -> JournalError:
-    return JournalError(path, number, "the last line has no line end and holds part of a record "
-                        "only, so its write was cut off; running the command that wrote the file "
-                        "again drops it")
+    return JournalError(
+        path,
+        number,
+        "the last line has no line end and holds part of a record "
+        "only, so its write was cut off; running the command that wrote the file "
+        "again drops it",
+    )
 
 
 def iter_journal(path: str | os.PathLike[str], non_finite: bool = False) -> Iterator[Entry]:

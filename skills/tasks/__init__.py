@@ -19,5 +19,16 @@ from adverbs.skills.tasks.registry import (
     task_sources,
 )
 
-__all__ = ["SHIPPED", "ENTRY_POINT_GROUP", "TaskSource", "UnknownTaskError", "TaskLoadError",
-           "register_task", "task_source", "task_sources", "task_names", "get_task", "adopt"]
+__all__ = [
+    "SHIPPED",
+    "ENTRY_POINT_GROUP",
+    "TaskSource",
+    "UnknownTaskError",
+    "TaskLoadError",
+    "register_task",
+    "task_source",
+    "task_sources",
+    "task_names",
+    "get_task",
+    "adopt",
+]

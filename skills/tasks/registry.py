@@ -24,17 +24,28 @@ from __future__ import annotations
 import re
 import threading
 import uuid
+from collections.abc import Callable
 from dataclasses import dataclass, field
-from functools import lru_cache
+from functools import cache
 from importlib import import_module
 from importlib.metadata import entry_points
-from typing import Callable
 
-from adverbs.skills.core.protocols import Task
 from adverbs.skills.core.errors import SkillError
+from adverbs.skills.core.protocols import Task
 
-__all__ = ["SHIPPED", "ENTRY_POINT_GROUP", "TaskSource", "UnknownTaskError", "TaskLoadError",
-           "register_task", "task_source", "task_sources", "task_names", "get_task", "adopt"]
+__all__ = [
+    "SHIPPED",
+    "ENTRY_POINT_GROUP",
+    "TaskSource",
+    "UnknownTaskError",
+    "TaskLoadError",
+    "register_task",
+    "task_source",
+    "task_sources",
+    "task_names",
+    "get_task",
+    "adopt",
+]
 
 SHIPPED = {
     "ball-throw": "adverbs.skills.ball_throw.task:make_task",
@@ -96,7 +107,7 @@ def _adverbs_origin() -> str:
     return f"adverbs {__version__}"
 
 
-@lru_cache(maxsize=None)
+@cache
 def _installed() -> tuple[dict[str, TaskSource], dict[str, list[str]]]:
     """The entry-point tasks of every installed distribution, and the names provided twice
     (name -> the providers), which are refused rather than picked at random."""
@@ -114,8 +125,9 @@ def _installed() -> tuple[dict[str, TaskSource], dict[str, list[str]]]:
 def task_sources() -> dict[str, TaskSource]:
     """Every task this process knows, by name (registered, shipped, installed), sorted."""
     installed, _ = _installed()
-    shipped = {name: TaskSource(name, _adverbs_origin(), target=target)
-               for name, target in SHIPPED.items()}
+    shipped = {
+        name: TaskSource(name, _adverbs_origin(), target=target) for name, target in SHIPPED.items()
+    }
     merged = {**installed, **shipped, **_registered}
     return dict(sorted(merged.items()))
 
@@ -127,12 +139,15 @@ def task_names() -> list[str]:
 def shadowed() -> dict[str, list[str]]:
     """Entry-point tasks that are not used: name -> why (a clash or a shipped name)."""
     installed, clashes = _installed()
-    notes = {name: [f"provided by {', '.join(who)}: uninstall all but one"]
-             for name, who in clashes.items()}
+    notes = {
+        name: [f"provided by {', '.join(who)}: uninstall all but one"]
+        for name, who in clashes.items()
+    }
     for name, source in installed.items():
         if name in SHIPPED:
             notes.setdefault(name, []).append(
-                f"the entry point of {source.origin} is ignored: {name} ships with adverbs")
+                f"the entry point of {source.origin} is ignored: {name} ships with adverbs"
+            )
     return notes
 
 
@@ -146,8 +161,10 @@ def task_source(name: str) -> TaskSource:
         return TaskSource(name, _adverbs_origin(), target=SHIPPED[name])
     installed, clashes = _installed()
     if name in clashes:
-        raise TaskLoadError(f"task {name!r} is provided by more than one package "
-                            f"({', '.join(clashes[name])}); uninstall all but one")
+        raise TaskLoadError(
+            f"task {name!r} is provided by more than one package "
+            f"({', '.join(clashes[name])}); uninstall all but one"
+        )
     if name in installed:
         return installed[name]
     raise UnknownTaskError(f"unknown task {name!r}; known tasks: {', '.join(task_names())}")
@@ -164,13 +181,16 @@ def register_task(name: str, factory: Callable[[], Task]) -> TaskSource:
     if not isinstance(name, str) or not _NAME.fullmatch(name):
         raise ValueError(f"a task name is letters, digits, '-', '_' or '.', got {name!r}")
     if not callable(factory):
-        raise TypeError(f"register_task({name!r}, ...) needs a callable returning a Task, "
-                        f"got {type(factory).__name__}")
+        raise TypeError(
+            f"register_task({name!r}, ...) needs a callable returning a Task, "
+            f"got {type(factory).__name__}"
+        )
     installed, _ = _installed()
     if name in SHIPPED or name in installed:
         origin = _adverbs_origin() if name in SHIPPED else installed[name].origin
-        raise ValueError(f"task {name!r} is provided by {origin}; register yours under "
-                         f"another name")
+        raise ValueError(
+            f"task {name!r} is provided by {origin}; register yours under another name"
+        )
     source = TaskSource(name, "register_task", factory=factory, token=uuid.uuid4().hex)
     with _lock:
         _registered[name] = source
@@ -207,19 +227,26 @@ def _build(source: TaskSource) -> Task:
             for name in attribute.split("."):
                 factory = getattr(factory, name)
         except Exception as error:  # a missing or broken module of another package
-            raise TaskLoadError(f"{where} is unavailable: cannot load {source.target} "
-                                f"({type(error).__name__}: {error})") from error
+            raise TaskLoadError(
+                f"{where} is unavailable: cannot load {source.target} "
+                f"({type(error).__name__}: {error})"
+            ) from error
     try:
         task = factory()
     except Exception as error:  # any failure inside another package's factory
-        raise TaskLoadError(f"{where}: building it failed: {type(error).__name__}: "
-                            f"{error}") from error
+        raise TaskLoadError(
+            f"{where}: building it failed: {type(error).__name__}: {error}"
+        ) from error
     if not isinstance(task, Task):
-        raise TaskLoadError(f"{where}: {source.describe()} returned a "
-                            f"{type(task).__name__}, not an adverbs.skills.core.protocols.Task")
+        raise TaskLoadError(
+            f"{where}: {source.describe()} returned a "
+            f"{type(task).__name__}, not an adverbs.skills.core.protocols.Task"
+        )
     if task.name != source.name:
-        raise TaskLoadError(f"{where}: {source.describe()} returned a task named "
-                            f"{task.name!r}; the names must agree")
+        raise TaskLoadError(
+            f"{where}: {source.describe()} returned a task named "
+            f"{task.name!r}; the names must agree"
+        )
     with _lock:
         _built[source] = task
     return task

@@ -42,8 +42,12 @@ def rejection(error: AdverbError, text: str | None = None) -> dict[str, Any]:
     """A refused phrase for the page: ``{"kind": "rejected", "error_kind": "UnknownWordError",
     "message": ..., "column": ...}``."""
     record = error_record(error)
-    return {"kind": "rejected", "error_kind": record.pop("kind"), **record,
-            **({} if text is None else {"text": text})}
+    return {
+        "kind": "rejected",
+        "error_kind": record.pop("kind"),
+        **record,
+        **({} if text is None else {"text": text}),
+    }
 
 
 def check_phrase(text: str, grammar) -> dict[str, Any]:
@@ -180,9 +184,13 @@ class PageApp:
             except AdverbError as error:  # a phrase the session refused after all
                 result = rejection(error, text)
             except OSError as error:  # the file cannot be written (a full disk, say)
-                return Answer({"error": f"the answer could not be saved: "
-                                        f"{error.strerror or error}", "state": page.state()},
-                              status=500)
+                return Answer(
+                    {
+                        "error": f"the answer could not be saved: {error.strerror or error}",
+                        "state": page.state(),
+                    },
+                    status=500,
+                )
             if page.done:
                 self.ended(page)
             return Answer({"result": result, "state": page.state()})

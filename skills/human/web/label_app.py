@@ -35,13 +35,25 @@ class LabelPage(Page):
 
     template = "label.html"
 
-    def __init__(self, session: LabelSession, task: Task, grammar, n: int, pictures: bool = True,
-                 hide_numbers: bool = False, stderr: IO[str] | None = None) -> None:
+    def __init__(
+        self,
+        session: LabelSession,
+        task: Task,
+        grammar,
+        n: int,
+        pictures: bool = True,
+        hide_numbers: bool = False,
+        stderr: IO[str] | None = None,
+    ) -> None:
         super().__init__(grammar)
         self.session, self.task, self.n, self.hide_numbers = session, task, n, hide_numbers
         path = session.path
-        self.drawer = Pictures(task, path.with_name(path.stem + "-pictures"), enabled=pictures,
-                               stderr=stderr if stderr is not None else sys.stderr)
+        self.drawer = Pictures(
+            task,
+            path.with_name(path.stem + "-pictures"),
+            enabled=pictures,
+            stderr=stderr if stderr is not None else sys.stderr,
+        )
         self.skill = task.make_skill()
         self.current = None
         self.picture: str | None = None
@@ -52,26 +64,38 @@ class LabelPage(Page):
         """Put the next pair before the person, or end when the file is complete."""
         if self.session.done(self.n):
             self.status, self.current, self.picture = "complete", None, None
-            self.message = (f"All {self.n} labels are saved in {self.session.path}. Thank you!")
+            self.message = f"All {self.n} labels are saved in {self.session.path}. Thank you!"
             return
         shown = self.session.show()
         first, second = self.skill.execute(shown.tau), self.skill.execute(shown.tau_prime)
         picture = self.drawer.pair(first, second, f"pair-{shown.index:03d}", title=QUESTION)
         self.shown += 1
         self.picture = self.offer(picture)
-        self.summaries = (None if self.hide_numbers else
-                          [self.drawer.describe(first), self.drawer.describe(second)])
+        self.summaries = (
+            None
+            if self.hide_numbers
+            else [self.drawer.describe(first), self.drawer.describe(second)]
+        )
         self.current = shown.restarted()
 
     def state(self) -> dict[str, Any]:
         session = self.session
         return {
-            "page": "label", "task": self.task.name, "who": session.who, "file": str(session.path),
+            "page": "label",
+            "task": self.task.name,
+            "who": session.who,
+            "file": str(session.path),
             "question": QUESTION,
             "poles": [list(pair) for pair in self.grammar.poles.values()],
-            "label": min(session.labels + 1, self.n), "labels": session.labels, "of": self.n,
-            "shown": self.shown, "picture": self.picture, "summaries": self.summaries,
-            "can_undo": bool(session.history), "status": self.status, "message": self.message,
+            "label": min(session.labels + 1, self.n),
+            "labels": session.labels,
+            "of": self.n,
+            "shown": self.shown,
+            "picture": self.picture,
+            "summaries": self.summaries,
+            "can_undo": bool(session.history),
+            "status": self.status,
+            "message": self.message,
         }
 
     def answer(self, text: str) -> dict[str, Any]:
@@ -86,13 +110,17 @@ class LabelPage(Page):
             return self.call(answer.kind, {})
         if answer.kind == "quit":
             self.status = "quit"
-            self.message = (f"Stopped: {self.session.path} holds {self.session.labels} of "
-                            f"{self.n} labels; come back to go on where you stopped.")
+            self.message = (
+                f"Stopped: {self.session.path} holds {self.session.labels} of "
+                f"{self.n} labels; come back to go on where you stopped."
+            )
             return {"kind": "quit"}
         if answer.kind in ("help", "good"):
-            self.message = (f"{QUESTION} Type a phrase such as 'a little higher' and press "
-                            f"Enter; Same if you see no difference; Undo takes back your last "
-                            f"answer.")
+            self.message = (
+                f"{QUESTION} Type a phrase such as 'a little higher' and press "
+                f"Enter; Same if you see no difference; Undo takes back your last "
+                f"answer."
+            )
             return {"kind": answer.kind}
         phrase = text.strip()
         try:
@@ -128,9 +156,17 @@ class LabelApp(PageApp):
     :class:`LabelSession` (raising what :meth:`LabelSession.open` raises).
     """
 
-    def __init__(self, task: Task, grammar, n: int, open_session, folder: Path | None = None,
-                 pictures: bool = True, hide_numbers: bool = False,
-                 stderr: IO[str] | None = None) -> None:
+    def __init__(
+        self,
+        task: Task,
+        grammar,
+        n: int,
+        open_session,
+        folder: Path | None = None,
+        pictures: bool = True,
+        hide_numbers: bool = False,
+        stderr: IO[str] | None = None,
+    ) -> None:
         super().__init__(study=folder is not None)
         self.task, self.grammar, self.n, self.open_session = task, grammar, n, open_session
         self.folder, self.pictures, self.hide_numbers = folder, pictures, hide_numbers
@@ -140,8 +176,15 @@ class LabelApp(PageApp):
     def open_page(self, path: Path, who: str) -> LabelPage:
         session = self.open_session(path, who)
         try:
-            page = LabelPage(session, self.task, self.grammar, self.n, self.pictures,
-                             self.hide_numbers, self.stderr)
+            page = LabelPage(
+                session,
+                self.task,
+                self.grammar,
+                self.n,
+                self.pictures,
+                self.hide_numbers,
+                self.stderr,
+            )
         except BaseException:
             session.close()
             raise

@@ -11,8 +11,9 @@ from __future__ import annotations
 
 import sys
 import time
+from collections.abc import Callable
 from pathlib import Path
-from typing import IO, Callable
+from typing import IO
 
 from adverbs.skills.core.protocols import Task
 from adverbs.skills.human.label_session import LabelSession
@@ -53,13 +54,26 @@ def serve(app: PageApp, port: int, say: Callable[[str], None]) -> str:
 def _printer(stream: IO[str]) -> Callable[[str], None]:
     def say(text: str = "") -> None:
         print(text, file=stream, flush=True)
+
     return say
 
 
-def label_on_the_web(task: Task, grammar, n: int, seed: int, out: Path | None, who: str,
-                     study: Path | None, port: int, plan: dict, pictures: bool = True,
-                     hide_numbers: bool = False, wait: bool = False,
-                     stdout: IO[str] | None = None, stderr: IO[str] | None = None) -> str:
+def label_on_the_web(
+    task: Task,
+    grammar,
+    n: int,
+    seed: int,
+    out: Path | None,
+    who: str,
+    study: Path | None,
+    port: int,
+    plan: dict,
+    pictures: bool = True,
+    hide_numbers: bool = False,
+    wait: bool = False,
+    stdout: IO[str] | None = None,
+    stderr: IO[str] | None = None,
+) -> str:
     """Serve the labelling of ``out`` by ``who``, or of one file per name in ``study``.
 
     ``plan`` holds :meth:`LabelSession.open`'s ``order``, ``repeat_every`` and ``defaults``.
@@ -68,15 +82,32 @@ def label_on_the_web(task: Task, grammar, n: int, seed: int, out: Path | None, w
     say, note = _printer(stdout or sys.stdout), _printer(stderr or sys.stderr)
 
     def open_session(path: Path, name: str) -> LabelSession:
-        session = LabelSession.open(path, grammar, task.task_space, seed, who=name, block=n,
-                                    wait=wait and study is None, waiting=note,
-                                    hint="wait for it to end, or pass --wait", **plan)
+        session = LabelSession.open(
+            path,
+            grammar,
+            task.task_space,
+            seed,
+            who=name,
+            block=n,
+            wait=wait and study is None,
+            waiting=note,
+            hint="wait for it to end, or pass --wait",
+            **plan,
+        )
         for warning in session.warnings:
             note(f"warning: {warning}")
         return session
 
-    app = LabelApp(task, grammar, n, open_session, folder=study, pictures=pictures,
-                   hide_numbers=hide_numbers, stderr=stderr)
+    app = LabelApp(
+        task,
+        grammar,
+        n,
+        open_session,
+        folder=study,
+        pictures=pictures,
+        hide_numbers=hide_numbers,
+        stderr=stderr,
+    )
     if study is None:
         page = app.open_page(out, who)
         if page.done:
@@ -97,19 +128,43 @@ def label_on_the_web(task: Task, grammar, n: int, seed: int, out: Path | None, w
     if status == "complete":
         say(f"{out} holds {labels} labels.")
     else:
-        say(f"stopped ({status}): {out} holds {labels} of {n} labels; run the same command "
-            f"again to go on.")
+        say(
+            f"stopped ({status}): {out} holds {labels} of {n} labels; run the same command "
+            f"again to go on."
+        )
     return status
 
 
-def teach_on_the_web(task: Task, grammar, grounding, out: Path, target, start, header: dict,
-                     port: int, pictures: bool = True, max_steps: int = 30,
-                     hide_numbers: bool = False, update: str = "posterior",
-                     stdout: IO[str] | None = None, stderr: IO[str] | None = None) -> str:
+def teach_on_the_web(
+    task: Task,
+    grammar,
+    grounding,
+    out: Path,
+    target,
+    start,
+    header: dict,
+    port: int,
+    pictures: bool = True,
+    max_steps: int = 30,
+    hide_numbers: bool = False,
+    update: str = "posterior",
+    stdout: IO[str] | None = None,
+    stderr: IO[str] | None = None,
+) -> str:
     """Serve one teaching session in ``out``; return how it ended (as ``teach`` does)."""
     say = _printer(stdout or sys.stdout)
-    session = TeachingSession(task, grammar, grounding, out, target, start, header=header,
-                              pictures=pictures, update=update, stderr=stderr)
+    session = TeachingSession(
+        task,
+        grammar,
+        grounding,
+        out,
+        target,
+        start,
+        header=header,
+        pictures=pictures,
+        update=update,
+        stderr=stderr,
+    )
     app = TeachApp()
     try:
         page = app.add(TeachPage(session, max_steps, hide_numbers))
@@ -118,8 +173,10 @@ def teach_on_the_web(task: Task, grammar, grounding, out: Path, target, start, h
         session.close()
         raise
     if session.transcript.resumed:
-        say(f"continuing the session in {out}: {len(session.transcript.steps)} execution(s), "
-            f"{session.corrections} correction(s) so far")
+        say(
+            f"continuing the session in {out}: {len(session.transcript.steps)} execution(s), "
+            f"{session.corrections} correction(s) so far"
+        )
     say(f"transcript: {session.transcript.path}")
     if page.done:
         app.close()

@@ -32,11 +32,17 @@ from adverbs.skills.core.errors import SkillError
 __all__ = ["PageServer", "Answer", "NotFound", "WebError", "static_file", "STATIC_TYPES"]
 
 LONGEST_BODY = 64 * 1024
-STATIC_TYPES = {".html": "text/html; charset=utf-8", ".js": "text/javascript; charset=utf-8",
-                ".css": "text/css; charset=utf-8", ".png": "image/png",
-                ".svg": "image/svg+xml"}
-POLICY = ("default-src 'none'; script-src 'self'; style-src 'self'; img-src 'self'; "
-          "connect-src 'self'; base-uri 'none'; form-action 'none'; frame-ancestors 'none'")
+STATIC_TYPES = {
+    ".html": "text/html; charset=utf-8",
+    ".js": "text/javascript; charset=utf-8",
+    ".css": "text/css; charset=utf-8",
+    ".png": "image/png",
+    ".svg": "image/svg+xml",
+}
+POLICY = (
+    "default-src 'none'; script-src 'self'; style-src 'self'; img-src 'self'; "
+    "connect-src 'self'; base-uri 'none'; form-action 'none'; frame-ancestors 'none'"
+)
 
 
 class WebError(SkillError):
@@ -58,8 +64,10 @@ class Answer:
 
     def encoded(self) -> tuple[bytes, str]:
         if isinstance(self.body, (dict, list)):
-            return (json.dumps(self.body, ensure_ascii=False).encode("utf-8"),
-                    "application/json; charset=utf-8")
+            return (
+                json.dumps(self.body, ensure_ascii=False).encode("utf-8"),
+                "application/json; charset=utf-8",
+            )
         if isinstance(self.body, str):
             return self.body.encode("utf-8"), self.content_type or "text/plain; charset=utf-8"
         return self.body, self.content_type or "application/octet-stream"
@@ -67,7 +75,7 @@ class Answer:
 
 def static_file(name: str) -> Answer:
     """One of the package's page files (``label.html``, ``page.js``, ...)."""
-    suffix = name[name.rfind("."):] if "." in name else ""
+    suffix = name[name.rfind(".") :] if "." in name else ""
     if "/" in name or name.startswith(".") or suffix not in STATIC_TYPES:
         raise NotFound(name)
     resource = resources.files("adverbs.skills.human.web").joinpath("static", name)
@@ -83,12 +91,12 @@ def redirect(location: str) -> Answer:
 
 
 class _Handler(BaseHTTPRequestHandler):
-    server: "PageServer"
+    server: PageServer
     protocol_version = "HTTP/1.1"
     server_version = "adverbs"
     sys_version = ""
 
-    def log_message(self, format: str, *args) -> None:  # noqa: A002 (the base's name)
+    def log_message(self, format: str, *args) -> None:
         """Requests are not logged: the terminal is the researcher's."""
 
     def _refusal(self) -> str | None:
@@ -154,13 +162,13 @@ class _Handler(BaseHTTPRequestHandler):
         except (UnicodeDecodeError, json.JSONDecodeError):
             return Answer({"error": "the call is not JSON"}, status=400)
 
-    def do_GET(self) -> None:  # noqa: N802 (the base's name)
+    def do_GET(self) -> None:
         self._handle("GET")
 
-    def do_HEAD(self) -> None:  # noqa: N802
+    def do_HEAD(self) -> None:
         self._handle("GET")
 
-    def do_POST(self) -> None:  # noqa: N802
+    def do_POST(self) -> None:
         self._handle("POST")
 
 
@@ -181,8 +189,10 @@ class PageServer(ThreadingHTTPServer):
         try:
             super().__init__(("127.0.0.1", port), _Handler)
         except OSError as error:
-            raise WebError(f"cannot listen on 127.0.0.1:{port} ({error.strerror or error}); "
-                           f"pass another --port, or --port 0 for a free one") from None
+            raise WebError(
+                f"cannot listen on 127.0.0.1:{port} ({error.strerror or error}); "
+                f"pass another --port, or --port 0 for a free one"
+            ) from None
         self.port = self.server_address[1]
         self.hosts = {f"127.0.0.1:{self.port}", f"localhost:{self.port}"}
         self._thread: threading.Thread | None = None
@@ -192,8 +202,7 @@ class PageServer(ThreadingHTTPServer):
 
     def start(self) -> None:
         """Serve in a thread of its own."""
-        self._thread = threading.Thread(target=self.serve_forever, name="adverbs-web",
-                                        daemon=True)
+        self._thread = threading.Thread(target=self.serve_forever, name="adverbs-web", daemon=True)
         self._thread.start()
 
     def stop(self) -> None:

@@ -24,8 +24,9 @@ class TeachPage(Page):
 
     template = "teach.html"
 
-    def __init__(self, session: TeachingSession, max_steps: int = 30,
-                 hide_numbers: bool = False) -> None:
+    def __init__(
+        self, session: TeachingSession, max_steps: int = 30, hide_numbers: bool = False
+    ) -> None:
         super().__init__(session.grammar)
         self.session, self.max_steps, self.hide_numbers = session, max_steps, hide_numbers
         self.executed = 0
@@ -41,8 +42,7 @@ class TeachPage(Page):
         self.executed += not again
         self.shown += 1
         if step["converged"]:
-            self._finish("reached", f"Target reached after {session.corrections} "
-                                    f"correction(s).")
+            self._finish("reached", f"Target reached after {session.corrections} correction(s).")
 
     def _finish(self, status: str, message: str) -> None:
         self.session.finish(status)
@@ -54,23 +54,33 @@ class TeachPage(Page):
         picture = None
         if step.get("picture") and self.session.drawer.enabled:
             picture = self.offer(self.session.out / step["picture"])
-        return {"execution": step["execution"], "picture": picture,
-                "summary": None if self.hide_numbers else step["summary"]}
+        return {
+            "execution": step["execution"],
+            "picture": picture,
+            "summary": None if self.hide_numbers else step["summary"],
+        }
 
     def state(self) -> dict[str, Any]:
         session = self.session
         steps = session.transcript.steps
         target = session.target
         return {
-            "page": "teach", "task": session.task.name, "folder": str(session.out),
+            "page": "teach",
+            "task": session.task.name,
+            "folder": str(session.out),
             "instructions": help_text(self.grammar, target is not None),
             "poles": [list(pair) for pair in self.grammar.poles.values()],
             "latest": self._view(steps[-1] if steps else None),
             "previous": self._view(steps[-2] if len(steps) > 1 else None),
-            "target": (None if target is None or self.hide_numbers
-                       else session.drawer.describe_target(target)),
-            "corrections": session.corrections, "shown": self.shown,
-            "status": self.status, "message": self.message,
+            "target": (
+                None
+                if target is None or self.hide_numbers
+                else session.drawer.describe_target(target)
+            ),
+            "corrections": session.corrections,
+            "shown": self.shown,
+            "status": self.status,
+            "message": self.message,
         }
 
     def answer(self, text: str) -> dict[str, Any]:
@@ -90,8 +100,11 @@ class TeachPage(Page):
             meaning = str(reply.reading.meaning)
             step = ", ".join(f"{d:+.3g}" for d in reply.step)
             words = self.session.drawer.describe_step(reply.step)
-            self.message = meaning if self.hide_numbers else (
-                f"{meaning}: δτ = [{step}]" + (f" ({words})" if words else ""))
+            self.message = (
+                meaning
+                if self.hide_numbers
+                else (f"{meaning}: δτ = [{step}]" + (f" ({words})" if words else ""))
+            )
             try:
                 self._execute()
             except Exception:

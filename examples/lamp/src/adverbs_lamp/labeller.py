@@ -10,13 +10,19 @@ of two axes that both deserve a word.
 
 from __future__ import annotations
 
-from typing import Sequence
+from collections.abc import Sequence
 
 import numpy as np
 
-from adverbs.skills.labels.wording import (LARGE, SMALL, checked, degree_words, in_grammar_order, level,
-                                    omit_one)
-
+from adverbs.skills.labels.wording import (
+    LARGE,
+    SMALL,
+    checked,
+    degree_words,
+    in_grammar_order,
+    level,
+    omit_one,
+)
 from adverbs_lamp.skill import TASK_SPACE
 
 THRESHOLDS = (0.05, 0.20, 0.40)
@@ -47,8 +53,10 @@ class LampLabeller:
         if self.noise:
             widths = THRESHOLDS[0] * TASK_SPACE.span
             delta = second - first
-            second = first + (delta * np.exp(self.noise * self.rng.standard_normal(2))
-                              + self.noise * widths * self.rng.standard_normal(2))
+            second = first + (
+                delta * np.exp(self.noise * self.rng.standard_normal(2))
+                + self.noise * widths * self.rng.standard_normal(2)
+            )
         said = omit_one(levels(first, second), min(1.0, self.noise / 2), self.rng)
         parts = []
         for axis, value in zip(("brightness", "warmth"), said):
@@ -57,5 +65,6 @@ class LampLabeller:
                 degree = {1: self._small + " ", 2: "", 3: self._large + " "}[abs(value)]
                 parts.append(degree + pole)
         phrase = " and ".join(parts) or None
-        return checked(self.grammar, phrase, in_grammar_order(self.grammar,
-                                                              ("brightness", "warmth"), said))
+        return checked(
+            self.grammar, phrase, in_grammar_order(self.grammar, ("brightness", "warmth"), said)
+        )

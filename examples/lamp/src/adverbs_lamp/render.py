@@ -10,13 +10,12 @@ Figures are written through :func:`adverbs.skills.runtime.plotting.save_png`, wh
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from pathlib import Path
-from typing import Sequence
 
 import numpy as np
 
 from adverbs.skills.runtime.plotting import new_figure, save_png
-
 from adverbs_lamp.skill import TASK_SPACE
 
 DPI = 80
@@ -27,10 +26,16 @@ def kelvin_to_rgb(kelvin: float) -> tuple[float, float, float]:
     Planckian locus, good to a few per cent between 1000 K and 40000 K)."""
     t = kelvin / 100.0
     red = 255.0 if t <= 66 else 329.698727446 * (t - 60) ** -0.1332047592
-    green = (99.4708025861 * math.log(t) - 161.1195681661 if t <= 66
-             else 288.1221695283 * (t - 60) ** -0.0755148492)
-    blue = 255.0 if t >= 66 else (0.0 if t <= 19 else 138.5177312231 * math.log(t - 10)
-                                  - 305.0447927307)
+    green = (
+        99.4708025861 * math.log(t) - 161.1195681661
+        if t <= 66
+        else 288.1221695283 * (t - 60) ** -0.0755148492
+    )
+    blue = (
+        255.0
+        if t >= 66
+        else (0.0 if t <= 19 else 138.5177312231 * math.log(t - 10) - 305.0447927307)
+    )
     return tuple(min(max(c / 255.0, 0.0), 1.0) for c in (red, green, blue))
 
 
@@ -45,8 +50,9 @@ def _glow(ax, light: Sequence[float], title: str) -> None:
     ax.set_facecolor("black")
     strength = min(max(lux / TASK_SPACE.high[0], 0.05), 1.0)
     for radius, alpha in ((1.0, 0.15), (0.7, 0.35), (0.45, 0.9)):
-        ax.add_patch(_circle(radius * (0.4 + 0.6 * strength), kelvin_to_rgb(kelvin),
-                             alpha * strength))
+        ax.add_patch(
+            _circle(radius * (0.4 + 0.6 * strength), kelvin_to_rgb(kelvin), alpha * strength)
+        )
     ax.set_xlim(-1.1, 1.1)
     ax.set_ylim(-1.1, 1.1)
     ax.set_aspect("equal")
@@ -63,11 +69,26 @@ def _circle(radius, colour, alpha):
 
 def _plane(ax, lights, colours, labels, target=None) -> None:
     for light, colour, label in zip(lights, colours, labels):
-        ax.plot([light[1]], [light[0]], marker="o", markersize=11, color=colour,
-                markeredgecolor="black", linestyle="none", label=label)
+        ax.plot(
+            [light[1]],
+            [light[0]],
+            marker="o",
+            markersize=11,
+            color=colour,
+            markeredgecolor="black",
+            linestyle="none",
+            label=label,
+        )
     if target is not None:
-        ax.plot([target[1]], [target[0]], marker="*", markersize=16, color="red",
-                linestyle="none", label="target")
+        ax.plot(
+            [target[1]],
+            [target[0]],
+            marker="*",
+            markersize=16,
+            color="red",
+            linestyle="none",
+            label="target",
+        )
     ax.set_xlim(TASK_SPACE.high[1] + 200, TASK_SPACE.low[1] - 200)  # warmer to the right
     ax.set_ylim(0, TASK_SPACE.high[0] * 1.15)
     ax.set_xlabel("colour temperature (K)   ← cooler · warmer →")
@@ -82,8 +103,7 @@ class LampRenderer:
         fig = new_figure((7.5, 3.4))
         glow, plane = fig.subplots(1, 2)
         _glow(glow, outcome.result, title or "this light")
-        _plane(plane, [outcome.result], [kelvin_to_rgb(outcome.result[1])], ["this light"],
-               target)
+        _plane(plane, [outcome.result], [kelvin_to_rgb(outcome.result[1])], ["this light"], target)
         fig.tight_layout()
         return save_png(fig, path, DPI)
 
@@ -120,13 +140,19 @@ class LampRenderer:
         path_k = [light[1] for light in lights]
         path_l = [light[0] for light in lights]
         ax.plot(path_k, path_l, color="grey", linewidth=1, zorder=1)
-        _plane(ax, lights, [kelvin_to_rgb(k) for k in path_k],
-               ["executions, in order"] + [None] * (len(lights) - 1),
-               np.asarray(trial["target"]))
+        _plane(
+            ax,
+            lights,
+            [kelvin_to_rgb(k) for k in path_k],
+            ["executions, in order"] + [None] * (len(lights) - 1),
+            np.asarray(trial["target"]),
+        )
         for index, (kelvin, lux) in enumerate(zip(path_k, path_l)):
-            ax.annotate(str(index), (kelvin, lux), textcoords="offset points", xytext=(7, 5),
-                        fontsize=8)
-        ax.set_title(f"trial {shown}, {name}: {len(lights) - 1} execution(s) after the first",
-                     fontsize=10)
+            ax.annotate(
+                str(index), (kelvin, lux), textcoords="offset points", xytext=(7, 5), fontsize=8
+            )
+        ax.set_title(
+            f"trial {shown}, {name}: {len(lights) - 1} execution(s) after the first", fontsize=10
+        )
         fig.tight_layout()
         return [save_png(fig, Path(out_dir) / "lamp_search.png", DPI)]

@@ -14,7 +14,7 @@ temperature's); a person's corrections make up the difference.
 
 from __future__ import annotations
 
-from typing import Sequence
+from collections.abc import Sequence
 
 import numpy as np
 
@@ -24,15 +24,19 @@ WARM_KELVIN, COOL_KELVIN = 2700.0, 6500.0
 WARM_LUX, COOL_LUX = 600.0, 700.0
 GAMMA = 2.2
 
-TASK_SPACE = TaskSpace(names=("brightness", "colour_temperature"), low=(50.0, 2900.0),
-                       high=(550.0, 6100.0), units=("lux", "K"))
+TASK_SPACE = TaskSpace(
+    names=("brightness", "colour_temperature"),
+    low=(50.0, 2900.0),
+    high=(550.0, 6100.0),
+    units=("lux", "K"),
+)
 
 
 def light(duties: Sequence[float]) -> np.ndarray:
     """What the lamp gives at duty cycles ``(d_warm, d_cool)``: ``[lux, kelvin]``."""
     warm_duty, cool_duty = np.clip(np.asarray(duties, dtype=float), 0.0, 1.0)
-    warm = WARM_LUX * warm_duty ** GAMMA
-    cool = COOL_LUX * cool_duty ** GAMMA
+    warm = WARM_LUX * warm_duty**GAMMA
+    cool = COOL_LUX * cool_duty**GAMMA
     lux = warm + cool
     if lux <= 0.0:
         return np.array([0.0, np.sqrt(WARM_KELVIN * COOL_KELVIN)])
@@ -45,8 +49,12 @@ def exact_duties(tau: Sequence[float]) -> np.ndarray:
     lux, kelvin = (float(v) for v in tau)
     warm_share = (1e6 / kelvin - 1e6 / COOL_KELVIN) / (1e6 / WARM_KELVIN - 1e6 / COOL_KELVIN)
     warm_share = min(max(warm_share, 0.0), 1.0)
-    return np.array([(warm_share * lux / WARM_LUX) ** (1 / GAMMA),
-                     ((1 - warm_share) * lux / COOL_LUX) ** (1 / GAMMA)])
+    return np.array(
+        [
+            (warm_share * lux / WARM_LUX) ** (1 / GAMMA),
+            ((1 - warm_share) * lux / COOL_LUX) ** (1 / GAMMA),
+        ]
+    )
 
 
 class LampSkill:
@@ -57,8 +65,9 @@ class LampSkill:
     def __init__(self, grid: int = 5) -> None:
         self._lux = np.linspace(TASK_SPACE.low[0], TASK_SPACE.high[0], grid)
         self._kelvin = np.linspace(TASK_SPACE.low[1], TASK_SPACE.high[1], grid)
-        self._table = np.array([[exact_duties((lux, kelvin)) for kelvin in self._kelvin]
-                                for lux in self._lux])
+        self._table = np.array(
+            [[exact_duties((lux, kelvin)) for kelvin in self._kelvin] for lux in self._lux]
+        )
 
     def parameters(self, tau: Sequence[float]) -> np.ndarray:
         """The duties the skill uses for ``tau`` (interpolated from the calibration grid)."""
@@ -68,8 +77,12 @@ class LampSkill:
         u = (lux - self._lux[i]) / (self._lux[i + 1] - self._lux[i])
         v = (kelvin - self._kelvin[j]) / (self._kelvin[j + 1] - self._kelvin[j])
         t = self._table
-        return ((1 - u) * (1 - v) * t[i, j] + u * (1 - v) * t[i + 1, j]
-                + (1 - u) * v * t[i, j + 1] + u * v * t[i + 1, j + 1])
+        return (
+            (1 - u) * (1 - v) * t[i, j]
+            + u * (1 - v) * t[i + 1, j]
+            + (1 - u) * v * t[i, j + 1]
+            + u * v * t[i + 1, j + 1]
+        )
 
     def execute(self, tau: Sequence[float]) -> Outcome:
         tau = TASK_SPACE.check(tau)

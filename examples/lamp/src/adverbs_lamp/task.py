@@ -8,13 +8,12 @@ of their range; any error below 0.05 is converged.
 
 from __future__ import annotations
 
-from functools import lru_cache
+from functools import cache
 from importlib.resources import files
 
 import numpy as np
 
 from adverbs.skills.core import Task
-
 from adverbs_lamp.labeller import THRESHOLDS, LampLabeller, levels
 from adverbs_lamp.render import LampRenderer
 from adverbs_lamp.skill import TASK_SPACE, LampSkill
@@ -34,7 +33,7 @@ def converged(result: np.ndarray, target: np.ndarray) -> bool:
     return levels(result, target) == (0, 0)
 
 
-@lru_cache(maxsize=None)
+@cache
 def _grammar():
     from adverbs import load_grammar
 
