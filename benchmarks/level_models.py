@@ -21,7 +21,7 @@ import numpy as np
 
 from adverbs.skills.core.search import run_search
 from adverbs.skills.experiment.methods import adverb_searcher
-from adverbs.skills.experiment.run import _child, _grammar, _noise_key, _skill
+from adverbs.skills.experiment.trial import _child, _grammar, _noise_key, _skill
 from adverbs.skills.labels.labelled import fit_grounding, generate_pairs
 from adverbs.skills.searchers.levels import fit_level_model
 from adverbs.skills.searchers.posterior import PosteriorSearch

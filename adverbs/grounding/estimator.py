@@ -19,16 +19,12 @@ the same model. No model file is ever unpickled.
 
 from __future__ import annotations
 
-import numbers
-import platform
 import warnings
 from collections.abc import Sequence
-from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
 from typing import Any
 
 import numpy as np
-import sklearn
 from scipy.sparse import issparse
 from sklearn.base import BaseEstimator, RegressorMixin, clone
 from sklearn.compose import TransformedTargetRegressor
@@ -38,10 +34,10 @@ from sklearn.preprocessing import StandardScaler
 from sklearn.utils.validation import validate_data
 
 import adverbs.grounding.model_file as model_file
+import adverbs.grounding.recipe as recipe
 from adverbs.errors import GroundingError, ModelFileError
+from adverbs.grounding.recipe import RefitWarning
 from adverbs.grounding.regressors import (
-    MAX_REFIT_TUPLES,
-    RANDOM_FITS,
     REGRESSOR_FAILURES,
     REGRESSORS,
     make_regressor,
@@ -63,10 +59,6 @@ __all__ = [
 
 class NotFittedGroundingError(GroundingError, NotFittedError):
     """A grounding asked for a step before it was fitted (scikit-learn's ``NotFittedError``)."""
-
-
-class RefitWarning(UserWarning):
-    """A loaded model file, fitted again, does not give exactly the steps it gave when saved."""
 
 
 class AdverbGrounding(RegressorMixin, BaseEstimator):
@@ -299,108 +291,13 @@ class AdverbGrounding(RegressorMixin, BaseEstimator):
             coordinate), the cross-validated error ``adverbs fit`` measured.
         """
         self._check_fitted()
-        if self.axes is None:
-            raise GroundingError("set axes (the grammar's axes) before saving a grounding")
-        if not isinstance(self.regressor, str):
-            raise GroundingError(
-                f"only a grounding with a named regressor ({', '.join(sorted(REGRESSORS))}) "
-                f"can be saved: a model file names its regressor, which is fitted again on load"
-            )
-        seed = self.random_state
-        if seed is not None and not isinstance(seed, numbers.Integral):
-            raise GroundingError(
-                f"random_state must be an integer or None to be saved, got {seed!r}"
-            )
-        params = regressor_params(self.regressor, seed)
-        if seed is None and self.regressor in RANDOM_FITS:
-            raise GroundingError(
-                f"set random_state (an integer) before saving a {self.regressor} "
-                f"grounding: loading fits it again, and only a seeded fit gives "
-                f"the same model"
-            )
-        most = MAX_REFIT_TUPLES.get(self.regressor, model_file.MAX_PAIRS)
-        if self.n_tuples_ > most:
-            raise GroundingError(
-                f"a model file of the {self.regressor} regressor holds at most "
-                f"{most} tuples (loading fits them again); this grounding has "
-                f"{self.n_tuples_}"
-            )
-        if phrases is not None and len(phrases) != self.n_tuples_:
-            raise GroundingError(f"{len(phrases)} phrases for {self.n_tuples_} training tuples")
-        n_tau = self.n_tau_
-        targets = self.y_train_.reshape(self.n_tuples_, n_tau)
-        pairs = []
-        for i, row in enumerate(self.X_train_):
-            pair = {
-                "tau": row[:n_tau].tolist(),
-                "vector": row[n_tau:].tolist(),
-                "delta": targets[i].tolist(),
-            }
-            if phrases is not None:
-                pair["phrase"] = phrases[i]
-            pairs.append(pair)
-        try:
-            bounds = {
-                name: None
-                if bound is None
-                else np.broadcast_to(np.asarray(bound, dtype=float), (n_tau,)).tolist()
-                for name, bound in (("low", self.low), ("high", self.high))
-            }
-        except ValueError:
-            raise GroundingError(
-                f"low and high must give {n_tau} bounds each, got {self.low!r} and {self.high!r}"
-            ) from None
-        document = {
-            "format": model_file.FORMAT,
-            "version": model_file.VERSION,
-            "grammar": self.grammar,
-            "axes": list(self.axes),
-            "task_space": None if self.low is None and self.high is None else bounds,
-            "regressor": {
-                "name": self.regressor,
-                "random_state": None if seed is None else int(seed),
-                "params": params,
-            },
-            "training": {
-                "pairs": pairs,
-                "delta_1d": self.y_train_.ndim == 1,
-                "sha256": model_file.training_sha256(self.X_train_, self.y_train_),
-                "fitted_steps": self._predict_standardised(self.X_train_).tolist(),
-            },
-            "versions": _versions(),
-        }
-        if held_out is not None:
-            document["held_out"] = held_out
+        document = recipe.recipe_document(self, phrases, held_out)
         try:
             return model_file.write_document(path, document)
         except ModelFileError as error:
             raise GroundingError(
                 f"cannot save this grounding: {error.key}: {error.message}"
             ) from None
-
-
-def _installed(distribution: str) -> str:
-    try:
-        return version(distribution)
-    except PackageNotFoundError:  # a checkout used without installing it
-        return "unknown"
-
-
-def _versions() -> dict[str, str]:
-    return {
-        "adverbs": _installed("adverbs"),
-        "scikit-learn": sklearn.__version__,
-        "numpy": np.__version__,
-        "python": platform.python_version(),
-    }
-
-
-def _fitted_for(grammar: str | None, axes: Sequence[str]) -> str:
-    return (
-        f"the grammar {grammar!r} with axes {tuple(axes)}"
-        if grammar is not None
-        else f"axes {tuple(axes)}"
-    )
 
 
 def load_grounding(
@@ -415,63 +312,18 @@ def load_grounding(
     path = Path(path)
     # 1. The document, read within bounds and checked key by key: JSON data, nothing that runs.
     document = model_file.check_document(model_file.read_document(path), path)
-    # 2. Fitted for this grammar: refused now, not at the first step.
-    recorded = tuple(document["axes"])
-    if grammar is not None or axes is not None:
-        expected = tuple(grammar.axes if grammar is not None else axes)
-        name = getattr(grammar, "name", None)
-        other_grammar = None not in (name, document["grammar"]) and name != document["grammar"]
-        if expected != recorded or other_grammar:
-            raise ModelFileError(
-                path,
-                f"the grounding was fitted for "
-                f"{_fitted_for(document['grammar'], recorded)}, not for "
-                f"{_fitted_for(name, expected)}",
-            )
-    # 3. The regressor this version builds under that name must be the one the file records.
-    recipe = document["regressor"]
-    if recipe["name"] not in REGRESSORS:
-        raise ModelFileError(
-            path,
-            f"unknown regressor {recipe['name']!r}; known regressors: "
-            f"{', '.join(sorted(REGRESSORS))}",
-            key="regressor.name",
-        )
-    most = MAX_REFIT_TUPLES.get(recipe["name"], model_file.MAX_PAIRS)
-    if len(document["training"]["pairs"]) > most:
-        raise ModelFileError(
-            path,
-            f"the {recipe['name']} regressor is fitted again from at most "
-            f"{most} pairs, and this file holds "
-            f"{len(document['training']['pairs'])}",
-            key="training.pairs",
-        )
-    current = regressor_params(recipe["name"], recipe["random_state"])
-    if recipe["random_state"] is None and recipe["name"] in RANDOM_FITS:
-        raise ModelFileError(
-            path,
-            f"null, but the {recipe['name']} regressor is fitted again to "
-            f"the same model only from a seed",
-            key="regressor.random_state",
-        )
-    for key, value in recipe["params"].items():
-        if key in current and current[key] != value:
-            raise ModelFileError(
-                path,
-                f"the file's {recipe['name']} regressor has {key}={value!r}, this version "
-                f"builds it with {key}={current[key]!r}, so fitting it again would give "
-                f"another model; {model_file.REFIT}",
-                key=f"regressor.params.{key}",
-            )
-    # 4. Fit the recipe again.
+    # 2. Fitted for this grammar, by a regressor this version builds alike: refused now, not at
+    #    the first step.
+    recorded, regressor = recipe.check_recipe(document, path, grammar, axes)
+    # 3. Fit the recipe again.
     space = document["task_space"] or {"low": None, "high": None}
     grounding = AdverbGrounding(
-        recipe["name"],
+        regressor["name"],
         low=None if space["low"] is None else tuple(space["low"]),
         high=None if space["high"] is None else tuple(space["high"]),
         axes=recorded,
         grammar=document["grammar"],
-        random_state=recipe["random_state"],
+        random_state=regressor["random_state"],
     )
     try:
         grounding.fit(*model_file.training_arrays(document))
@@ -479,18 +331,6 @@ def load_grounding(
         raise ModelFileError(
             path, f"its training pairs cannot be fitted again ({error})", key="training.pairs"
         ) from None
-    # 5. The same model as the one saved, bit for bit, or a warning saying how far it is off.
-    saved = np.array(document["training"]["fitted_steps"], dtype=float)
-    refitted = grounding._predict_standardised(grounding.X_train_)
-    if not np.array_equal(saved, refitted):
-        then = ", ".join(f"{k} {v}" for k, v in document["versions"].items())
-        now = ", ".join(f"{k} {v}" for k, v in _versions().items())
-        warnings.warn(
-            RefitWarning(
-                f"{path}: fitted again, the grounding's steps at its training pairs differ "
-                f"from the saved ones by up to {np.max(np.abs(saved - refitted)):.3g} "
-                f"(saved with {then}; here {now})"
-            ),
-            stacklevel=2,
-        )
+    # 4. The same model as the one saved, bit for bit, or a warning saying how far it is off.
+    recipe.warn_if_refit_differs(document, grounding, path)
     return grounding

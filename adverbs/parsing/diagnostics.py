@@ -25,19 +25,8 @@ from adverbs.errors import (
     WrongSkillError,
 )
 from adverbs.grammar.lexicon import is_scale_category
-from adverbs.language.categories import (
-    BACKWARD,
-    CONJ,
-    CONTRAST,
-    DESCRIPTION,
-    FRAME,
-    MODIFIED,
-    POSITIVE,
-    Functor,
-    S,
-    is_adverb,
-)
-from adverbs.language.semantics import Scale, Shift
+from adverbs.language.categories import BACKWARD, DESCRIPTION, FRAME, POSITIVE, Functor, is_adverb
+from adverbs.parsing.suggestions import agree, edit_distance, flips, kind_name
 from adverbs.parsing.tagging import looks_right
 from adverbs.parsing.tokens import FOREIGN, NUMBER, REFUSED, UNKNOWN
 
@@ -45,75 +34,6 @@ NUMBER_REASON = (
     "quantities are not part of this language: the paper's scale has no units; say "
     "'a little', 'much' or nothing ('a little to the left')"
 )
-
-
-def kind_name(category) -> str:
-    """What a category is, in words."""
-    if category == CONJ:
-        return "a coordinator"
-    if category == CONTRAST or (isinstance(category, Functor) and category.argument == CONTRAST):
-        return "'not' before the opposite direction"
-    if category == FRAME:
-        return "a frame such as 'it was'"
-    if category.plain == S:
-        return "a verb"
-    if is_adverb(category):
-        return {
-            POSITIVE: "a plain form (after 'too', 'less' or 'not as')",
-            DESCRIPTION: "a description",
-        }.get(category.feature, "an adverb")
-    if is_scale_category(category):
-        if is_adverb(category.argument) and category.argument.feature == POSITIVE:
-            return "'too', 'less' or 'not as'"
-        if is_adverb(category.result) and category.result.feature == MODIFIED:
-            return "a degree word after the direction"
-        if not is_adverb(category.result):
-            return "a word such as 'very' or a comma before a degree word"
-        return "a degree word"
-    return str(category)
-
-
-def edit_distance(a: str, b: str) -> int:
-    """Edits (insert, delete, substitute, swap two neighbours) from ``a`` to ``b``."""
-    previous2, previous = None, list(range(len(b) + 1))
-    for i, ca in enumerate(a, 1):
-        current = [i] + [0] * len(b)
-        for j, cb in enumerate(b, 1):
-            current[j] = min(previous[j] + 1, current[j - 1] + 1, previous[j - 1] + (ca != cb))
-            if previous2 is not None and i > 1 and j > 1 and ca == b[j - 2] and a[i - 2] == cb:
-                current[j] = min(current[j], previous2[j - 2] + 1)
-        previous2, previous = previous, current
-    return previous[-1]
-
-
-def _flips(entries) -> bool:
-    return any(
-        e.category == CONTRAST or (isinstance(e.meaning, Scale) and e.meaning.value < 0)
-        for e in entries
-    )
-
-
-def _signature(entries):
-    """What a candidate would mean: signs per axis of its adverbs, or its degree's size."""
-    signs, scales = {}, set()
-    for entry in entries:
-        if isinstance(entry.meaning, Shift):
-            for axis, n in enumerate(entry.meaning.numerators):
-                if n:
-                    signs.setdefault(axis, set()).add(n > 0)
-        elif isinstance(entry.meaning, Scale):
-            scales.add(entry.meaning.value)
-    return signs, scales
-
-
-def _agree(candidates) -> bool:
-    signs, scales = {}, set()
-    for entries in candidates:
-        own_signs, own_scales = _signature(entries)
-        for axis, values in own_signs.items():
-            signs.setdefault(axis, set()).update(values)
-        scales |= own_scales
-    return all(len(values) == 1 for values in signs.values()) and len(scales) <= 1
 
 
 class Diagnosis:
@@ -256,7 +176,7 @@ class Diagnosis:
                 candidate = entries[0].text
                 if (
                     candidate in found
-                    or _flips(entries)
+                    or flips(entries)
                     or abs(len(candidate) - len(spelled)) > limit
                 ):
                     continue
@@ -264,7 +184,7 @@ class Diagnosis:
                     continue
                 if self._parses_further(tokens, first, last, words):
                     found[candidate] = entries
-        if not found or not _agree(found.values()):
+        if not found or not agree(found.values()):
             return []
         return sorted(found, key=lambda c: (min(edit_distance(t, c) for t in typed.values()), c))[
             :3

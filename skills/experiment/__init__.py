@@ -37,7 +37,8 @@ whatever other levels are asked for.
 
 The parts: :mod:`~adverbs.skills.experiment.config` (the methods and an experiment's settings),
 :mod:`~adverbs.skills.experiment.methods` (each method's searcher for a trial),
-:mod:`~adverbs.skills.experiment.run` (trials and their seeds, on the backends of
+:mod:`~adverbs.skills.experiment.trial` (one trial and its seeds),
+:mod:`~adverbs.skills.experiment.run` (the trials on the backends of
 :mod:`adverbs.skills.runtime.parallel`), :mod:`~adverbs.skills.experiment.folder` (the output
 folder: the trial journal a rerun resumes from, and the files a run owns),
 :mod:`~adverbs.skills.experiment.report` (the table and ``results.json``) and
