@@ -6,19 +6,23 @@ from __future__ import annotations
 import argparse
 
 from adverbs.cli.options import positive_int
-from adverbs.skills.runtime.parallel import BACKENDS, DASK_INSTALL, Backend
+from adverbs.skills.runtime.parallel import BACKENDS, DASK_INSTALL, Backend, available_cores
 
 __all__ = ["add_backend_options", "backend_from"]
 
 
-def add_backend_options(parser: argparse.ArgumentParser, what: str) -> None:
-    """``--jobs``, ``--backend`` and ``--scheduler`` for a command whose jobs are ``what``."""
+def add_backend_options(
+    parser: argparse.ArgumentParser, what: str, all_cores: bool = False
+) -> None:
+    """``--jobs``, ``--backend`` and ``--scheduler`` for a command whose jobs are ``what``;
+    ``--jobs`` defaults to 1, or with ``all_cores`` to the cores this process may use."""
+    default = f"the {available_cores()} core(s) this process may use" if all_cores else "1"
     parser.add_argument(
         "--jobs",
         type=positive_int,
-        default=1,
+        default=available_cores() if all_cores else 1,
         help=f"{what} run in parallel: joblib processes, or the workers of the "
-        "local Dask cluster with --backend dask (default 1)",
+        f"local Dask cluster with --backend dask (default: {default})",
     )
     parser.add_argument(
         "--backend",

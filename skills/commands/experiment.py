@@ -64,7 +64,7 @@ def register_experiment(subparsers) -> None:
         help="methods to run (default: all of "
         "asg asg-halving asg-projected asg-posterior oracle pi2cma cmaes cem bo)",
     )
-    add_backend_options(parser, "trials")
+    add_backend_options(parser, "trials", all_cores=True)
     parser.add_argument(
         "--out",
         default=None,
@@ -134,6 +134,7 @@ def run_experiment_command(args: argparse.Namespace) -> int:
     )
     from adverbs.skills.experiment.figures import representative_trial
     from adverbs.skills.experiment.folder import ExperimentFolder
+    from adverbs.skills.experiment.report import format_cost
     from adverbs.skills.tasks.registry import get_task
 
     unknown = [m for m in args.methods or () if m not in METHODS]
@@ -193,12 +194,10 @@ def run_experiment_command(args: argparse.Namespace) -> int:
             + ", ".join(str(p) for p in removed)
         )
     run = results["run"]
-    where = run["backend"]
+    load = run.get("load_average")
     print(
-        f"wall time {time.perf_counter() - started:.1f} s with {where}; "
-        f"the trials took {run['trial_cpu_time_s']:.1f} s of CPU; "
-        f"load average at the end {run['load_average'][0]:.1f}"
-        if run.get("load_average")
-        else f"wall time {time.perf_counter() - started:.1f} s with {where}"
+        f"wall time {time.perf_counter() - started:.1f} s with {run['backend']}; "
+        + format_cost(run)
+        + (f"; load average at the end {load[0]:.1f}" if load else "")
     )
     return EXIT_OK

@@ -16,15 +16,24 @@ its own arguments, so the results are the same on any backend and any number of 
 from __future__ import annotations
 
 import logging
+import os
 import warnings
 from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 from adverbs.skills.core.errors import SkillError
 
-__all__ = ["Backend", "BackendError", "WorkerLostError", "BACKENDS", "DASK_INSTALL", "unordered"]
+__all__ = [
+    "Backend",
+    "BackendError",
+    "WorkerLostError",
+    "BACKENDS",
+    "DASK_INSTALL",
+    "available_cores",
+    "unordered",
+]
 
 BACKENDS = ("local", "dask")
 DASK_INSTALL = 'pip install "adverbs[dask]"'
@@ -36,6 +45,14 @@ class BackendError(SkillError, RuntimeError):
 
 class WorkerLostError(BackendError):
     """A worker died (killed, out of memory, its machine gone) before its jobs were done."""
+
+
+def available_cores() -> int:
+    """The cores this process may run on: its CPU affinity where the system has one (a
+    container's or a ``taskset``'s limit), else the machine's count; at least 1."""
+    if hasattr(os, "sched_getaffinity"):
+        return max(1, len(os.sched_getaffinity(0)))
+    return max(1, os.cpu_count() or 1)
 
 
 @dataclass(frozen=True)
@@ -52,6 +69,11 @@ class Backend:
             raise BackendError(f"unknown backend {self.kind!r}; known: {', '.join(BACKENDS)}")
         if self.scheduler is not None and self.kind != "dask":
             raise BackendError("--scheduler needs --backend dask")
+
+    def at_most(self, jobs: int) -> Backend:
+        """This backend with no more workers than ``jobs`` (and at least one): a worker
+        beyond the number of jobs would only start, import and wait."""
+        return replace(self, jobs=max(1, min(self.jobs, int(jobs))))
 
     def describe(self) -> str:
         if self.kind == "local":
