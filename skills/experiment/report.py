@@ -18,7 +18,7 @@ from adverbs.skills.experiment.config import (
     ExperimentConfig,
 )
 
-__all__ = ["summarise", "adverb_worth", "format_table", "write_results"]
+__all__ = ["summarise", "adverb_worth", "format_table", "format_cost", "write_results"]
 
 
 def _stats(runs: list[dict]) -> dict:
@@ -215,6 +215,18 @@ def _grid_table(key: str, methods: list[str], rows: dict) -> str:
             )
         )
     return "\n".join(lines)
+
+
+def format_cost(run: dict, largest: int = 4) -> str:
+    """Where a run's CPU went: the trials' CPU seconds, then the ``largest`` parts of it (a
+    row's searches, the shared groundings and level models) with their seconds."""
+    parts = {k: v for k, v in run.get("cpu_time_s_by_part", {}).items() if k != "trial"}
+    line = f"the trials took {run['trial_cpu_time_s']:.1f} s of CPU"
+    if parts:
+        shown = list(parts.items())[:largest]
+        line += " (" + ", ".join(f"{LABELS.get(k, k)} {v:.1f} s" for k, v in shown)
+        line += ", ...)" if len(parts) > largest else ")"
+    return line
 
 
 def write_results(out_dir: str | Path, results: dict) -> Path:

@@ -28,7 +28,7 @@ from adverbs.skills.experiment.config import (
 from adverbs.skills.experiment.folder import ExperimentFolder, fingerprint
 from adverbs.skills.experiment.methods import reward_searcher
 from adverbs.skills.experiment.report import summarise
-from adverbs.skills.experiment.trial import fixed_grounding, run_trial
+from adverbs.skills.experiment.trial import fixed_grounding, fixed_level_model, run_trial
 from adverbs.skills.runtime.parallel import Backend, WorkerLostError, unordered
 from adverbs.skills.tasks.registry import TaskSource, adopt, task_source
 
@@ -134,9 +134,11 @@ def run_experiment(
         )
         folder.check()
     grounding = fixed_grounding(config, source, task, regressor, methods)
+    level_model = fixed_level_model(grounding, task, methods)
     done = folder.open() if folder is not None else {}
+    backend = backend.at_most(trials - len(done))
     try:
-        per_trial, cpu, wall = _run_trials(
+        per_trial, cpus, wall = _run_trials(
             config,
             source,
             task,
@@ -144,7 +146,7 @@ def run_experiment(
             regressor,
             methods,
             noise,
-            grounding,
+            (grounding, level_model),
             backend,
             folder,
             done,
@@ -160,8 +162,9 @@ def run_experiment(
     # Timings differ from run to run; everything else is the same for the same seed.
     results["run"] = {
         "wall_time_s": wall,
-        "trial_cpu_time_s": cpu,
-        "jobs": config.jobs,
+        "trial_cpu_time_s": sum(cpu.get("trial", 0.0) for cpu in cpus),
+        "cpu_time_s_by_part": cpu_by_part(cpus),
+        "jobs": backend.jobs,
         "backend": backend.describe(),
         "resumed_trials": len(done),
         "load_average": list(os.getloadavg()) if hasattr(os, "getloadavg") else None,
@@ -183,7 +186,7 @@ def _run_trials(
     regressor,
     methods,
     noise,
-    grounding,
+    shared,
     backend,
     folder,
     done,
@@ -198,8 +201,20 @@ def _run_trials(
             f"{task.name}: {trials} trials x {len(methods)} methods, "
             f"noise {list(noise)}, with {backend.describe()}{resumed}\n"
         )
+    grounding, level_model = shared
     calls = [
-        (source, i, config.seed, noise, regressor, methods, grounding, config.keep_traces, pairs)
+        (
+            source,
+            i,
+            config.seed,
+            noise,
+            regressor,
+            methods,
+            grounding,
+            config.keep_traces,
+            pairs,
+            level_model,
+        )
         for i in range(trials)
         if i not in finished
     ]
@@ -218,8 +233,25 @@ def _run_trials(
             print(f"interrupted: {_kept(folder, finished, trials)}", file=sys.stderr)
         raise
     per_trial = [finished[i] for i in range(trials)]
-    cpu = sum(trial.pop("cpu_s", 0.0) for trial in per_trial)
-    return per_trial, cpu, time.perf_counter() - started
+    cpus = [_cpu_parts(trial.pop("cpu_s", None)) for trial in per_trial]
+    return per_trial, cpus, time.perf_counter() - started
+
+
+def _cpu_parts(cpu) -> dict[str, float]:
+    """A trial's CPU seconds by part; a journal line of an older run holds only the total."""
+    if isinstance(cpu, dict):
+        return {str(part): float(seconds) for part, seconds in cpu.items()}
+    return {"trial": float(cpu)} if isinstance(cpu, (int, float)) else {}
+
+
+def cpu_by_part(cpus: Sequence[dict[str, float]]) -> dict[str, float]:
+    """The trials' CPU seconds summed by part (a method's searches, ``grounding``,
+    ``level model``, ``trial`` the whole), largest first."""
+    total: dict[str, float] = {}
+    for cpu in cpus:
+        for part, seconds in cpu.items():
+            total[part] = total.get(part, 0.0) + seconds
+    return dict(sorted(total.items(), key=lambda item: -item[1]))
 
 
 def _kept(folder, finished: dict, trials: int) -> str:
