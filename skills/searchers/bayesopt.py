@@ -17,6 +17,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 import numpy as np
+from bayes_opt import BayesianOptimization, acquisition
 
 __all__ = ["BayesOpt"]
 
@@ -35,6 +36,18 @@ class BayesOpt:
         Seeds the package's random state (its acquisition optimiser's restarts).
     xi : float
         Expected improvement's margin: larger explores more.
+    random_points, starts : int
+        How the acquisition's maximum is sought: expected improvement at ``random_points``
+        uniform points, then L-BFGS-B from the ``starts`` best of them. The package's defaults
+        are 10,000 and 10; three starts find what ten find at 40 % of the cost (on 100
+        Ball-Throw trials 16 searches changed, and paper-episodes moved by -0.05 ± 0.09:
+        ``benchmarks/bo_acquisition.py``), the starts being the acquisition's L-BFGS-B runs
+        with numerical gradients that took most of the row's time.
+    fit_restarts : int
+        Restarts of the Gaussian process's hyperparameter fit from random length scales,
+        besides the one from the kernel's initial ones (the package's default, 5, kept: with
+        one restart Ball-Throw's searches take 2.0 ± 0.5 paper-episodes more, for 10 % less
+        CPU).
     """
 
     feedback = "cost"
@@ -46,9 +59,10 @@ class BayesOpt:
         bounds: tuple[Sequence[float], Sequence[float]],
         seed: int | np.random.Generator | None = None,
         xi: float = 0.01,
+        random_points: int = 10_000,
+        starts: int = 3,
+        fit_restarts: int = 5,
     ) -> None:
-        from bayes_opt import BayesianOptimization, acquisition
-
         self.lower = np.asarray(bounds[0], dtype=float)
         self.upper = np.asarray(bounds[1], dtype=float)
         start = np.asarray(start, dtype=float)
@@ -70,11 +84,14 @@ class BayesOpt:
         self.optimizer = BayesianOptimization(
             f=None,
             pbounds={name: (0.0, 1.0) for name in self._names},
-            acquisition_function=acquisition.ExpectedImprovement(xi=float(xi)),
+            acquisition_function=_ExpectedImprovement(float(xi), random_points, starts),
             random_state=seed,
             verbose=0,
             allow_duplicate_points=True,
         )
+        if fit_restarts < 0:
+            raise ValueError(f"fit_restarts must be at least 0, got {fit_restarts}")
+        self.optimizer.set_gp_params(n_restarts_optimizer=int(fit_restarts))
         self._start = start
         self._best = start.copy()
         self._best_cost = np.inf
@@ -117,3 +134,28 @@ class BayesOpt:
     @property
     def mean(self) -> np.ndarray:
         return self._best.copy()
+
+
+class _ExpectedImprovement(acquisition.ExpectedImprovement):
+    """The package's expected improvement, its maximum sought with ``random_points`` uniform
+    points and ``starts`` L-BFGS-B runs (its optimiser takes these as ``suggest`` arguments,
+    which :class:`bayes_opt.BayesianOptimization` never passes)."""
+
+    def __init__(self, xi: float, random_points: int, starts: int) -> None:
+        if random_points < 1 or not 0 <= starts <= random_points:
+            raise ValueError(
+                "the acquisition needs random_points >= 1 and 0 <= starts <= random_points, "
+                f"got {random_points} and {starts}"
+            )
+        super().__init__(xi=xi)
+        self.random_points, self.starts = int(random_points), int(starts)
+
+    def suggest(self, gp, target_space, n_random=10_000, n_smart=10, fit_gp=True, **rest):
+        return super().suggest(
+            gp,
+            target_space,
+            n_random=self.random_points,
+            n_smart=self.starts,
+            fit_gp=fit_gp,
+            **rest,
+        )
