@@ -225,6 +225,7 @@ def test_no_import_cycle(modules, imports):
 LAYERS = (
     ("adverbs.__main__",),
     ("adverbs.skills.commands",),
+    ("adverbs.skills.study",),
     ("adverbs.skills.experiment", "adverbs.skills.human"),
     ("BODIES",),
     ("adverbs.skills.searchers",),

@@ -197,6 +197,9 @@ class LabelSession:
         self.rejected = len(records.rejected)
         self._begun = records.study is not None or plan.plain
         self._position = 0  # no position of the order before it holds an unanswered pair
+        # The time each record is stamped with: now, or (an export from a store) the time the
+        # answer was given.
+        self.clock: Callable[[], str] = now
 
     @property
     def path(self) -> Path:
@@ -302,7 +305,7 @@ class LabelSession:
 
     def _append(self, record: dict[str, Any], comment: bool = False, sync: bool = True) -> None:
         if not self._begun:
-            self.journal.append(self.plan.record(), comment=True)
+            self.journal.append({**self.plan.record(), "at": self.clock()}, comment=True)
             self._begun = True
         self.journal.append(record, comment=comment, sync=sync)
 
@@ -311,7 +314,7 @@ class LabelSession:
             "pair": int(index),
             "seed": self.seed,
             "labeller": who or self.who,
-            "labelled_at": now(),
+            "labelled_at": self.clock(),
             "tau": [float(v) for v in tau],
             "tau_prime": [float(v) for v in tau_prime],
         }
@@ -433,7 +436,7 @@ class LabelSession:
                 "pair": index,
                 "seed": self.seed,
                 "labeller": self.who,
-                "at": now(),
+                "at": self.clock(),
             },
             comment=True,
         )
@@ -465,7 +468,7 @@ class LabelSession:
                 "pair": index,
                 "seed": self.seed,
                 "labeller": who or self.who,
-                "at": now(),
+                "at": self.clock(),
             },
             comment=True,
             sync=sync,
