@@ -190,16 +190,17 @@ def run_serve(args) -> int:
 def run_status(args) -> int:
     from adverbs.skills.study.config import load_study
     from adverbs.skills.study.status import status_json, status_text
-    from adverbs.skills.study.store import StudyStore
+    from adverbs.skills.study.store import STORE_FILE, StudyStore
 
     config = load_study(args.folder)
     grammar = load_grammar(shared.make_task(config.task).grammar)
-    store = StudyStore(config.folder, create=False)
+    store = StudyStore(config.folder) if (config.folder / STORE_FILE).exists() else None
     if args.json:
         _say(json.dumps(status_json(config, store, grammar), indent=2))
     else:
         sys.stdout.write(status_text(config, store, grammar))
-    store.close()
+    if store is not None:
+        store.close()
     return EXIT_OK
 
 

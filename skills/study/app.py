@@ -32,11 +32,13 @@ from __future__ import annotations
 
 import asyncio
 import re
+import secrets
 from importlib import resources
 from typing import Any
 
 from starlette.applications import Starlette
 from starlette.concurrency import run_in_threadpool
+from starlette.exceptions import HTTPException
 from starlette.requests import Request
 from starlette.responses import JSONResponse, PlainTextResponse, Response
 from starlette.routing import Route
@@ -257,9 +259,7 @@ def make_app(study: Study, secret: str) -> Starlette:
 
     def _secret(request: Request) -> None:
         given = request.path_params["secret"]
-        import secrets as _secrets
-
-        if not _secrets.compare_digest(given.encode("utf-8", "replace"), secret.encode()):
+        if not secrets.compare_digest(given.encode("utf-8", "replace"), secret.encode()):
             raise Refusal(404, "nothing here")
 
     async def health(request: Request) -> Response:
@@ -290,8 +290,6 @@ def make_app(study: Study, secret: str) -> Starlette:
         Route("/researcher/{secret}/", researcher, methods=["GET"]),
         Route("/researcher/{secret}/status.json", researcher_json, methods=["GET"]),
     ]
-    from starlette.exceptions import HTTPException
-
     return Starlette(
         routes=routes,
         exception_handlers={

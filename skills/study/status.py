@@ -22,9 +22,10 @@ def _when(clock: float) -> str:
     return datetime.fromtimestamp(clock, timezone.utc).isoformat(timespec="seconds")
 
 
-def summarise(config: StudyConfig, store: StudyStore, grammar) -> dict[str, Any]:
-    """Every participant's and every pair's progress (see the module docstring)."""
-    participants, assignments, events = store.everything()
+def summarise(config: StudyConfig, store: StudyStore | None, grammar) -> dict[str, Any]:
+    """Every participant's and every pair's progress (see the module docstring); a study
+    without a store (nobody has joined) has none."""
+    participants, assignments, events = store.everything() if store is not None else ([], {}, [])
     by_participant: dict[int, list] = {}
     for event in events:
         by_participant.setdefault(event["participant"], []).append(event)
@@ -99,7 +100,7 @@ def summarise(config: StudyConfig, store: StudyStore, grammar) -> dict[str, Any]
     }
 
 
-def status_json(config: StudyConfig, store: StudyStore, grammar) -> dict[str, Any]:
+def status_json(config: StudyConfig, store: StudyStore | None, grammar) -> dict[str, Any]:
     return summarise(config, store, grammar)
 
 
@@ -110,7 +111,7 @@ def _spread(values: list[int]) -> str:
     return f"{low}" if low == high else f"{low} to {high}"
 
 
-def status_text(config: StudyConfig, store: StudyStore, grammar) -> str:
+def status_text(config: StudyConfig, store: StudyStore | None, grammar) -> str:
     """The status as the researcher reads it."""
     summary = summarise(config, store, grammar)
     totals, people = summary["totals"], summary["participants"]
@@ -141,7 +142,7 @@ def status_text(config: StudyConfig, store: StudyStore, grammar) -> str:
     lines += [
         "",
         f"pairs: each held by {_spread([r['held'] for r in rows])} participant(s), "
-        f"answered {_spread([r['answered'] for r in rows])} time(s)",
+        f"answered {_spread([r['answered'] for r in rows])} time(s) (pair: answered/held)",
     ]
     lines += [
         "  " + "  ".join(f"{r['pair']:>3}: {r['answered']}/{r['held']}" for r in rows[i : i + 8])
