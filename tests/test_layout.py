@@ -371,6 +371,7 @@ DISTRIBUTIONS = {
     "yaml": "PyYAML",
     "PIL": "Pillow",
     "gymnasium_robotics": "gymnasium-robotics",
+    "tomli": "tomli",  # the study file's reader on Python 3.10 (3.11 has tomllib)
 }
 
 

@@ -236,6 +236,7 @@ def test_shipped_grammars_load_from_the_unpacked_wheel(wheel, tmp_path):
         "experiment",
         "fit",
         "label",
+        "study",
         "tasks",
         "teach",
     ]

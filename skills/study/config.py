@@ -18,10 +18,10 @@ from urllib.parse import urlsplit
 
 if sys.version_info >= (3, 11):
     import tomllib
-else:  # pragma: no cover - Python 3.10
+else:  # Python 3.10
     import tomli as tomllib
 
-from adverbs.skills.core.errors import SkillError
+from adverbs.skills.study.errors import StudyError, StudyFileError
 from adverbs.skills.study.toml_reader import TableReader, key_positions
 
 __all__ = [
@@ -46,21 +46,6 @@ PLATFORMS = {
 PREVIEW = "ASSIGNMENT_ID_NOT_AVAILABLE"
 CODE = re.compile(r"[A-Za-z0-9_-]{1,64}")
 PARAMETER = re.compile(r"[A-Za-z_][A-Za-z0-9_.-]{0,63}")
-
-
-class StudyError(SkillError):
-    """A study that cannot be run, served or exported as asked."""
-
-
-class StudyFileError(StudyError, ValueError):
-    """A study file that cannot be read: ``path``, 1-based ``line`` and ``column`` say where."""
-
-    def __init__(self, path: str | Path, line: int | None, column: int | None, message: str):
-        self.path, self.line, self.column, self.message = str(path), line, column, message
-        where = self.path
-        if line is not None:
-            where += f":{line}" + (f":{column}" if column is not None else "")
-        super().__init__(f"{where}: {message}")
 
 
 @dataclass(frozen=True)

@@ -28,6 +28,7 @@ import io
 import json
 import os
 import shutil
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -112,7 +113,8 @@ def _write(config: StudyConfig, store: StudyStore, task: Task, grammar, folder: 
     by_participant: dict[int, list] = {}
     for event in events:
         by_participant.setdefault(event["participant"], []).append(event)
-    files, firsts = [], {}
+    files: list[Path] = []
+    firsts: dict[int, tuple[Any, str]] = {}
     rows: list[dict[str, Any]] = []
     for row in participants:
         mine = by_participant.get(row["id"], [])
@@ -163,29 +165,33 @@ def _label_file(config, task, grammar, path: Path, code: str, events) -> None:
     session = _open(config, task, grammar, path, code)
     try:
         for event in events:
-            stamp = event["at"]
-            session.clock = lambda stamp=stamp: stamp
+            session.clock = _stamp(event["at"])
             item = Item(event["item_kind"], event["item_number"]) if event["item_kind"] else None
             seconds = event["seconds"]
             if event["kind"] == "answer" and item is not None:
                 _answer(config, task, grammar, session, item, event, event["id"] in standing)
             elif event["kind"] == "rejected" and item is not None:
-                where = {PRACTICE: {"practice": item.number}, CHECK: {"check": item.number}}
-                session.add_comment(
-                    REJECTED,
-                    item.number if item.kind in (PAIR, REPEAT) else None,
-                    phrase=event["phrase"],
-                    error=decoded(event["error"]),
-                    repeat=item.kind == REPEAT,
-                    seconds=seconds,
-                    **where.get(item.kind, {}),
-                )
+                fields: dict[str, Any] = {
+                    "phrase": event["phrase"],
+                    "error": decoded(event["error"]),
+                    "repeat": item.kind == REPEAT,
+                    "seconds": seconds,
+                }
+                if item.kind in (PRACTICE, CHECK):
+                    fields[item.kind] = item.number
+                number = item.number if item.kind in (PAIR, REPEAT) else None
+                session.add_comment(REJECTED, number, **fields)
             elif event["kind"] == "withdrawn":
                 target = answers.get(event["withdraws"])
                 if target is not None and target["item_kind"] in (PAIR, REPEAT):
                     session.undo()
     finally:
         session.close()
+
+
+def _stamp(at: str) -> Callable[[], str]:
+    """A clock that tells the time an event was given."""
+    return lambda: at
 
 
 def _answer(config, task, grammar, session: LabelSession, item: Item, event, stands: bool):
@@ -220,8 +226,7 @@ def _pooled(config, task, grammar, path: Path, firsts: dict) -> None:
     try:
         for number in sorted(firsts):
             event, code = firsts[number]
-            stamp = event["at"]
-            session.clock = lambda stamp=stamp: stamp
+            session.clock = _stamp(event["at"])
             tau, tau_prime = pictured(config, Item(PAIR, number), task.task_space)
             session.add_label(
                 number, tau, tau_prime, event["phrase"], who=code, seconds=event["seconds"]

@@ -132,7 +132,8 @@ class Guard:
             self.headers.append((b"x-frame-options", b"DENY"))
 
     def _refusal(self, scope: Scope) -> tuple[int, str] | None:
-        headers, size = {}, 0
+        headers: dict[str, str] = {}
+        size = 0
         for name, value in scope.get("headers", ()):
             headers.setdefault(name.decode("latin-1"), value.decode("latin-1"))
             size += len(name) + len(value) + 4

@@ -38,7 +38,8 @@ def draw_known_answers(
     labeller = task.make_labeller(0.0, np.random.default_rng([seed, 5]))
     largest = abs(grammar.parse(grammar.realise([3] + [0] * (len(grammar.axes) - 1))).raw[0])
     rng = np.random.default_rng([seed, 3])
-    drawn_practice, drawn_checks = [], []
+    drawn_practice: list[tuple] = []
+    drawn_checks: list[tuple] = []
     for _ in range(CANDIDATES):
         if len(drawn_practice) >= practice and len(drawn_checks) >= checks:
             break

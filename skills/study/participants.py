@@ -58,7 +58,7 @@ class Progress:
 
     row: sqlite3.Row
     order: list[int]
-    events: list[sqlite3.Row]
+    events: list[Any]  # sqlite3.Row or dict: each maps the events table's columns
     standing: list[Standing]
     item: Item | None
 

@@ -75,19 +75,20 @@ def draw_pictures(
         skill = task.make_skill()
         for done, name in enumerate(missing, start=1):
             digest, tau, tau_prime = wanted[name]
-            first, second = skill.execute(tau), skill.execute(tau_prime)
+            first, second = skill.execute(tau.tolist()), skill.execute(tau_prime.tolist())
             drawn = drawer.pair(first, second, digest, title=QUESTION)
-            summaries = [drawer.describe(first), drawer.describe(second)]
+            said = [drawer.describe(first), drawer.describe(second)]
             if drawn is not None:
                 write_bytes(folder / f"{digest}.png", drawn.read_bytes())
                 drawn.unlink()
-            write_text(folder / f"{digest}.json", json.dumps(summaries) + "\n")
+            write_text(folder / f"{digest}.json", json.dumps(said) + "\n")
             if progress is not None:
                 progress(done, len(missing))
         for leftover in work.iterdir():
             leftover.unlink()
         work.rmdir()
-    images, summaries = {}, {}
+    images: dict[str, bytes] = {}
+    summaries: dict[str, list[str]] = {}
     for name, (digest, _, _) in wanted.items():
         png = folder / f"{digest}.png"
         if png.exists():

@@ -29,7 +29,10 @@ def summarise(config: StudyConfig, store: StudyStore | None, grammar) -> dict[st
     by_participant: dict[int, list] = {}
     for event in events:
         by_participant.setdefault(event["participant"], []).append(event)
-    people, held, answered, labelled = [], {}, {}, {}
+    people: list[dict[str, Any]] = []
+    held: dict[int, int] = {}
+    answered: dict[int, int] = {}
+    labelled: dict[int, int] = {}
     for row in participants:
         mine = by_participant.get(row["id"], [])
         standing = standing_events(mine)

@@ -3,7 +3,7 @@
 :func:`key_positions` finds the line and column of every ``key = value`` of a TOML text (the
 standard library's reader keeps none), and :class:`TableReader` takes the values of one table,
 refusing a value of the wrong type or outside its range, and any key it did not take (naming
-the key meant when one is close), with :class:`~adverbs.skills.study.config.StudyFileError` at
+the key meant when one is close), with :class:`~adverbs.skills.study.errors.StudyFileError` at
 the key's line.
 """
 
@@ -13,6 +13,8 @@ import difflib
 import re
 from pathlib import Path
 from typing import Any
+
+from adverbs.skills.study.errors import StudyFileError
 
 __all__ = ["key_positions", "TableReader"]
 
@@ -26,7 +28,8 @@ def key_positions(text: str) -> dict[tuple[str, int, str], tuple[int, int]]:
     ``table`` is the dotted table name ("" at the top) and ``occurrence`` counts the tables of an
     array of tables (``[[checks.pair]]``) from 0. A table header itself is listed with key ""."""
     positions: dict[tuple[str, int, str], tuple[int, int]] = {}
-    table, occurrence, seen = "", 0, {}
+    table, occurrence = "", 0
+    seen: dict[str, int] = {}
     quote = None
     for number, line in enumerate(text.splitlines(), start=1):
         if quote is not None:
@@ -67,8 +70,6 @@ class TableReader:
     def fail(self, key: str, message: str):
         line, column = self.where(key)
         name = f"{self.table}.{key}" if self.table and key else key or f"[{self.table}]"
-        from adverbs.skills.study.config import StudyFileError
-
         raise StudyFileError(self.path, line, column, f"{name}: {message}")
 
     def take(self, key: str, kind: type | tuple, default: Any) -> Any:
