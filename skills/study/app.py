@@ -10,8 +10,9 @@ Pages (static files of the package; the script fills them from the calls):
 Calls of a participant's page (JSON; ``shown`` is the version of the page being answered, and a
 call about another is answered 409):
 
-- ``GET state``, ``GET picture``: what the page shows, and its picture (only the participant's
-  own, only the one shown now);
+- ``GET state``: what the page shows; ``GET picture/DIGEST?s=SIGNATURE``: a picture, at the
+  address the state gave this participant's page (signed for their link, so the address works
+  under no other link);
 - ``POST check {"text"}``: how the grammar reads a phrase being typed;
 - ``POST consent {"agree", "shown"}``, ``POST answer {"text", "shown"}``,
   ``POST same {"shown"}``, ``POST undo {"shown"}``.
@@ -192,9 +193,12 @@ def make_app(study: Study, secret: str) -> Starlette:
         return JSONResponse(await run_in_threadpool(study.state, token_of(request)))
 
     async def picture(request: Request) -> Response:
-        image = await run_in_threadpool(study.picture, token_of(request))
+        token, digest = token_of(request), request.path_params["digest"]
+        image = study.picture(token, digest, request.query_params.get("s", ""))
         return Response(
-            image, media_type="image/png", headers={"cache-control": "private, max-age=600"}
+            image,
+            media_type="image/png",
+            headers={"cache-control": "private, max-age=86400, immutable"},
         )
 
     async def preview_picture(request: Request) -> Response:
@@ -285,7 +289,7 @@ def make_app(study: Study, secret: str) -> Starlette:
         Route("/preview/picture", preview_picture, methods=["GET"]),
         Route("/p/{token}/", page, methods=["GET"]),
         Route("/p/{token}/state", state, methods=["GET"]),
-        Route("/p/{token}/picture", picture, methods=["GET"]),
+        Route("/p/{token}/picture/{digest}", picture, methods=["GET"]),
         Route("/p/{token}/{call}", call, methods=["POST"]),
         Route("/researcher/{secret}/", researcher, methods=["GET"]),
         Route("/researcher/{secret}/status.json", researcher_json, methods=["GET"]),

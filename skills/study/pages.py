@@ -8,6 +8,7 @@ page puts every text it is given into the page as text, never as markup.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import Any
 
 from adverbs.skills.human.label import QUESTION
@@ -26,8 +27,16 @@ INSTRUCTIONS = (
 )
 
 
-def page_state(config: StudyConfig, grammar, shelf: Shelf, progress, message: str = "") -> dict:
-    """The page of ``progress`` (a :class:`~adverbs.skills.study.participants.Progress`)."""
+def page_state(
+    config: StudyConfig,
+    grammar,
+    shelf: Shelf,
+    progress,
+    address: Callable[[str], str],
+    message: str = "",
+) -> dict:
+    """The page of ``progress`` (a :class:`~adverbs.skills.study.participants.Progress`);
+    ``address(digest)`` is the address of a picture for this participant."""
     row, item = progress.row, progress.item
     pairs_answered = sum(1 for s in progress.standing if s.item.kind == PAIR)
     state: dict[str, Any] = {
@@ -54,7 +63,7 @@ def page_state(config: StudyConfig, grammar, shelf: Shelf, progress, message: st
     name = item.picture
     state.update(
         screen="practice" if item.kind == PRACTICE else "pair",
-        picture=f"picture?v={row['version']}" if shelf.image(name) is not None else None,
+        picture=None if (digest := shelf.drawn(name)) is None else address(digest),
         summaries=shelf.summaries.get(name) if config.show_numbers else None,
     )
     if item.kind == PRACTICE:

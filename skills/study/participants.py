@@ -12,6 +12,9 @@ where it was.
 
 from __future__ import annotations
 
+import base64
+import hashlib
+import hmac
 import json
 import secrets
 import sqlite3
@@ -76,6 +79,8 @@ class Study:
 
     def __init__(self, config: StudyConfig, grammar, store: StudyStore, shelf: Shelf) -> None:
         self.config, self.grammar, self.store, self.shelf = config, grammar, store, shelf
+        # Kept with the store, so the pages' picture addresses outlive a restart.
+        self._key = hashlib.sha256(f"pictures {store.researcher_secret()}".encode()).digest()
 
     # Reading ------------------------------------------------------------------------------
 
@@ -102,15 +107,27 @@ class Study:
             return self._page(self._progress(db, token), message)
 
     def _page(self, progress: Progress, message: str = "") -> dict[str, Any]:
-        return page_state(self.config, self.grammar, self.shelf, progress, message)
+        token = progress.row["token"]
+        return page_state(
+            self.config,
+            self.grammar,
+            self.shelf,
+            progress,
+            lambda digest: f"picture/{digest}?s={self.signature(token, digest)}",
+            message,
+        )
 
-    def picture(self, token: str) -> bytes:
-        """The picture of the item on the participant's page (nobody else's)."""
-        with self.store.reading() as db:
-            progress = self._progress(db, token)
-        image = None if progress.item is None else self.shelf.image(progress.item.picture)
-        if image is None:
-            raise Refusal(404, "no picture is shown now")
+    def signature(self, token: str, digest: str) -> str:
+        """What binds a picture's address to one participant's link: their page is given it
+        with each pair, and no other link's address of that picture carries it."""
+        mac = hmac.new(self._key, f"{token} {digest}".encode(), hashlib.sha256).digest()
+        return base64.urlsafe_b64encode(mac[:18]).decode("ascii")
+
+    def picture(self, token: str, digest: str, signature: str) -> bytes:
+        """A picture given to this participant's page (found without the store)."""
+        image = self.shelf.images.get(digest)
+        if image is None or not hmac.compare_digest(signature, self.signature(token, digest)):
+            raise Refusal(404, "no such picture for this link")
         return image
 
     def preview_image(self) -> bytes | None:

@@ -33,14 +33,21 @@ PICTURES = "pictures"
 
 @dataclass(frozen=True)
 class Shelf:
-    """The drawn pictures by item picture name (:attr:`Item.picture`): PNG bytes and the two
-    executions' summaries."""
+    """The drawn pictures: each item picture name's (:attr:`Item.picture`) digest, the PNG
+    bytes by digest, and the two executions' summaries by name."""
 
+    digests: dict[str, str]
     images: dict[str, bytes]
     summaries: dict[str, list[str]]
 
     def image(self, name: str) -> bytes | None:
-        return self.images.get(name)
+        """The picture of an item picture name."""
+        return self.images.get(self.digests.get(name, ""))
+
+    def drawn(self, name: str) -> str | None:
+        """The digest of an item's picture, or ``None`` when it has none."""
+        digest = self.digests.get(name)
+        return digest if digest in self.images else None
 
 
 def _digest(task: Task, tau, tau_prime) -> str:
@@ -92,15 +99,17 @@ def draw_pictures(
     for name, (digest, _, _) in wanted.items():
         png = folder / f"{digest}.png"
         if png.exists():
-            images[name] = png.read_bytes()
+            images[digest] = png.read_bytes()
         summaries[name] = json.loads((folder / f"{digest}.json").read_text(encoding="utf-8"))
-    if len(images) < len(wanted) and not config.show_numbers:
+    digests = {name: digest for name, (digest, _, _) in wanted.items()}
+    undrawn = sum(1 for digest in digests.values() if digest not in images)
+    if undrawn and not config.show_numbers:
         raise StudyError(
-            f"{config.path}: {task.name} drew no picture for {len(wanted) - len(images)} of the "
+            f"{config.path}: {task.name} drew no picture for {undrawn} of the "
             f"study's pairs (see above), and show_numbers = false leaves nothing to judge by; "
             f"set show_numbers = true to show the executions in numbers"
         )
-    return Shelf(images, summaries)
+    return Shelf(digests, images, summaries)
 
 
 def _have(folder: Path, digest: str) -> bool:

@@ -79,6 +79,7 @@ def test_a_participant_walks_from_the_prolific_link_to_the_completion_code(
     expect(progress).to_have_text("practice")
     expect(page.locator("#practice-note")).to_contain_text("Practice 1 of 1")
     page.wait_for_function("document.querySelector('#picture').naturalWidth > 0")
+    shown = page.get_attribute("#picture", "src")
     expect(phrase).to_be_focused()
     page.keyboard.type("much fastr", delay=10)
     expect(page.locator("#error-echo mark")).to_have_text("fastr")
@@ -121,7 +122,8 @@ def test_a_participant_walks_from_the_prolific_link_to_the_completion_code(
     state = other.evaluate("fetch('state').then(r => r.json())")
     assert state["screen"] == "consent" and state["progress"]["answered"] == 0
     assert mine.split("/p/")[1].strip("/") not in str(state)
-    assert other.evaluate("fetch('picture').then(r => r.status)") == 404
+    # The first's picture address is signed for the first's link: under the second's, nothing.
+    assert other.evaluate("a => fetch(a).then(r => r.status)", shown) == 404
     # The first participant's platform id from the second's browser, in another session.
     other.goto(f"{server.url}?PROLIFIC_PID=5f00aa11&STUDY_ID=st1&SESSION_ID=se2")
     expect(other.locator("#entry-error")).to_contain_text("another session")

@@ -56,7 +56,7 @@ def test_a_participant_from_the_link_to_the_code_and_their_label_file(in_process
     assert state["screen"] == "consent" and "invited to a study" in state["consent"]
     state = s.call(page, "consent", agree=True, shown=state["shown"]).json()["state"]
     assert state["screen"] == "practice" and state["practice"] == {"number": 1, "of": 1}
-    picture = s.client.get(page + "picture")
+    picture = s.client.get(page + state["picture"])
     assert picture.headers["content-type"] == "image/png" and picture.content[:4] == b"\x89PNG"
 
     said = s.call(page, "answer", text="much fastr", shown=state["shown"]).json()
@@ -172,11 +172,15 @@ def test_a_link_reaches_its_own_participant_only(in_process):
     refused = s.client.post("/join", json={"query": prolific("alice", "another")})
     assert refused.status_code == 403 and "another session" in refused.json()["error"]
     assert s.join(prolific("alice")) == first
+    mine = state["picture"]
+    assert s.client.get(first + mine).status_code == 200
     for path in (
         "/p/" + "x" * 32 + "/state",
         "/p/" + "x" * 32 + "/",
         "/p/short/state",
-        "/p/" + "x" * 32 + "/picture",
+        "/p/" + "x" * 32 + "/" + mine,
+        second + mine,
+        second + mine.split("?")[0],
     ):
         answer = s.client.get(path)
         assert answer.status_code == 404 and "error" in answer.json(), path
