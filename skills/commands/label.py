@@ -99,8 +99,9 @@ def register_label(subparsers) -> None:
     label.add_argument(
         "--study",
         metavar="DIR",
-        help="with --web: a study server whose page asks each participant's "
-        "name and writes DIR/NAME.jsonl; it runs until Ctrl-C",
+        help="with --web: a page for several people at this machine, which asks each "
+        "participant's name and writes DIR/NAME.jsonl; it runs until Ctrl-C (for a study "
+        "that participants join from their own computers, see 'adverbs study')",
     )
     add_showing(label)
     label.set_defaults(func=run_label, parser=label)

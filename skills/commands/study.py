@@ -176,7 +176,8 @@ def run_serve(args) -> int:
         )
         _say(f"participants' link: {entry_link(config.platform, base)}")
         _say(f"researcher's view: {base}researcher/{secret}/")
-        _say(f"serving on http://{args.host}:{port}/ (Ctrl-C stops)")
+        shown = f"[{args.host}]" if ":" in args.host else args.host
+        _say(f"serving on http://{shown}:{port}/ (Ctrl-C stops)")
         serve(app, sock, config.limits, _note)
         participants, _, events = store.everything()
         answers = sum(1 for e in events if e["kind"] == "answer")
