@@ -78,7 +78,7 @@ def test_a_participant_walks_from_the_prolific_link_to_the_completion_code(
     )
     expect(progress).to_have_text("practice")
     expect(page.locator("#practice-note")).to_contain_text("Practice 1 of 1")
-    page.wait_for_function("document.querySelector('#picture').naturalWidth > 0")
+    page.wait_for_function("() => document.querySelector('#picture').naturalWidth > 0")
     shown = page.get_attribute("#picture", "src")
     expect(phrase).to_be_focused()
     page.keyboard.type("much fastr", delay=10)
@@ -106,7 +106,7 @@ def test_a_participant_walks_from_the_prolific_link_to_the_completion_code(
             break
         with page.expect_response(lambda response: response.url.endswith("/answer")):
             say(page, check)
-        page.wait_for_function("!document.body.hasAttribute('aria-busy')")
+        page.wait_for_function("() => !document.body.hasAttribute('aria-busy')")
     expect(page.locator("#done-title")).to_be_focused()
     expect(page.locator("#done-code")).to_have_text("DONE1234")
     link = page.get_attribute("#done-link", "href")
