@@ -66,9 +66,10 @@ def test_the_output_says_how_many_jobs_ran_and_where_the_cpu_went(tmp_path, caps
     run = json.loads((tmp_path / "results.json").read_text())["run"]
     assert run["jobs"] == 2
     parts = run["cpu_time_s_by_part"]
-    assert {"trial", "asg", "bo", "grounding"} <= set(parts)
+    assert {"trial", "asg", "bo", "grounding", "set-up"} == set(parts)
     assert all(seconds >= 0 for seconds in parts.values())
-    assert parts["asg"] + parts["bo"] + parts["grounding"] <= parts["trial"]
+    # the parts split the whole
+    assert sum(v for k, v in parts.items() if k != "trial") == pytest.approx(parts["trial"])
 
 
 def test_cpu_by_part_sums_the_trials_largest_first():

@@ -246,7 +246,7 @@ def _cpu_parts(cpu) -> dict[str, float]:
 
 def cpu_by_part(cpus: Sequence[dict[str, float]]) -> dict[str, float]:
     """The trials' CPU seconds summed by part (a method's searches, ``grounding``,
-    ``level model``, ``trial`` the whole), largest first."""
+    ``level model``, ``set-up``, ``trial`` the whole), largest first."""
     total: dict[str, float] = {}
     for cpu in cpus:
         for part, seconds in cpu.items():

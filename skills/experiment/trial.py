@@ -140,7 +140,8 @@ def run_trial(
     level fits its own on the pairs it draws, once, for every adverb method of the level.
 
     ``out["cpu_s"]`` holds the CPU seconds of each part (:class:`CpuClock`): every method's
-    searches, ``"grounding"`` (drawing and fitting the pairs), ``"level model"`` and
+    searches, ``"grounding"`` (drawing and fitting the pairs), ``"level model"``, ``"set-up"``
+    (the rest: the trial's draws, and in a worker's first trial the imports and the skill) and
     ``"trial"``, the whole. The numerical libraries run on one thread: the trials are what
     runs in parallel, and a BLAS pool of spinning threads per trial only costs CPU (an MLP
     grounding's fit takes several times as long with two) and can change a sum's last bits.
@@ -162,7 +163,9 @@ def run_trial(
             level_model,
             clock,
         )
-    out["cpu_s"] = clock.parts
+    parts = clock.parts
+    parts["set-up"] = max(0.0, parts["trial"] - sum(v for k, v in parts.items() if k != "trial"))
+    out["cpu_s"] = parts
     return out
 
 
