@@ -5,9 +5,10 @@
 Both runs must have the same task, seed and trials (so each trial has the same start and
 target in both). For every row (the adverb rows at every noise level), prints paper-episodes
 before and after (mean over the trials), their paired difference with the standard error of
-the per-trial differences, the converged fractions, and how many trials changed at all. A
-difference within about two standard errors of zero is what rerunning with other random
-draws gives; a row whose trials are all unchanged is bit-identical.
+the per-trial differences, the converged fractions, how many trials' paper-episodes changed
+and how many trials changed at all (their path of executions to the last bit). A difference
+within about two standard errors of zero is what rerunning with other random draws gives; a
+row with no trial changed at all is bit-identical.
 """
 
 from __future__ import annotations
@@ -44,7 +45,7 @@ def main() -> None:
     old, new = _rows(before), _rows(after)
     print(
         f"{'row':<22} {'before':>7} {'after':>7} {'after - before':>16} "
-        f"{'converged':>15} {'trials changed':>15}"
+        f"{'converged':>15} {'episodes changed':>17} {'trials changed':>15}"
     )
     for name in old:
         if name not in new:
@@ -56,9 +57,11 @@ def main() -> None:
         ca = np.mean([run["converged"] for run in old[name]])
         cb = np.mean([run["converged"] for run in new[name]])
         changed = sum(x != y for x, y in zip(old[name], new[name]))
+        moved = int(np.count_nonzero(diff))
         print(
             f"{name:<22} {a.mean():7.2f} {b.mean():7.2f} {diff.mean():+8.2f} ± {se:5.2f} "
-            f"{100 * ca:6.1f} → {100 * cb:5.1f} % {changed:>8} of {len(diff)}"
+            f"{100 * ca:6.1f} → {100 * cb:5.1f} % {moved:>10} of {len(diff)} "
+            f"{changed:>8} of {len(diff)}"
         )
 
 
