@@ -12,7 +12,8 @@ The names below are stable.
     A shipped grammar by name (``list_grammars()``) or a grammar file by path; ``extra`` are
     paths of further axis files read on top (their axes come after the grammar's own, so every
     old phrase keeps its vector on the old axes).
-``list_grammars()`` -> list of the shipped grammars' names.
+``list_grammars()`` -> list of str
+    The shipped grammars' names.
 :class:`Grammar`
     ``name``, ``axes``, ``poles``, ``verbs``, ``lexicon`` (entries with ``words``, ``category``,
     ``meaning``, ``source`` = (path, line), ``kind`` in adverb/degree/verb/conj/contrast/frame; a

@@ -15,8 +15,11 @@ from adverbs.errors import GrammarFileError
 from adverbs.grammar.files import Statement, read_grammar_file
 
 GRAMMAR_SUFFIX = ".ccg"
+"""The suffix of a grammar file; a shipped grammar's name is its file's name without it."""
 CORE_NAME = "core"
+"""The shipped grammar every skill grammar includes: degree words, joining words, fillers."""
 MAX_INCLUDE_DEPTH = 32
+"""Includes followed at most, one inside the other."""
 
 
 def shipped_directory():

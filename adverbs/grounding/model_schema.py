@@ -17,21 +17,29 @@ from adverbs.errors import ModelFileError
 __all__ = ["check_document", "training_arrays", "training_sha256"]
 
 FORMAT = "adverbs-grounding"
+"""The ``format`` a model file names."""
 VERSION = 2
+"""The version of the model file format written and read."""
 SINCE = "adverbs 0.2.0"
 """The release whose model files became JSON recipes."""
 
 MAX_FILE_BYTES = 16 * 2**20
+"""The largest model file read, in bytes."""
 MAX_PAIRS = 1000
+"""Labelled pairs a model file holds at most."""
 MAX_COORDINATES = 16
 """Task coordinates, and axes, at most. With these bounds the slowest named regressor (the MLP)
 refits a crafted file of 1000 pairs of 16 + 16 columns in about 10 s on one core;
 :data:`adverbs.grounding.regressors.MAX_REFIT_TUPLES` bounds the Gaussian process further."""
 MAX_TEXT = 4096
+"""Characters of one text value at most (a phrase, a name)."""
 MAX_PARAMS = 256
+"""Regressor parameters at most."""
 MAX_MAGNITUDE = 1e15
+"""The largest magnitude of a number in a model file."""
 
 REFIT = "refit it with 'adverbs fit TASK --labels LABELS --out MODEL'"
+"""How to replace a model file that cannot be read, as every refusal ends."""
 
 
 def training_sha256(X: np.ndarray, y: np.ndarray) -> str:

@@ -21,8 +21,11 @@ from typing import Any
 __all__ = ["BoundedJSONError", "Unreadable", "loads", "is_prefix", "MAX_DEPTH", "MAX_INT_DIGITS"]
 
 MAX_DEPTH = 16
+"""Nesting of arrays and objects at most."""
 MAX_INT_DIGITS = 20
+"""Digits of an integer at most."""
 MAX_NUMBER_CHARS = 64
+"""Characters of any number at most."""
 
 # A string (escapes included) or a bracket: counting brackets outside strings gives the depth.
 _TOKENS = re.compile(r'"(?:[^"\\]|\\.)*"|[\[\]{}]')

@@ -54,6 +54,9 @@ from adverbs.errors import CategorySyntaxError
 
 FORWARD, BACKWARD = "/", "\\"
 CONJ_FEATURE = "conj"
+#: The features of an adverb category: ``(S\S)[p]`` a positive form ("high", read after "too"),
+#: ``[d]`` a description whose meaning is its fix ("short"), ``[m]`` a degree word after its
+#: direction ("higher a bit").
 POSITIVE, DESCRIPTION, MODIFIED = "p", "d", "m"
 DESCRIPTION_CONJ, MIXED = "dconj", "dmix"
 

@@ -58,6 +58,7 @@ class Shift:
 
     @staticmethod
     def from_fractions(values) -> Shift:
+        """The shift of these exact values, over their least common denominator."""
         values = [Fraction(value) for value in values]
         denominator = 1
         for value in values:
@@ -66,10 +67,12 @@ class Shift:
 
     @property
     def raw(self) -> tuple[Fraction, ...]:
+        """The displacement on each axis, as exact fractions."""
         return tuple(Fraction(n, self.denominator) for n in self.numerators)
 
     @property
     def is_zero(self) -> bool:
+        """Whether the shift moves along no axis."""
         return not any(self.numerators)
 
     def __add__(self, other: Shift) -> Shift:

@@ -5,13 +5,12 @@ The pipeline of :meth:`Grammar.parse`:
 1. **Tokens** (:mod:`adverbs.parsing.tokens`). The longest match of the text's pieces against the
    lexicon's words, ignoring case and spacing; nothing is ever skipped. Fillers are dropped,
    and each word's categories are narrowed by the word after it (:mod:`adverbs.parsing.tagging`).
-2. **Derivation** (:mod:`adverbs.parsing.table`, :mod:`adverbs.parsing.driver`). The lexicon's
-categories are
-   closed under the combinators, which gives a context-free grammar whose nonterminals *are*
-   categories; lark builds its LALR(1) table with ``strict=True``, so a lexicon whose categories
-   would make the grammar ambiguous is refused at load time. The driver runs that table and
-   applies each rule's meaning on reduction: no tree is built on the hot path; the derivation of
-   a reading is rebuilt on demand through lark.
+2. **Derivation** (:mod:`adverbs.parsing.table`, :mod:`adverbs.parsing.driver`). The
+   lexicon's categories are closed under the combinators, which gives a context-free grammar
+   whose nonterminals *are* categories; lark builds its LALR(1) table with ``strict=True``, so
+   a lexicon whose categories would make the grammar ambiguous is refused at load time. The
+   driver runs that table and applies each rule's meaning on reduction: no tree is built on the
+   hot path; the derivation of a reading is rebuilt on demand through lark.
 3. **Meaning.** The root's displacement, exact; normalised only there.
 
 Plain ASCII text takes a shortcut for step 1 (lower case, split at spaces and commas); anything

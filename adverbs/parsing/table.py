@@ -47,6 +47,7 @@ from adverbs.parsing.tagging import Tagger
 
 END = "$END"
 MAX_CATEGORIES = 64
+"""Categories a lexicon, closed under the combinators, may have at most."""
 
 
 def combinations(categories, coordinable):

@@ -24,8 +24,11 @@ import re
 from adverbs.errors import EmptyPhraseError, PhraseTooLongError, UnexpectedWordError
 
 PIECES = re.compile(r"\w+|[^\w\s]")
+"""The pieces of a text: runs of word characters, and each other non-space character."""
 MAX_CHARACTERS = 10_000
+"""The longest phrase read, in characters."""
 MAX_TOKENS = 200
+"""The most pieces a phrase may have."""
 
 # Token kinds that are not lexicon entries.
 FILLER, FOREIGN, REFUSED, TRAILING, UNKNOWN = "filler", "foreign", "refused", "trailing", "unknown"

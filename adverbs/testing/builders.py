@@ -197,6 +197,7 @@ def render(verb, conjuncts, coordinators, ending="") -> str:
 
 
 def sum_raw(conjuncts: Sequence[Conjunct], axes: int) -> tuple[Fraction, ...]:
+    """The raw vector of conjuncts joined by "and": their vectors added, axis by axis."""
     total = [Fraction(0)] * axes
     for conjunct in conjuncts:
         for index, value in enumerate(conjunct.raw):
@@ -303,7 +304,8 @@ def build_description(
 
 
 def random_phrase(vocabulary: Vocabulary, rng, **options) -> GeneratedPhrase:
-    """One phrase drawn with a :class:`numpy.random.Generator` (same builder as :func:`phrases`)."""
+    """One phrase drawn with a :class:`numpy.random.Generator` (the builder of
+    :func:`adverbs.testing.phrases`)."""
     return build_phrase(
         vocabulary,
         lambda seq: seq[int(rng.integers(len(seq)))],

@@ -11,6 +11,7 @@ from adverbs.skills.ball_throw.skill import TASK_SPACE, BallThrowSkill, launch_v
 __all__ = ["TASK_SPACE", "BallThrowSkill", "launch_velocity", "ENV_ID", "register_env"]
 
 ENV_ID = "adverbs/BallThrow-v0"
+"""The Gymnasium id of the Ball-Throw environment."""
 
 
 def register_env() -> None:

@@ -4,14 +4,14 @@
 Algorithm 1 compares two executions ``τ`` (seen first) and ``τ'`` (seen second), with
 ``δτ = τ' - τ``, and gives each axis a level: 0 (nothing to say), 1 ("a little"), 2 (the bare
 adverb) or 3 ("much"). The thresholds grow with the first execution's coordinates: a late or
-high throw is judged less finely. For the time axis (``τ_0`` in [1, 4] s)
+high throw is judged less finely. For the time axis (``τ_0`` in [1, 4] s)::
 
     none  |δτ_0| <= 0.05 + 0.15 (4 - τ_0)
     much  |δτ_0| >  1.2  + 0.17 (4 - τ_0)
     bare  |δτ_0| >  0.6  + 0.15 (4 - τ_0)
     else  a little
 
-and for the height axis (``τ_1`` in [-15, 15] m)
+and for the height axis (``τ_1`` in [-15, 15] m)::
 
     none  |δτ_1| <= 0.5 + 0.15 (τ_1 + 15)
     much  |δτ_1| >  12  + 0.17 (τ_1 + 15)

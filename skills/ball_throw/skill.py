@@ -20,6 +20,7 @@ from adverbs.skills.core.protocols import Outcome, TaskSpace
 TASK_SPACE = TaskSpace(
     names=("t_goal", "y_goal"), low=(1.0, -15.0), high=(4.0, 15.0), units=("s", "m")
 )
+"""The Ball-Throw task space: the time (s) and height (m) at which the ball meets the wall."""
 
 
 def launch_velocity(tau: Sequence[float]) -> np.ndarray:

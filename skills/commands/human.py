@@ -1,22 +1,28 @@
 """The person-in-the-loop sub-commands: ``teach``, ``fit`` and ``agreement`` (``label`` is
 :mod:`adverbs.skills.commands.label`'s).
 
-``adverbs teach TASK [--model FILE] [--target V ...|--no-target] [--start V ...] [--seed S]
-[--out DIR] [--update posterior|asg|halving|projected] [--max-steps N] [--no-pictures]
-[--hide-numbers] [--web [--port N]]``
+``adverbs teach``
+    ``adverbs teach TASK [--model FILE] [--target V ...|--no-target] [--start V ...] [--seed S]
+    [--out DIR] [--update posterior|asg|halving|projected] [--max-steps N] [--no-pictures]
+    [--hide-numbers] [--web [--port N]]``
+
     Teach a skill in words (see :mod:`adverbs.skills.human.teach`); a session already in DIR is
     continued when the command repeats its settings and refused otherwise. Exit status 0 when
     the person said ``good`` or the target was reached, 1 when the session ended otherwise
     (``quit``, end of input, the step limit), 2 on a usage or file error, 130 on Ctrl-C.
 ``adverbs label ...``
     See :mod:`adverbs.skills.commands.label`.
-``adverbs fit TASK --labels FILE [--regressor NAME] [--seed S] --out MODEL [--force]``
+``adverbs fit``
+    ``adverbs fit TASK --labels FILE [--regressor NAME] [--seed S] --out MODEL [--force]``
+
     Fit a grounding on a label file and save it (see :mod:`adverbs.skills.human.fit`). MODEL must
     be missing or empty, or a model file and ``--force`` given; any other file (a label file,
     the labels themselves) is refused before anything is fitted. It says on stderr why there is
     no held-out score when there is none, and warns about an axis whose words move the skill
     the wrong way. Exit status 0, or 2 on a bad label file or option.
-``adverbs agreement TASK FILE [FILE ...] [--reference FILE] [--json | --csv]``
+``adverbs agreement``
+    ``adverbs agreement TASK FILE [FILE ...] [--reference FILE] [--json | --csv]``
+
     Compare label files of the same pairs, pair by pair (see
     :mod:`adverbs.skills.human.agreement`). Exit status 0, or 2 on a bad label file or option.
 """

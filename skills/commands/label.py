@@ -1,8 +1,10 @@
 """The ``label`` sub-command: labelled pairs from a person, in the terminal or on a web page.
 
-``adverbs label TASK --pairs N (--out FILE | --web --study DIR) [--seed S] [--who NAME]
-[--simulated [--noise X]] [--order shuffled|seed] [--repeat-every K] [--no-pictures]
-[--hide-numbers] [--web [--port N]] [--wait]``
+``adverbs label``
+    ``adverbs label TASK --pairs N (--out FILE | --web --study DIR) [--seed S] [--who NAME]
+    [--simulated [--noise X]] [--order shuffled|seed] [--repeat-every K] [--no-pictures]
+    [--hide-numbers] [--web [--port N]] [--wait]``
+
     Collect labelled pairs (see :mod:`adverbs.skills.human.label`), in the terminal or on a web
     page (:mod:`adverbs.skills.human.web`). FILE must be missing, empty or a label file; while
     another process writes it, the command is refused naming that process, or with ``--wait``

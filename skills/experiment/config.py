@@ -23,8 +23,8 @@ class ExperimentConfigError(SkillError, ValueError):
     """Settings that cannot be run together (the message says which)."""
 
 
-# Each method told phrases, by name, and the search it runs: an AdverbSearch update, the
-# posterior search, or the oracle (the floor, which knows the simulated person).
+#: Each method told phrases, by name, and the search it runs: an AdverbSearch update, the
+#: posterior search, or the oracle (the floor, which knows the simulated person).
 ADVERB_METHODS = {
     "asg": "asg",
     "asg-halving": "halving",
@@ -34,7 +34,9 @@ ADVERB_METHODS = {
 }
 FLOOR = "oracle"
 REWARD_METHODS = ("pi2cma", "cmaes", "cem", "bo")
+"""The methods told costs, not phrases."""
 METHODS = tuple(ADVERB_METHODS) + REWARD_METHODS
+"""Every method, by name, in the order of the table."""
 # The spawn key of each method's random streams, fixed so that adding a method changes no
 # other method's numbers.
 STREAMS = {
@@ -49,6 +51,7 @@ STREAMS = {
     "oracle": 8,
 }
 DEFAULT_NOISE = (0.0, 0.1, 0.2, 0.3)
+"""The label noise levels an experiment runs unless told otherwise."""
 LABELS = {
     "asg": "ASG (paper's update)",
     "asg-halving": "ASG, halving on sign flips",
@@ -60,6 +63,7 @@ LABELS = {
     "cem": "CEM",
     "bo": "Bayesian optimisation",
 }
+"""Each method's name in the table and the plots."""
 
 
 @dataclass(frozen=True)

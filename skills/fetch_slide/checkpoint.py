@@ -1,11 +1,12 @@
 """The checkpoint of a build: one JSON line per finished goal, so an interrupted build resumes.
 
-The first line is the build's header (its :class:`~adverbs.skills.fetch_slide.goal_search.
-BuildConfig`), each further line the record of one finished goal (:func:`~adverbs.skills.
-fetch_slide.goal_search.search_goal`), appended through :mod:`adverbs.skills.storage.journal` the
-moment the goal is done. The checkpoint is locked while a build appends to it, so a second
-build on it is refused naming the first; a file that is not a checkpoint (a label file, a
-model) is refused before anything in it is read or repaired.
+The first line is the build's header (its
+:class:`~adverbs.skills.fetch_slide.goal_search.BuildConfig`), each further line the record of
+one finished goal (:func:`~adverbs.skills.fetch_slide.goal_search.search_goal`), appended
+through :mod:`adverbs.skills.storage.journal` the moment the goal is done. The checkpoint is
+locked while a build appends to it, so a second build on it is refused naming the first; a file
+that is not a checkpoint (a label file, a model) is refused before anything in it is read or
+repaired.
 """
 
 from __future__ import annotations

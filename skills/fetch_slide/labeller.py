@@ -7,7 +7,7 @@ pictures put the robot at the bottom, so the worker's axes are the picture's
 (:func:`adverbs.skills.fetch_slide.table.picture_axes`): "higher" is away from the robot
 (world +x) and "right" is the robot's right (world -y).
 
-On each axis the worker gives a level by the size of the displacement it sees:
+On each axis the worker gives a level by the size of the displacement it sees::
 
     none      |d| <= 2 cm        (about the width of the puck's rim: too small to mention)
     a little  |d| <= 7 cm

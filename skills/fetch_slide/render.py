@@ -59,6 +59,7 @@ __all__ = [
 
 DPI = 100
 QUESTION = "How does the SECOND differ from the FIRST? (higher/lower, left/right)"
+"""The question a label picture asks in its title."""
 PANEL = (VIEW[0][1] - VIEW[0][0], VIEW[1][1] - VIEW[1][0])
 """Width and height of the view, in metres."""
 

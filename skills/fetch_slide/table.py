@@ -23,6 +23,7 @@ ROBOT_BASE_X = 0.42
 """Where the robot's base ends in world x (it stands below the table's near edge)."""
 
 PUCK_COLOUR = "#1f3a93"
+"""The colour of the puck in every Fetch Slide picture."""
 TARGET_COLOUR = "#d62728"
 TABLE_COLOUR = "#e3d4b8"
 STRIKE_COLOUR = "#4d4d4d"
@@ -320,6 +321,7 @@ LEGEND = {
     "strike": "strike path (the gripper)",
     "start": "the puck's start",
 }
+"""What each kind of mark drawn on the table is called in the legend."""
 
 
 def add_legend(fig, kinds: Sequence[str], columns: int = 2) -> None:

@@ -49,7 +49,8 @@ def _cell(share: dict, total: int) -> str:
 
 
 def format_agreement(report: dict) -> str:
-    """The report of :func:`agreement_report` as text, one block per file."""
+    """The report of :func:`~adverbs.skills.human.agreement.agreement_report` as text, one
+    block per file."""
     ref = report["reference"]
     lines = [
         f"{report['task']} (grammar {report['grammar']}), seed {report['seed']}; reference "

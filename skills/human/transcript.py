@@ -60,6 +60,7 @@ OLD_TRANSCRIPT = "transcript.json"
 FORMAT = "adverbs-teach-journal"
 VERSION = 2
 ENDED_WELL = ("good", "reached")
+"""The ends of a session that finish it: it is not continued."""
 COMPARED = (
     "task",
     "grammar",

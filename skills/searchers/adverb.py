@@ -18,7 +18,7 @@ Without a flip every ``s_i = 1`` and the step is the paper's.
 ``"projected"`` is ``"halving"`` that also reads the axes a phrase leaves out: a person who says
 only "a little faster" is content with the height, but a grounding fitted on thirty tuples,
 few of which name one axis alone, often moves the height as well. The step is projected onto
-the directions of the axes the phrase names,
+the directions of the axes the phrase names::
 
     d_i = (Λ(|l_i| e_i, τ) − Λ(−|l_i| e_i, τ)) / 2,
 
@@ -39,6 +39,7 @@ from adverbs.skills.searchers.told_phrases import PhraseSearch
 __all__ = ["AdverbSearch", "UPDATES"]
 
 UPDATES = ("asg", "halving", "projected")
+"""The updates an :class:`AdverbSearch` knows, by name."""
 
 
 class AdverbSearch(PhraseSearch):

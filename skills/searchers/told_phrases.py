@@ -20,7 +20,7 @@ class PhraseSearch:
     """Base of the searchers told phrases (``feedback = "phrase"``).
 
     A subclass sets ``self._tau`` (the next execution) and ``self.history`` in its
-    ``__init__`` and calls :meth:`_told` first in its ``tell``.
+    ``__init__`` and calls ``_told`` (which keeps the history) first in its ``tell``.
     """
 
     feedback = "phrase"

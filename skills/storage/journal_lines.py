@@ -50,6 +50,7 @@ __all__ = [
 ]
 
 COMMENT = "# "
+"""What begins a comment line of a journal."""
 
 # The characters that end a line for str.splitlines (beyond those JSON escapes itself), the
 # other C1 controls and DEL, and the bidirectional controls.

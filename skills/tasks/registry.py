@@ -51,7 +51,9 @@ SHIPPED = {
     "ball-throw": "adverbs.skills.ball_throw.task:make_task",
     "fetch-slide": "adverbs.skills.fetch_slide.task:make_task",
 }
+"""The tasks adverbs ships, by name, each with its factory's entry point."""
 ENTRY_POINT_GROUP = "adverbs.tasks"
+"""The entry-point group through which packages add tasks."""
 _NAME = re.compile(r"[A-Za-z0-9][A-Za-z0-9_.-]*")
 
 
@@ -133,6 +135,7 @@ def task_sources() -> dict[str, TaskSource]:
 
 
 def task_names() -> list[str]:
+    """The names of every task known: shipped, installed and registered."""
     return list(task_sources())
 
 
