@@ -1,4 +1,5 @@
-"""Make the pictures and figures the README shows, with the commands a user runs.
+"""Make the pictures and figures of the documentation (docs/pictures/) with the commands a user
+runs.
 
 Every picture comes from an ``adverbs`` command with a fixed seed (printed as it runs), so
 anyone can make them again and get the same pictures::

@@ -1,4 +1,4 @@
-"""Take the screenshot of the labelling page that the README shows.
+"""Take the screenshot of the labelling page that the documentation shows (docs/pictures/).
 
 Starts ``adverbs label ball-throw --web`` in a scratch folder (seed 0, participant P01), opens
 the page in headless Chromium (Debian's ``chromium``, driven by Playwright from the test extra),
@@ -6,7 +6,7 @@ types a phrase with the keyboard and saves the page once the grammar's reading i
 
     python examples/web_screenshot.py [--out docs/pictures/web-label.png]
 
-The PNG is kept with 128 colours, like the other pictures of the README.
+The PNG is kept with 128 colours, like the other pictures of the documentation.
 """
 
 from __future__ import annotations

@@ -59,8 +59,8 @@ def test_the_architecture_page_states_the_layers_the_layout_test_checks():
 def test_the_layer_table_check_sees_a_change():
     text = ARCHITECTURE.read_text(encoding="utf-8")
     assert len(table_rows(text)) == len(layers())
-    swapped = text.replace("`adverbs.parsing`", "`adverbs.grammar.x`", 1)
-    assert table_rows(swapped) != table_rows(text)
+    renamed = text.replace("| 13 | `adverbs.parsing` |", "| 13 | `adverbs.parse` |")
+    assert renamed != text and table_rows(renamed) != table_rows(text)
 
 
 LINK = re.compile(r"\]\((?P<target>[^)\s]+)\)")

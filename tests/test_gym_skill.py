@@ -1,9 +1,10 @@
 """A Gymnasium environment plus a parameterized policy is a Skill: Pendulum-v1 held at an angle.
 
-The README's recipe ("A Gymnasium environment as a skill") is this test's skill: the task
-parameter is the angle to hold the pendulum at, Θ(τ) gives a PD controller's set point and
-gains, and the outcome is the angle the pendulum settles at. Gravity pulls it past the set point
-(the controller has no gravity term), so the skill misses by a margin a search must make up.
+The recipe of docs/guide/own-skill.md ("A Gymnasium environment as a skill") is this test's
+skill: the task parameter is the angle to hold the pendulum at, Θ(τ) gives a PD controller's set
+point and gains, and the outcome is the angle the pendulum settles at. Gravity pulls it past the
+set point (the controller has no gravity term), so the skill misses by a margin a search must
+make up.
 """
 
 from __future__ import annotations

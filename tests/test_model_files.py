@@ -129,8 +129,9 @@ def test_the_file_is_the_documented_recipe(setting, saved):
 
 
 def test_fit_then_repl_apply_gives_the_steps_it_gave_before(tmp_path, cli):
-    """``label --simulated`` → ``fit`` → ``repl --model … :apply``, as in the README; the
-    steps are the ones the same commands printed when models were pickles."""
+    """``label --simulated`` → ``fit`` → ``repl --model … :apply``, as in
+    docs/guide/person-in-the-loop.md; the steps are the ones the same commands printed when
+    models were pickles."""
     labels, model = tmp_path / "simulated.jsonl", tmp_path / "simulated.model"
     assert (
         cli(

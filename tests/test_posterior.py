@@ -1,6 +1,6 @@
 """The posterior adverb search, its level model, the oracle and their behaviour users rely on.
 
-Seeds here (100 and up) are not those the README's figures use (0).
+Seeds here (100 and up) are not those the documentation's figures use (0).
 """
 
 from __future__ import annotations

@@ -80,11 +80,12 @@ def page_text(module: str, is_package: bool, modules: dict[str, bool]) -> str:
         "",
     ]
     if names:
-        lines += ["## Names", ""]
+        # The summaries are the docstrings' first paragraphs, reStructuredText like the rest.
+        lines += ["## Names", "", "```{eval-rst}"]
         lines += [
-            f"- {{py:obj}}`{name} <{target}>`{_summary(target)}" for name, target in names.items()
+            f"- :py:obj:`{name} <{target}>`{_summary(target)}" for name, target in names.items()
         ]
-        lines.append("")
+        lines += ["```", ""]
     children = [
         name
         for name in modules
