@@ -8,7 +8,8 @@ error as a terminal shows them. A line ``...`` of its own stands for any number 
 order in one ``bash`` (so ``echo $?`` and ``cd`` work as in a terminal) in a fresh temporary
 folder holding copies of the checkout's ``examples/`` and ``grammars/``, with the installed
 ``adverbs`` first on ``PATH``, standard input empty, and a home of its own. Later blocks of a
-page see the files that earlier ones made.
+page see the files that earlier ones made. Pages are independent of one another and run side
+by side, as many at a time as there are cores.
 
 A page that runs ``pip install`` gets a ``pip`` that installs into a folder of the page's own
 (without dependencies: the page's packages need only what this environment has), and that
@@ -27,6 +28,7 @@ import shutil
 import signal
 import subprocess
 import sys
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -259,12 +261,30 @@ def _show(lines: list[str]) -> str:
     return "\n".join(f"    {line}" for line in lines) or "    (nothing)"
 
 
+@pytest.fixture(scope="module")
+def page_runs(request, tmp_path_factory):
+    """The selected pages' runs, as many at a time as there are cores (pages are independent:
+    each has its own folder), so the test takes about its CPU time divided by the cores."""
+    selected = [
+        item.callspec.params["page"]
+        for item in request.session.items
+        if getattr(item, "originalname", None) == "test_transcript"
+    ]
+    pool = ThreadPoolExecutor(max_workers=max(1, min(len(selected), os.cpu_count() or 1)))
+    runs = {
+        page: pool.submit(run_page, page, commands_of(page), tmp_path_factory.mktemp("page"))
+        for page in selected
+    }
+    yield runs
+    pool.shutdown(wait=True, cancel_futures=True)
+
+
 @pytest.mark.parametrize(
     "page", transcript_pages(), ids=lambda page: str(page.relative_to(CHECKOUT))
 )
-def test_transcript(page, tmp_path):
+def test_transcript(page, page_runs):
     commands = commands_of(page)
-    outputs = run_page(page, commands, tmp_path)
+    outputs = page_runs[page].result()
     where = page.relative_to(CHECKOUT)
     for command, actual in zip(commands, outputs):
         expected = _clean([line for _, line in command.expected])
