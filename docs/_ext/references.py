@@ -31,13 +31,15 @@ def _target(node) -> str:
     return node.get("reftarget", "").lstrip("~.").strip()
 
 
-def _is_foreign(target: str) -> bool:
-    """Whether ``target`` names something of another library or of Python itself."""
+def _is_foreign(target: str, reftype: str) -> bool:
+    """Whether ``target`` names something of another library or of Python itself: a module, or
+    a name qualified by a module, outside this package (installed or not: ``dask.distributed``
+    is an optional extra), or a bare name that is a builtin or an importable module."""
     root = target.split(".")[0]
     root = ALIASES.get(root, root)
     if root == OWN or not root.isidentifier():
         return False
-    if hasattr(builtins, root):
+    if "." in target or reftype == "mod" or hasattr(builtins, root):
         return True
     try:
         return importlib.util.find_spec(root) is not None
@@ -110,7 +112,7 @@ def quiet_foreign(app, domain, node) -> bool | None:
     libraries' names and for the types of signatures and fields."""
     if domain is None or domain.name != "py":
         return None
-    if not _written_as_a_role(node) or _is_foreign(_target(node)):
+    if not _written_as_a_role(node) or _is_foreign(_target(node), node.get("reftype", "")):
         return True
     return None
 
