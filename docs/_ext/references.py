@@ -32,14 +32,15 @@ def _target(node) -> str:
 
 
 def _is_foreign(target: str, reftype: str) -> bool:
-    """Whether ``target`` names something of another library or of Python itself: a module, or
-    a name qualified by a module, outside this package (installed or not: ``dask.distributed``
-    is an optional extra), or a bare name that is a builtin or an importable module."""
+    """Whether ``target`` names something of another library or of Python itself: a builtin,
+    anything under an importable module, or a module outside this package that is not installed
+    (``dask.distributed`` of an optional extra; module names are lower case, so a relative
+    ``LabelSession.open`` is never taken for one)."""
     root = target.split(".")[0]
     root = ALIASES.get(root, root)
     if root == OWN or not root.isidentifier():
         return False
-    if "." in target or reftype == "mod" or hasattr(builtins, root):
+    if hasattr(builtins, root) or (root.islower() and ("." in target or reftype == "mod")):
         return True
     try:
         return importlib.util.find_spec(root) is not None
