@@ -225,6 +225,7 @@ def test_no_import_cycle(modules, imports):
 LAYERS = (
     ("adverbs.__main__",),
     ("adverbs.skills.commands",),
+    ("adverbs.skills.study",),
     ("adverbs.skills.experiment", "adverbs.skills.human"),
     ("BODIES",),
     ("adverbs.skills.searchers",),
@@ -370,6 +371,7 @@ DISTRIBUTIONS = {
     "yaml": "PyYAML",
     "PIL": "Pillow",
     "gymnasium_robotics": "gymnasium-robotics",
+    "tomli": "tomli",  # the study file's reader on Python 3.10 (3.11 has tomllib)
 }
 
 
