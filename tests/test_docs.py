@@ -59,7 +59,7 @@ def test_the_architecture_page_states_the_layers_the_layout_test_checks():
 def test_the_layer_table_check_sees_a_change():
     text = ARCHITECTURE.read_text(encoding="utf-8")
     assert len(table_rows(text)) == len(layers())
-    renamed = text.replace("| 13 | `adverbs.parsing` |", "| 13 | `adverbs.parse` |")
+    renamed = text.replace("| 1 | `adverbs.__main__` |", "| 1 | `adverbs.main` |")
     assert renamed != text and table_rows(renamed) != table_rows(text)
 
 
