@@ -55,6 +55,7 @@ from adverbs.skills.study.status import status_json, status_text
 __all__ = ["make_app", "LONGEST_BODY"]
 
 LONGEST_BODY = 16 * 1024
+"""The longest body of a call, in bytes; a longer one is refused with 413."""
 TOKEN = re.compile(r"[A-Za-z0-9_-]{20,64}")
 STATIC = {
     "entry.html": ("adverbs.skills.study", "text/html; charset=utf-8"),

@@ -35,6 +35,7 @@ __all__ = ["Guard", "Buckets", "json_error"]
 Scope = dict[str, Any]
 MTURK_ORIGINS = "https://www.mturk.com https://workersandbox.mturk.com"
 HEAD_BYTES = 16 * 1024
+"""The most bytes of a request's headers; more are refused with 431."""
 
 
 def policy(framed_by_mturk: bool) -> str:

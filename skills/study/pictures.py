@@ -33,8 +33,9 @@ PICTURES = "pictures"
 
 @dataclass(frozen=True)
 class Shelf:
-    """The drawn pictures: each item picture name's (:attr:`Item.picture`) digest, the PNG
-    bytes by digest, and the two executions' summaries by name."""
+    """The drawn pictures: each item picture name's
+    (:attr:`adverbs.skills.study.plan.Item.picture`) digest, the PNG bytes by digest, and the
+    two executions' summaries by name."""
 
     digests: dict[str, str]
     images: dict[str, bytes]

@@ -31,6 +31,7 @@ from adverbs.skills.study.guard import HEAD_BYTES
 __all__ = ["TimedH11Protocol", "serve", "allowed", "listen", "CONNECTIONS", "HEAD_BYTES"]
 
 CONNECTIONS = 2000
+"""Connections the server keeps open at most."""
 BACKLOG = 2048
 _LATE = b'{"error": "the request did not arrive in time"}'
 TIMED_OUT = (

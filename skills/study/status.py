@@ -104,6 +104,7 @@ def summarise(config: StudyConfig, store: StudyStore | None, grammar) -> dict[st
 
 
 def status_json(config: StudyConfig, store: StudyStore | None, grammar) -> dict[str, Any]:
+    """The study's progress as one JSON object, for ``adverbs study status --json``."""
     return summarise(config, store, grammar)
 
 
