@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 
 from adverbs.cli.main import build_parser, main
+from adverbs.skills.commands.backend import backend_from
 from adverbs.skills.core.search import run_search
 from adverbs.skills.experiment import METHODS, ExperimentConfig, run_experiment
 from adverbs.skills.experiment.config import ADVERB_METHODS, STREAMS
@@ -34,9 +35,13 @@ def test_the_cores_this_process_may_use(monkeypatch):
 def test_experiment_jobs_default_to_the_cores_and_build_skill_s_to_one(monkeypatch):
     monkeypatch.setattr("adverbs.skills.commands.backend.available_cores", lambda: 5)
     parser = build_parser()
-    assert parser.parse_args(["experiment", "ball-throw"]).jobs == 5
-    assert parser.parse_args(["experiment", "ball-throw", "--jobs", "1"]).jobs == 1
-    assert parser.parse_args(["build-skill", "fetch-slide"]).jobs == 1
+
+    def jobs(*argv):
+        return backend_from(parser.parse_args(list(argv))).jobs
+
+    assert jobs("experiment", "ball-throw") == 5
+    assert jobs("experiment", "ball-throw", "--jobs", "1") == 1
+    assert jobs("build-skill", "fetch-slide") == 1
 
 
 def test_the_output_says_how_many_jobs_ran_and_where_the_cpu_went(tmp_path, capsys, monkeypatch):

@@ -16,11 +16,12 @@ def add_backend_options(
 ) -> None:
     """``--jobs``, ``--backend`` and ``--scheduler`` for a command whose jobs are ``what``;
     ``--jobs`` defaults to 1, or with ``all_cores`` to the cores this process may use."""
-    default = f"the {available_cores()} core(s) this process may use" if all_cores else "1"
+    default = "the cores this process may use" if all_cores else "1"
     parser.add_argument(
         "--jobs",
         type=positive_int,
-        default=available_cores() if all_cores else 1,
+        # None stands for the cores, counted when the command runs (backend_from)
+        default=None if all_cores else 1,
         help=f"{what} run in parallel: joblib processes, or the workers of the "
         f"local Dask cluster with --backend dask (default: {default})",
     )
@@ -41,6 +42,7 @@ def add_backend_options(
 
 def backend_from(args: argparse.Namespace) -> Backend:
     """The :class:`Backend` the options of :func:`add_backend_options` name, checked."""
-    backend = Backend(args.backend, args.jobs, args.scheduler)
+    jobs = available_cores() if args.jobs is None else args.jobs
+    backend = Backend(args.backend, jobs, args.scheduler)
     backend.check()
     return backend

@@ -164,7 +164,7 @@ def run_experiment_command(args: argparse.Namespace) -> int:
         regressor=args.regressor,
         noise=tuple(args.noise) if args.noise else DEFAULT_NOISE,
         methods=tuple(args.methods) if args.methods else METHODS,
-        jobs=args.jobs,
+        jobs=backend.jobs,
         labels=args.labels,
         model=args.model,
         backend=backend.kind,
