@@ -48,6 +48,7 @@ Combinators on categories, plain functions returning the result category or ``No
 
 from __future__ import annotations
 
+from collections.abc import Container
 from dataclasses import dataclass
 
 from adverbs.errors import CategorySyntaxError
@@ -76,6 +77,8 @@ class Category:
     """Base of :class:`Atom` and :class:`Functor`."""
 
     __slots__ = ()
+    # Declared here, stored by each subclass's slots: every category has a feature of its own.
+    feature: str | None
 
     @staticmethod
     def parse(text: str) -> Category:
@@ -202,7 +205,9 @@ def backward(left: Category, right: Category) -> Category | None:
     return _takes(right, left)
 
 
-def coordinate(left: Category, right: Category, coordinable) -> Category | None:
+def coordinate(
+    left: Category, right: Category, coordinable: Container[Category]
+) -> Category | None:
     """Coordination ``X conj X => X[conj]``; ``left`` may already be a coordination.
 
     Commands join commands into ``X[conj]``, descriptions join descriptions into ``X[dconj]``,
@@ -222,7 +227,7 @@ def coordinate(left: Category, right: Category, coordinable) -> Category | None:
     return None
 
 
-def contrast(left: Category, right: Category, coordinable) -> Category | None:
+def contrast(left: Category, right: Category, coordinable: Container[Category]) -> Category | None:
     """Contrast ``X  not  Y  =>  X[m]`` for a single command ``X`` and a plain adverb ``Y``."""
     plain = left.plain
     if plain in coordinable and right == plain and left.feature in COMMANDS:

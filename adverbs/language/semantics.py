@@ -100,7 +100,10 @@ class Shift:
             for a, b in zip(self.numerators, other.numerators)
             if a or b
         }
-        return len(ratios) == 1 and None not in ratios and next(iter(ratios)) < 0
+        if len(ratios) != 1:
+            return False
+        (ratio,) = ratios
+        return ratio is not None and ratio < 0
 
 
 @dataclass(frozen=True, slots=True)
