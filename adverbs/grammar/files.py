@@ -27,6 +27,7 @@ the file, line, column and what was expected.
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from dataclasses import dataclass
 from fractions import Fraction
 from pathlib import Path
@@ -102,7 +103,7 @@ class Statement:
         return (self.path, self.line)
 
 
-def _readable(expected) -> tuple[str, ...]:
+def _readable(expected: Iterable[str]) -> tuple[str, ...]:
     names = []
     for name in sorted(expected):
         if name.startswith("__ANON"):
@@ -142,9 +143,8 @@ def _file_error(error: UnexpectedInput, text: str, path: str) -> GrammarFileErro
     line, column = getattr(error, "line", 0), getattr(error, "column", 0)
     if isinstance(error, UnexpectedCharacters):
         expected = _readable(error.allowed or ())
-        found = (
-            repr(text[error.pos_in_stream]) if error.pos_in_stream < len(text) else "end of file"
-        )
+        at = error.pos_in_stream
+        found = repr(text[at]) if at is not None and at < len(text) else "end of file"
         message = f"unexpected character {found}"
     elif isinstance(error, UnexpectedToken):
         expected = _readable(error.expected)
@@ -173,48 +173,72 @@ def _file_error(error: UnexpectedInput, text: str, path: str) -> GrammarFileErro
     return GrammarFileError(message, path, line, column, expected)
 
 
-def _phrase(node: Tree) -> tuple[str, int, int]:
-    token: Token = node.children[0]
+def _leaf(child: Token | Tree[Token]) -> Token:
+    """A token of the meta-grammar's tree where the meta-grammar puts one."""
+    assert isinstance(child, Token), child
+    return child
+
+
+def _branch(child: Token | Tree[Token] | None) -> Tree[Token]:
+    """A subtree of the meta-grammar's tree where the meta-grammar puts one."""
+    assert isinstance(child, Tree), child
+    return child
+
+
+def _position(token: Token) -> tuple[int, int]:
+    # lark's lexer gives every token it makes a line and a column (its type allows None only
+    # for tokens made by hand).
+    assert token.line is not None and token.column is not None, token
+    return token.line, token.column
+
+
+def _phrase(node: Token | Tree[Token]) -> tuple[str, int, int]:
+    token = _leaf(_branch(node).children[0])
     text = token[1:-1] if token.type == "STRING" else str(token)
-    return text, token.line, token.column
+    return (text, *_position(token))
 
 
-def _category(token: Token, path: str) -> Category:
+def _category(child: Token | Tree[Token], path: str) -> Category:
+    token = _leaf(child)
     try:
         return Category.parse(str(token))
     except CategorySyntaxError as error:
+        line, column = _position(token)
         raise GrammarFileError(
-            error.message, path, token.line, token.column + error.offset, (error.expected,)
+            error.message, path, line, column + error.offset, (error.expected,)
         ) from None
 
 
-def _number(token: Token, path: str) -> Fraction:
+def _number(child: Token | Tree[Token], path: str) -> Fraction:
+    token = _leaf(child)
     try:
         return Fraction(str(token))
     except (ValueError, ZeroDivisionError):
         raise GrammarFileError(
-            f"{str(token)!r} is not a number", path, token.line, token.column, ("a number",)
+            f"{str(token)!r} is not a number", path, *_position(token), ("a number",)
         ) from None
 
 
-def _first_position(node) -> tuple[int, int]:
-    for item in node.iter_subtrees_topdown() if isinstance(node, Tree) else ():
+def _first_position(node: Tree[Token]) -> tuple[int, int]:
+    for item in node.iter_subtrees_topdown():
         for child in item.children:
             if isinstance(child, Token):
-                return child.line, child.column
+                return _position(child)
     return 0, 0
 
 
-def _statement(node: Tree, path: str) -> Statement:
-    kind = node.data
-    children = [child for child in node.children]
+def _statement(node: Token | Tree[Token], path: str) -> Statement:
+    node = _branch(node)
+    kind = str(node.data)
+    children = node.children
     line, column = _first_position(node)
+    values: tuple[object, ...]
     if kind in ("grammar", "include"):
         values = (str(children[0]),)
-        line, column = children[0].line, children[0].column
+        line, column = _position(_leaf(children[0]))
     elif kind == "axis":
         values = (str(children[0]), _phrase(children[1])[0], _phrase(children[2])[0])
-        line, column = children[0].line, children[0].column
+        line, column = _position(_leaf(children[0]))
     elif kind in ("start_categories", "coordinate"):
         values = tuple(_category(token, path) for token in children)
     elif kind in ("trailing", "filler"):
@@ -225,20 +249,19 @@ def _statement(node: Tree, path: str) -> Statement:
         phrases = tuple(_phrase(child) for child in children[:-2])
         category = _category(children[-2], path)
         terms = []
-        for term in children[-1].children:
-            name, number = term.children
+        for term in _branch(children[-1]).children:
+            name, number = _branch(term).children
             terms.append(
                 (
                     str(name),
                     None if number is None else _number(number, path),
-                    name.line,
-                    name.column,
+                    *_position(_leaf(name)),
                 )
             )
         values = (tuple(text for text, _, _ in phrases), category, tuple(terms))
         line, column = phrases[0][1], phrases[0][2]
         if kind == "override":
-            kind, values = "entry", values + (True,)
+            kind, values = "entry", (*values, True)
         else:
-            values = values + (False,)
+            values = (*values, False)
     return Statement(kind, values, path, line, column)
