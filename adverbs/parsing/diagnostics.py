@@ -245,12 +245,13 @@ class Diagnosis:
 
     def syntax(self, text: str, tokens) -> PhraseError:
         """The error for tokens that do not parse."""
-        best = None
+        best: tuple[int, list[int]] | None = None
         for prefer_right in (False, True):
             terminals = self.grammar._terminals(tokens, prefer_right=prefer_right)
             position, accepted = self.table.expected(terminals)
             if best is None or position > best[0]:
                 best = (position, accepted)
+        assert best is not None
         position, accepted = best
         expected = self.describe(accepted)
         if position >= len(tokens):

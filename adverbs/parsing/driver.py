@@ -35,6 +35,11 @@ OP_CONTRAST = 8  # command, "not", its opposite   =>  the command
 OP_SECOND = 9  # frame, description             =>  the description
 OP_SELECT = 16  # OP_SELECT + k: the k-th of a token's values (one per category)
 
+Term = tuple[int, int, tuple[tuple[int, int], ...]]
+"""``(numerator, denominator, ((axis, amount), ...))``: a scaled lexical adverb."""
+Terms = Term | list[Term]
+"""A term, or the terms of a coordination or a modified skill."""
+
 FAILED = -1
 """The position :func:`drive` gives for meanings that do not go together ("higher, not left")."""
 
@@ -46,7 +51,7 @@ class Restated:
 
     __slots__ = ("described", "commanded")
 
-    def __init__(self, described, commanded):
+    def __init__(self, described: Terms, commanded: Terms) -> None:
         self.described, self.commanded = described, commanded
 
 
@@ -63,17 +68,18 @@ def working_meaning(meaning):
     return None
 
 
-def total(value, axis_count: int) -> Shift | None:
+def total(value: Terms | Restated | None, axis_count: int) -> Shift | None:
     """The displacement of a driver value: a term, a list of terms, or ``None``."""
     if value is None:
         return None
-    if value.__class__ is Restated:
-        described, commanded = (
-            total(value.described, axis_count),
-            total(value.commanded, axis_count),
-        )
-        return Restatement(described, commanded).shift
-    terms = (value,) if value.__class__ is tuple else value
+    if isinstance(value, Restated):
+        described = _sum(value.described, axis_count)
+        return Restatement(described, _sum(value.commanded, axis_count)).shift
+    return _sum(value, axis_count)
+
+
+def _sum(value: Terms, axis_count: int) -> Shift:
+    terms = [value] if isinstance(value, tuple) else value
     denominator = 1
     for _, den, _ in terms:
         if denominator % den:
@@ -89,16 +95,16 @@ def total(value, axis_count: int) -> Shift | None:
     return Shift(tuple(numerators), denominator)
 
 
-def _signs(value) -> dict[int, int]:
+def _signs(value: Terms) -> dict[int, int]:
     """The sign of a term or term list on each axis it moves."""
     signs: dict[int, int] = {}
-    sums: dict[int, object] = {}
-    for num, den, amounts in (value,) if value.__class__ is tuple else value:
+    sums: dict[int, Fraction] = {}
+    for num, den, amounts in [value] if isinstance(value, tuple) else value:
         for axis, amount in amounts:
             sums[axis] = sums.get(axis, 0) + Fraction(num * amount, den)
-    for axis, amount in sums.items():
-        if amount:
-            signs[axis] = 1 if amount > 0 else -1
+    for axis, summed in sums.items():
+        if summed:
+            signs[axis] = 1 if summed > 0 else -1
     return signs
 
 

@@ -35,7 +35,7 @@ from adverbs.errors import AdverbError, CancelledPhraseError, ContradictionError
 from adverbs.grammar.lexicon import Lexicon
 from adverbs.language.categories import ADVERB, CONJ, CONTRAST, S
 from adverbs.language.derivation import Derivation, describe_meaning
-from adverbs.language.semantics import SCALE_OF_MAXIMUM, MeaningError, Shift, normalize
+from adverbs.language.semantics import SCALE_OF_MAXIMUM, MeaningError, Scale, Shift, normalize
 from adverbs.parsing.diagnostics import Diagnosis
 from adverbs.parsing.driver import FAILED, drive, total, working_meaning
 from adverbs.parsing.table import ParseTable
@@ -66,8 +66,8 @@ class Reading:
         self.grammar = grammar
         self.phrase = phrase
         self.shift = shift
-        self._raw = None
-        self._derivation = None
+        self._raw: tuple[Fraction, ...] | None = None
+        self._derivation: Derivation | None = None
 
     @property
     def raw(self) -> tuple[Fraction, ...]:
@@ -333,6 +333,7 @@ class Grammar:
         for entry in self.lexicon:
             if (
                 entry.kind == "degree"
+                and isinstance(entry.meaning, Scale)
                 and entry.meaning.value == value
                 and entry.category == ADVERB / ADVERB
             ):

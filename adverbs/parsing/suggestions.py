@@ -7,6 +7,8 @@ degree words of different sizes) are not suggested at all (see :mod:`adverbs.par
 
 from __future__ import annotations
 
+from fractions import Fraction
+
 from adverbs.grammar.lexicon import is_scale_category
 from adverbs.language.categories import (
     CONJ,
@@ -86,7 +88,8 @@ def signature(entries):
 
 def agree(candidates) -> bool:
     """Whether candidate entries all mean the same way: one sign per axis, one degree size."""
-    signs, scales = {}, set()
+    signs: dict[int, set[bool]] = {}
+    scales: set[Fraction] = set()
     for entries in candidates:
         own_signs, own_scales = signature(entries)
         for axis, values in own_signs.items():

@@ -26,6 +26,7 @@ from itertools import product
 from lark import Lark, Transformer
 from lark import Token as LarkToken
 from lark.exceptions import GrammarError, UnexpectedInput, UnexpectedToken
+from lark.grammar import Rule
 from lark.lexer import Lexer
 
 from adverbs.errors import GrammarFileError
@@ -144,7 +145,7 @@ def _driver_op(production: Production, children: tuple) -> int:
         return driver.OP_CONTRAST
     if combinator is FRAMING:
         return driver.OP_SECOND
-    raise ValueError(f"no driver operation for {combinator.name}")
+    raise ValueError(f"no driver operation for {combinator}")
 
 
 class ParseTable:
@@ -217,7 +218,9 @@ class ParseTable:
         terminals = self.terminal_names + [END]
         self.terminal_id = {name: index for index, name in enumerate(terminals)}
         self.end_terminal = self.terminal_id[END]
-        rules, rule_index, rows = [], {}, {}
+        rules: list[Rule] = []
+        rule_index: dict[Rule, int] = {}
+        by_state: dict[int, dict[str, int]] = {}
         for state, moves in table.states.items():
             row = {}
             for symbol, (action, argument) in moves.items():
@@ -228,8 +231,8 @@ class ParseTable:
                     rule_index[argument] = len(rules)
                     rules.append(argument)
                 row[str(symbol)] = ~rule_index[argument]
-            rows[state] = row
-        rows = [rows[state] for state in range(len(rows))]
+            by_state[state] = row
+        rows = [by_state[state] for state in range(len(by_state))]
         origins = sorted({str(rule.origin.name) for rule in rules})
         origin_id = {name: index for index, name in enumerate(origins)}
         self.start_state = table.start_states["start"]

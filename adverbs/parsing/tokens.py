@@ -120,7 +120,8 @@ def segment_covering(trie: dict, pieces: list[str]) -> tuple[list, list[int]]:
     + "high"); among equally good cuts, the longest entry first. Where the longest match covers
     everything, this is the longest match."""
     count = len(pieces)
-    best = [(0, count)] * (count + 1)  # from each piece: (pieces left uncovered, end of its token)
+    # From each piece: (pieces left uncovered, end of its token, its entry).
+    best: list[tuple[int, int, object]] = [(0, count, None)] * (count + 1)
     for start in range(count - 1, -1, -1):
         choice = (best[start + 1][0] + 1, -(start + 1), None)
         node, children, end = None, trie, start
