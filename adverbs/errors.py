@@ -6,6 +6,8 @@ any other exception escape.
 
 from __future__ import annotations
 
+import os
+
 
 class AdverbError(Exception):
     """Base of every error of the toolkit."""
@@ -138,7 +140,7 @@ class ModelFileError(GroundingError):
 
     def __init__(
         self,
-        path: str,
+        path: str | os.PathLike[str],
         message: str,
         key: str | None = None,
         line: int | None = None,

@@ -120,7 +120,7 @@ def check_recipe(
     # Fitted for this grammar: refused now, not at the first step.
     recorded = tuple(document["axes"])
     if grammar is not None or axes is not None:
-        expected = tuple(grammar.axes if grammar is not None else axes)
+        expected = tuple(grammar.axes) if grammar is not None else tuple(axes or ())
         name = getattr(grammar, "name", None)
         other_grammar = None not in (name, document["grammar"]) and name != document["grammar"]
         if expected != recorded or other_grammar:
