@@ -80,9 +80,13 @@ class Report:
         return dict(sorted(groups.items(), key=lambda item: (-len(item[1]), item[0])))
 
 
-def read_lines(path: Path, axes: int) -> list[tuple[int, str, object]]:
+Expectation = tuple[Fraction, ...] | str
+"""A raw vector, or :data:`REFUSED`."""
+
+
+def read_lines(path: Path, axes: int) -> list[tuple[int, str, Expectation | None]]:
     """``(line number, phrase, expectation)`` for each phrase of a coverage file."""
-    found = []
+    found: list[tuple[int, str, Expectation | None]] = []
     text = path.read_text(encoding="utf-8")
     for number, line in enumerate(text.splitlines(), start=1):
         if not line.strip() or line.lstrip().startswith("#"):
@@ -94,7 +98,7 @@ def read_lines(path: Path, axes: int) -> list[tuple[int, str, object]]:
     return found
 
 
-def _expectation(text: str, axes: int, path: Path, number: int):
+def _expectation(text: str, axes: int, path: Path, number: int) -> Expectation:
     if text.upper() == REFUSED:
         return REFUSED
     try:
@@ -166,6 +170,7 @@ def format_report(report: Report) -> str:
         lines.append("rejections by error type:")
         for kind, group in report.rejections.items():
             example = group[0]
+            assert example.error is not None  # a rejection is a line with an error
             lines.append(
                 f"  {kind:24} {len(group):5}   e.g. line {example.number} {example.phrase!r} "
                 f"(column {example.error.column})"
@@ -192,7 +197,7 @@ def report_to_json(report: Report) -> dict:
                 "column": line.error.column,
             }
         else:
-            item["raw"] = [json_number(v) for v in line.raw]
+            item["raw"] = [json_number(v) for v in line.raw or ()]
             item["meaning"] = line.meaning
         return item
 

@@ -143,6 +143,7 @@ def _scalar_end(text: str, at: int) -> int | None:
         if whole:
             return whole.end()
         start = _STRING_START.match(text, at)
+        assert start is not None  # it matches the opening quote
         return len(text) if start.end() == len(text) else None
     for literal in _LITERALS:
         if text.startswith(literal, at):
@@ -150,7 +151,9 @@ def _scalar_end(text: str, at: int) -> int | None:
         if len(text) - at < len(literal) and literal.startswith(text[at:]):
             return len(text)
     if text[at] in "-0123456789":
-        if _NUMBER_START.match(text, at).end() == len(text):
+        number_start = _NUMBER_START.match(text, at)
+        assert number_start is not None  # it matches the empty string
+        if number_start.end() == len(text):
             return len(text)
         whole = _NUMBER.match(text, at)
         return whole.end() if whole else None

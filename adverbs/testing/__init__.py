@@ -30,8 +30,10 @@ from __future__ import annotations
 
 try:
     from hypothesis import strategies as st
+
+    HAVE_HYPOTHESIS = True
 except ImportError:  # the phrase builder below works without it; the strategies do not
-    st = None
+    HAVE_HYPOTHESIS = False
 
 from adverbs.language.categories import MODIFIED
 from adverbs.testing.builders import (
@@ -50,7 +52,7 @@ from adverbs.testing.builders import (
 
 
 def _require_hypothesis() -> None:
-    if st is None:
+    if not HAVE_HYPOTHESIS:
         raise ImportError(
             "the strategies of adverbs.testing need hypothesis (pip install 'adverbs[test]')"
         )

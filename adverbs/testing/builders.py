@@ -9,6 +9,7 @@ from __future__ import annotations
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from fractions import Fraction
+from typing import Protocol, TypeVar
 
 from adverbs.language.categories import (
     ADVERB,
@@ -204,7 +205,15 @@ def sum_raw(conjuncts: Sequence[Conjunct], axes: int) -> tuple[Fraction, ...]:
     return tuple(total)
 
 
-Choose = Callable[[Sequence], object]
+Option = TypeVar("Option")
+
+
+class Choose(Protocol):
+    """Picks one of ``options`` (a hypothesis draw, or a seeded generator's choice)."""
+
+    def __call__(self, options: Sequence[Option], /) -> Option: ...
+
+
 Integer = Callable[[int, int], int]
 
 
@@ -240,7 +249,7 @@ def _conjunct(
         factor *= flip[1]
     else:
         adverb, shift = choose(vocabulary.adverbs)
-    posts = []
+    posts: list[tuple[str, Fraction]] = []
     if after and not describe and vocabulary.post_degrees and integer(0, 3) == 0:
         posts = [choose(vocabulary.post_degrees)]
         factor *= posts[0][1]
@@ -271,7 +280,7 @@ def build_phrase(
         for _ in range(integer(1, max_conjuncts))
     ]
     coordinators = tuple(choose(vocabulary.coordinators) for _ in conjuncts[1:])
-    verb = None
+    verb: str | None = None
     if verbs and vocabulary.verbs and integer(0, 1):
         verb = choose(vocabulary.verbs)
     ending = ""
