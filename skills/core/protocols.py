@@ -21,6 +21,7 @@ from dataclasses import dataclass, field
 from typing import Any, Protocol, runtime_checkable
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from adverbs.skills.core.errors import SkillError
 
@@ -70,7 +71,7 @@ class TaskSpace:
     def span(self) -> np.ndarray:
         return self.upper - self.lower
 
-    def contains(self, tau: Sequence[float], atol: float = 1e-9) -> bool:
+    def contains(self, tau: ArrayLike, atol: float = 1e-9) -> bool:
         tau = np.asarray(tau, dtype=float)
         return (
             tau.shape == (self.dim,)
@@ -78,7 +79,7 @@ class TaskSpace:
             and bool(np.all(tau >= self.lower - atol) and np.all(tau <= self.upper + atol))
         )
 
-    def check(self, tau: Sequence[float]) -> np.ndarray:
+    def check(self, tau: ArrayLike) -> np.ndarray:
         """Return ``tau`` as a float array, or raise :class:`TaskParameterError` saying why not."""
         arr = np.asarray(tau, dtype=float)
         if arr.shape != (self.dim,):
@@ -90,7 +91,7 @@ class TaskSpace:
                 raise TaskParameterError(f"{name} = {value:g} lies outside [{lo:g}, {hi:g}]")
         return np.clip(arr, self.lower, self.upper)
 
-    def clip(self, tau: Sequence[float]) -> np.ndarray:
+    def clip(self, tau: ArrayLike) -> np.ndarray:
         return np.clip(np.asarray(tau, dtype=float), self.lower, self.upper)
 
     def sample(self, rng: np.random.Generator, n: int | None = None) -> np.ndarray:
@@ -132,7 +133,7 @@ class Skill(Protocol):
 
     task_space: TaskSpace
 
-    def execute(self, tau: Sequence[float]) -> Outcome: ...
+    def execute(self, tau: ArrayLike) -> Outcome: ...
 
 
 @runtime_checkable

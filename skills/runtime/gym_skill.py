@@ -24,11 +24,12 @@ a DMP as the policy, a K-nearest-neighbours regression as Θ, the resting puck a
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from adverbs.skills.core.protocols import Outcome, TaskSpace
 
@@ -115,7 +116,7 @@ class GymnasiumSkill:
                 break
         return episode
 
-    def execute(self, tau: Sequence[float]) -> Outcome:
+    def execute(self, tau: ArrayLike) -> Outcome:
         tau = self.task_space.check(tau)
         theta = self.parameters(tau)
         episode = self.rollout(theta)

@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import logging
 import warnings
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Callable, Generator, Iterator, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass
 from typing import Any
@@ -106,7 +106,7 @@ def unordered(
                 results.close()  # cancels the jobs left while the client is still open
 
 
-def _joblib(function, calls, jobs) -> Iterator[Any]:
+def _joblib(function, calls, jobs) -> Generator[Any, None, None]:
     from joblib import Parallel, delayed
     from joblib.externals.loky.process_executor import TerminatedWorkerError
 
@@ -152,7 +152,7 @@ def _dask_client(backend: Backend):
             cluster.close()
 
 
-def _dask(function, calls, client) -> Iterator[Any]:
+def _dask(function, calls, client) -> Generator[Any, None, None]:
     distributed = _distributed()
     futures = [client.submit(function, *call, pure=False) for call in calls]
     try:

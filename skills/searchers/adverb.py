@@ -33,6 +33,7 @@ from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from adverbs.skills.searchers.told_phrases import PhraseSearch
 
@@ -62,7 +63,7 @@ class AdverbSearch(PhraseSearch):
     """
 
     def __init__(
-        self, grounding, grammar, start: Sequence[float], update: str = "asg", shrink: float = 0.5
+        self, grounding, grammar, start: ArrayLike, update: str = "asg", shrink: float = 0.5
     ) -> None:
         if update not in UPDATES:
             raise ValueError(f"unknown update {update!r}; known updates: {', '.join(UPDATES)}")

@@ -14,9 +14,8 @@ One sample per ask: the search loop's ``K × updates`` is then the number of rew
 
 from __future__ import annotations
 
-from collections.abc import Sequence
-
 import numpy as np
+from numpy.typing import ArrayLike
 
 __all__ = ["BayesOpt"]
 
@@ -42,8 +41,8 @@ class BayesOpt:
 
     def __init__(
         self,
-        start: Sequence[float],
-        bounds: tuple[Sequence[float], Sequence[float]],
+        start: ArrayLike,
+        bounds: tuple[ArrayLike, ArrayLike],
         seed: int | np.random.Generator | None = None,
         xi: float = 0.01,
     ) -> None:
@@ -98,9 +97,9 @@ class BayesOpt:
         unit = np.array([suggestion[name] for name in self._names], dtype=float)
         return self._from_unit(unit)[None, :]
 
-    def tell(self, thetas: np.ndarray, costs: Sequence[float]) -> None:
+    def tell(self, thetas: np.ndarray, costs: ArrayLike) -> None:
         thetas = np.atleast_2d(np.asarray(thetas, dtype=float))
-        costs = [float(c) for c in costs]
+        costs = [float(c) for c in np.asarray(costs, dtype=float)]
         if len(costs) != len(thetas):
             raise ValueError(f"one cost per sample: {len(thetas)} asked, {len(costs)} told")
         for theta, cost in zip(thetas, costs):

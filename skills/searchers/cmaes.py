@@ -4,9 +4,9 @@ interface as :class:`adverbs.skills.searchers.pi2cma.PI2CMA`, told costs (lower 
 from __future__ import annotations
 
 import warnings
-from collections.abc import Sequence
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from adverbs.skills.searchers.pi2cma import (
     as_box,
@@ -43,10 +43,10 @@ class CMAES:
 
     def __init__(
         self,
-        mean: Sequence[float],
-        std: float | Sequence[float] = 1.0,
+        mean: ArrayLike,
+        std: float | ArrayLike = 1.0,
         popsize: int | None = None,
-        bounds: tuple[Sequence[float], Sequence[float]] | None = None,
+        bounds: tuple[ArrayLike, ArrayLike] | None = None,
         seed: int | np.random.Generator | None = None,
         options: dict | None = None,
     ) -> None:
@@ -96,8 +96,8 @@ class CMAES:
             samples = np.clip(samples, *self.bounds)
         return samples
 
-    def tell(self, thetas: np.ndarray, costs: Sequence[float]) -> None:
-        costs = [float(c) for c in costs]
+    def tell(self, thetas: np.ndarray, costs: ArrayLike) -> None:
+        costs = [float(c) for c in np.asarray(costs, dtype=float)]
         if len(costs) != len(self._asked):
             raise ValueError(
                 f"one cost per asked sample: {len(self._asked)} asked, {len(costs)} told"
@@ -134,12 +134,12 @@ class CEM:
 
     def __init__(
         self,
-        mean: Sequence[float],
-        std: float | Sequence[float] = 1.0,
+        mean: ArrayLike,
+        std: float | ArrayLike = 1.0,
         rollouts: int = 10,
         elites: int | None = None,
-        min_std: float | Sequence[float] | None = None,
-        bounds: tuple[Sequence[float], Sequence[float]] | None = None,
+        min_std: float | ArrayLike | None = None,
+        bounds: tuple[ArrayLike, ArrayLike] | None = None,
         seed: int | np.random.Generator | None = None,
         smoothing: float = 1.0,
     ) -> None:
@@ -168,7 +168,7 @@ class CEM:
     def ask(self) -> np.ndarray:
         return sample_gaussian(self.rng, self.mean, self.covariance, self.rollouts, self.bounds)
 
-    def tell(self, thetas: np.ndarray, costs: Sequence[float]) -> None:
+    def tell(self, thetas: np.ndarray, costs: ArrayLike) -> None:
         thetas = np.asarray(thetas, dtype=float)
         order = np.argsort(np.asarray(costs, dtype=float), kind="stable")[: self.elites]
         elite = thetas[order]

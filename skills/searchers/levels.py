@@ -27,9 +27,9 @@ of the penalties serves any task's units.
 from __future__ import annotations
 
 import warnings
-from collections.abc import Sequence
 
 import numpy as np
+from numpy.typing import ArrayLike
 from scipy.optimize import minimize
 from scipy.special import expit
 from sklearn.base import BaseEstimator
@@ -56,7 +56,7 @@ LEVELS = np.arange(-TOP, TOP + 1)
 _TINY = 1e-6
 
 
-def phrase_levels(vector: Sequence[float]) -> np.ndarray:
+def phrase_levels(vector: ArrayLike) -> np.ndarray:
     """The signed level on each axis of a phrase's (normalised) vector: ``-3..3``.
 
     A non-zero entry is never read as 0: "a little more higher" (a raw 1/2) is level 1.
@@ -291,7 +291,7 @@ def _direction(deltas: np.ndarray, signs: np.ndarray) -> np.ndarray:
         w = np.where(positive[0], 1.0, -1.0) * deltas.mean(axis=0)
         norm = np.linalg.norm(w)
         return w / norm if norm > 0 else w
-    best, best_score = None, np.inf
+    best, best_score = np.zeros(n), np.inf
     for coordinate in range(n):
         coefficient, nll = _sign_fit(deltas[:, [coordinate]], positive)
         score = 2 * nll + np.log(len(signs))

@@ -31,6 +31,7 @@ from collections.abc import Callable, Sequence
 from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from adverbs.skills.core.protocols import TaskSpace
 from adverbs.skills.searchers.grid import GridBelief, default_points_per_axis
@@ -78,7 +79,7 @@ class OracleSearch(PhraseSearch):
         make_labeller: Callable[[np.random.Generator], Any],
         grammar,
         space: TaskSpace,
-        start: Sequence[float],
+        start: ArrayLike,
         outcome_of: Callable[[np.ndarray], np.ndarray],
         copies: int = 1,
         rng: np.random.Generator | None = None,

@@ -15,9 +15,8 @@ covariance can leave it indefinite).
 
 from __future__ import annotations
 
-from collections.abc import Sequence
-
 import numpy as np
+from numpy.typing import ArrayLike
 
 __all__ = [
     "PI2CMA",
@@ -30,7 +29,7 @@ __all__ = [
 ]
 
 
-def probability_weights(costs: Sequence[float], eliteness: float) -> np.ndarray:
+def probability_weights(costs: ArrayLike, eliteness: float) -> np.ndarray:
     """The PI² weights ``P_k = exp(-h (J_k - J_min)/(J_max - J_min))``, summing to one.
 
     Lower cost is better. When every cost is the same the range is zero and the weights are
@@ -157,14 +156,14 @@ class PI2CMA:
 
     def __init__(
         self,
-        mean: Sequence[float],
-        std: float | Sequence[float] = 1.0,
+        mean: ArrayLike,
+        std: float | ArrayLike = 1.0,
         covariance: np.ndarray | None = None,
         rollouts: int = 10,
         eliteness: float = 10.0,
-        min_std: float | Sequence[float] | None = None,
-        max_std: float | Sequence[float] | None = None,
-        bounds: tuple[Sequence[float], Sequence[float]] | None = None,
+        min_std: float | ArrayLike | None = None,
+        max_std: float | ArrayLike | None = None,
+        bounds: tuple[ArrayLike, ArrayLike] | None = None,
         seed: int | np.random.Generator | None = None,
     ) -> None:
         self.mean = np.array(mean, dtype=float)
@@ -220,7 +219,7 @@ class PI2CMA:
         """Draw K samples θ_k ~ N(θ, Σ), clipped into ``bounds``: shape ``(rollouts, n)``."""
         return sample_gaussian(self.rng, self.mean, self.covariance, self.rollouts, self.bounds)
 
-    def tell(self, thetas: np.ndarray, costs: Sequence[float]) -> None:
+    def tell(self, thetas: np.ndarray, costs: ArrayLike) -> None:
         """Update the mean and covariance from executed samples and their costs."""
         thetas = np.asarray(thetas, dtype=float)
         costs = np.asarray(costs, dtype=float)

@@ -27,6 +27,7 @@ from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from adverbs.skills.core.protocols import TaskSpace
 from adverbs.skills.searchers.grid import GridBelief
@@ -65,7 +66,7 @@ class PosteriorSearch(PhraseSearch):
         model,
         grammar,
         space: TaskSpace,
-        start: Sequence[float],
+        start: ArrayLike,
         floor: float = 1e-3,
         choose: str = "mean",
         points_per_axis: int | None = None,
