@@ -52,9 +52,8 @@ Noise (all zero by default, each a parameter):
 
 from __future__ import annotations
 
-from collections.abc import Sequence
-
 import numpy as np
+from numpy.typing import ArrayLike
 
 from adverbs.skills.labels.wording import (
     LARGE,
@@ -83,7 +82,8 @@ LARGE_DEGREES = ("much", "a lot", "far", "way", "a great deal", "considerably")
 def time_thresholds(t_first: float) -> tuple[float, float, float]:
     """The (none, bare, much) thresholds of ``|δt|`` when the first throw took ``t_first``."""
     reach = T_MAX - t_first
-    return tuple(base + slope * reach for base, slope in TIME_THRESHOLDS)
+    (none, bare, much) = (base + slope * reach for base, slope in TIME_THRESHOLDS)
+    return none, bare, much
 
 
 def height_thresholds(y_first: float) -> tuple[float, float, float]:
@@ -91,14 +91,16 @@ def height_thresholds(y_first: float) -> tuple[float, float, float]:
     ``y_first``.
     """
     reach = y_first - Y_MIN
-    return tuple(base + slope * reach for base, slope in HEIGHT_THRESHOLDS)
+    (none, bare, much) = (base + slope * reach for base, slope in HEIGHT_THRESHOLDS)
+    return none, bare, much
 
 
-def algorithm1(first: Sequence[float], second: Sequence[float]) -> tuple[int, int]:
+def algorithm1(first: ArrayLike, second: ArrayLike) -> tuple[int, int]:
     """The corrected Algorithm 1: signed levels ``(speed, height)`` of ``second`` against ``first``.
 
     ``+speed`` means the second throw is faster (arrives earlier), ``+height`` that it is higher.
     """
+    first, second = np.asarray(first, dtype=float), np.asarray(second, dtype=float)
     t_first, y_first = (float(v) for v in first)
     dt, dy = (float(b) - float(a) for a, b in zip(first, second))
     t_adv = level(abs(dt), time_thresholds(t_first))
@@ -110,7 +112,7 @@ def algorithm1(first: Sequence[float], second: Sequence[float]) -> tuple[int, in
     return t_adv, y_adv
 
 
-def nothing_to_say(first: Sequence[float], second: Sequence[float]) -> bool:
+def nothing_to_say(first: ArrayLike, second: ArrayLike) -> bool:
     """Whether every axis lies within Algorithm 1's no-adverb threshold."""
     return algorithm1(first, second) == (0, 0)
 
@@ -152,7 +154,7 @@ class BallThrowLabeller:
         self._small = degree_words(grammar, SMALL_DEGREES, SMALL)
         self._large = degree_words(grammar, LARGE_DEGREES, LARGE)
 
-    def perceive(self, first: Sequence[float], second: Sequence[float]) -> np.ndarray:
+    def perceive(self, first: ArrayLike, second: ArrayLike) -> np.ndarray:
         """The second execution as the person perceives it relative to the first."""
         first = np.asarray(first, dtype=float)
         second = np.asarray(second, dtype=float)
@@ -166,12 +168,12 @@ class BallThrowLabeller:
         ) + sigma * widths * self.rng.standard_normal(2)
         return first + noisy
 
-    def levels(self, first: Sequence[float], second: Sequence[float]) -> tuple[int, int]:
+    def levels(self, first: ArrayLike, second: ArrayLike) -> tuple[int, int]:
         """The signed (speed, height) levels the person will put into words."""
         return omit_one(algorithm1(first, self.perceive(first, second)), self.skip, self.rng)
 
     def sample_levels(
-        self, first: Sequence[float], seconds: np.ndarray, copies: int, rng: np.random.Generator
+        self, first: ArrayLike, seconds: np.ndarray, copies: int, rng: np.random.Generator
     ) -> np.ndarray:
         """What ``copies`` independent draws of this person's noise make of each of
         ``seconds`` seen after ``first``: signed levels of shape ``(copies, m, axes)`` in the
@@ -217,7 +219,7 @@ class BallThrowLabeller:
             parts.reverse()
         return " and ".join(parts)
 
-    def describe(self, first: Sequence[float], second: Sequence[float]) -> str | None:
+    def describe(self, first: ArrayLike, second: ArrayLike) -> str | None:
         """How ``second`` lies relative to ``first``, in words, or None with nothing to say.
 
         The phrase has been through the grammar, which reads it as the levels meant.

@@ -11,6 +11,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from adverbs.skills.core.errors import SkillError
 
@@ -30,7 +31,7 @@ class Impact:
     height: float
 
 
-def position(velocity: np.ndarray, t: np.ndarray, gravity: float = GRAVITY) -> np.ndarray:
+def position(velocity: ArrayLike, t: ArrayLike, gravity: float = GRAVITY) -> np.ndarray:
     """The ball's position at times ``t``: shape ``t.shape + (2,)``."""
     vx, vy = np.asarray(velocity, dtype=float)
     t = np.asarray(t, dtype=float)

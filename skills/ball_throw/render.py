@@ -22,10 +22,10 @@ second throw differs from the first). Both write a PNG atomically and return its
 from __future__ import annotations
 
 import os
-from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from adverbs.skills.ball_throw.physics import GRAVITY, WALL_DISTANCE
 from adverbs.skills.ball_throw.skill import TASK_SPACE
@@ -78,21 +78,21 @@ HIT_LIMITS = (_padded(*TIME_RANGE), _padded(*HEIGHT_RANGE))
 """(time, height) limits of the panel of hits: the task space."""
 
 
-def describe(result: Sequence[float]) -> str:
+def describe(result: ArrayLike) -> str:
     """One line about where and when a throw met the wall."""
-    t, y = (float(v) for v in result[:2])
+    t, y = (float(v) for v in np.asarray(result, dtype=float)[:2])
     return f"hit the wall at height {y:+.2f} m after {t:.2f} s"
 
 
-def describe_target(target: Sequence[float]) -> str:
+def describe_target(target: ArrayLike) -> str:
     """One line about the throw a target asks for."""
-    t, y = (float(v) for v in target[:2])
+    t, y = (float(v) for v in np.asarray(target, dtype=float)[:2])
     return f"height {y:+.2f} m after {t:.2f} s"
 
 
-def describe_step(delta: Sequence[float]) -> str:
+def describe_step(delta: ArrayLike) -> str:
     """A step of the task parameter in words: ``"0.35 s earlier and 3.35 m higher"``."""
-    dt, dy = (float(v) for v in delta[:2])
+    dt, dy = (float(v) for v in np.asarray(delta, dtype=float)[:2])
     parts = []
     if round(dt, 2):
         parts.append(f"{abs(dt):.2f} s {'earlier' if dt < 0 else 'later'}")
@@ -102,7 +102,11 @@ def describe_step(delta: Sequence[float]) -> str:
 
 
 def _throw(values) -> list[float] | None:
-    return None if values is None else [float(v) for v in values[:2]]
+    return None if values is None else _hit(values)
+
+
+def _hit(values) -> list[float]:
+    return [float(v) for v in values[:2]]
 
 
 def _draw_flight(ax, hit, colour, label, style="-", alpha=1.0, width=2.0) -> None:
@@ -261,7 +265,7 @@ def _figure(size):
 
 def execution_figure(result, target=None, title: str | None = None, previous=None):
     """The figure :func:`render_execution` writes (a :class:`matplotlib.figure.Figure`)."""
-    hit, target, previous = _throw(result), _throw(target), _throw(previous)
+    hit, target, previous = _hit(result), _throw(target), _throw(previous)
     fig = _figure((11.0, 5.6))
     grid = fig.add_gridspec(2, 2, height_ratios=(5, 1), width_ratios=(1.1, 1))
     side, bar = fig.add_subplot(grid[0, 0]), fig.add_subplot(grid[1, 0])
@@ -298,11 +302,11 @@ def execution_figure(result, target=None, title: str | None = None, previous=Non
 
 
 def render_execution(
-    result: Sequence[float],
-    target: Sequence[float] | None,
+    result: ArrayLike,
+    target: ArrayLike | None,
     path: str | os.PathLike[str],
     title: str | None = None,
-    previous: Sequence[float] | None = None,
+    previous: ArrayLike | None = None,
 ) -> Path:
     """Draw one throw (the target when known, the previous throw faded) as a PNG at ``path``.
 
@@ -354,10 +358,7 @@ def pair_figure(first, second, title: str | None = None):
 
 
 def render_pair(
-    first: Sequence[float],
-    second: Sequence[float],
-    path: str | os.PathLike[str],
-    title: str | None = None,
+    first: ArrayLike, second: ArrayLike, path: str | os.PathLike[str], title: str | None = None
 ) -> Path:
     """Draw two throws side by side on the same axes and write them as a PNG at ``path``.
 

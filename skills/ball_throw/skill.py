@@ -10,9 +10,8 @@ The task parameter ``τ = [t_goal, y_goal]`` asks for the ball to meet the wall 
 
 from __future__ import annotations
 
-from collections.abc import Sequence
-
 import numpy as np
+from numpy.typing import ArrayLike
 
 from adverbs.skills.ball_throw import physics
 from adverbs.skills.core.protocols import Outcome, TaskSpace
@@ -22,7 +21,7 @@ TASK_SPACE = TaskSpace(
 )
 
 
-def launch_velocity(tau: Sequence[float]) -> np.ndarray:
+def launch_velocity(tau: ArrayLike) -> np.ndarray:
     """Θ(τ) = [1/t_goal, 5 t_goal + y_goal/t_goal]: the horizontal and vertical velocity."""
     t_goal, y_goal = np.asarray(tau, dtype=float)
     return np.array([1.0 / t_goal, 5.0 * t_goal + y_goal / t_goal])
@@ -37,7 +36,7 @@ class BallThrowSkill:
 
     task_space = TASK_SPACE
 
-    def execute(self, tau: Sequence[float]) -> Outcome:
+    def execute(self, tau: ArrayLike) -> Outcome:
         tau = self.task_space.check(tau)
         velocity = launch_velocity(tau)
         hit = physics.impact(velocity)
