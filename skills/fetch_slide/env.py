@@ -274,5 +274,5 @@ def process_env(puck_start: tuple[float, float] = PUCK_START) -> FetchSlide:
     key = (threading.get_ident(), *puck_start)
     if key not in _PROCESS_ENV:
         pin_threads()
-        _PROCESS_ENV[key] = FetchSlide(puck_start=tuple(puck_start))
+        _PROCESS_ENV[key] = FetchSlide(puck_start=puck_start)
     return _PROCESS_ENV[key]

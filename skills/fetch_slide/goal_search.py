@@ -11,11 +11,11 @@ K-nearest-neighbours regression (:mod:`adverbs.skills.fetch_slide.assembly`).
 from __future__ import annotations
 
 import time
-from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from adverbs.skills.fetch_slide.skill import GOAL_HIGH, GOAL_LOW, N_BASIS, StrikePolicy
 
@@ -75,9 +75,7 @@ class BuildConfig:
         }
 
 
-def goal_grid(
-    n_goals: int, low: Sequence[float] = GOAL_LOW, high: Sequence[float] = GOAL_HIGH
-) -> np.ndarray:
+def goal_grid(n_goals: int, low: ArrayLike = GOAL_LOW, high: ArrayLike = GOAL_HIGH) -> np.ndarray:
     """About ``n_goals`` goals on a rectangular grid spanning the goal region, edges included."""
     if n_goals < 4:
         raise ValueError(f"a goal grid needs at least 4 goals, got {n_goals}")
@@ -90,8 +88,17 @@ def goal_grid(
     return np.array([(x, y) for x in xs for y in ys])
 
 
+@dataclass
+class _Best:
+    """The closest rollout so far that kept the puck on the table."""
+
+    distance: float = np.inf
+    theta: np.ndarray | None = None
+    outcome: np.ndarray | None = None
+
+
 def search_goal(
-    goal: Sequence[float],
+    goal: ArrayLike,
     seed: int | np.random.SeedSequence,
     budget: int = 120,
     rollouts: int = 8,
@@ -111,15 +118,15 @@ def search_goal(
     rng = np.random.default_rng(seed)
     started = time.perf_counter()
     samples: list[tuple[np.ndarray, np.ndarray, bool]] = []
-    best = {"distance": np.inf, "theta": None, "outcome": None}
+    best = _Best()
 
     def run(theta: np.ndarray) -> tuple[float, bool]:
         episode = policy.run(theta, goal)
         rest = episode.final_puck
         samples.append((theta.copy(), rest[:2].copy(), episode.off_table))
         distance = episode.distance
-        if distance < best["distance"] and not episode.off_table:
-            best.update(distance=distance, theta=theta.copy(), outcome=rest[:2].copy())
+        if distance < best.distance and not episode.off_table:
+            best.distance, best.theta, best.outcome = distance, theta.copy(), rest[:2].copy()
         moved = float(np.linalg.norm(rest[:2] - np.asarray(policy.env.puck_start)))
         return distance, moved >= MIN_PUCK_MOVE
 
@@ -143,7 +150,7 @@ def search_goal(
 
     search = fresh_search(start)
     restarts = 0
-    while len(samples) + rollouts <= budget and best["distance"] >= tolerance:
+    while len(samples) + rollouts <= budget and best.distance >= tolerance:
         thetas = search.ask()
         results = [run(theta) for theta in thetas]
         if not any(moved for _, moved in results):
@@ -153,9 +160,9 @@ def search_goal(
         search.tell(thetas, [cost for cost, _ in results])
     return {
         "goal": goal.tolist(),
-        "best_distance": float(best["distance"]),
-        "best_theta": None if best["theta"] is None else best["theta"].tolist(),
-        "best_outcome": None if best["outcome"] is None else best["outcome"].tolist(),
+        "best_distance": float(best.distance),
+        "best_theta": None if best.theta is None else best.theta.tolist(),
+        "best_outcome": None if best.outcome is None else best.outcome.tolist(),
         "episodes": len(samples),
         "restarts": restarts,
         "seconds": time.perf_counter() - started,

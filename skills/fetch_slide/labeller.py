@@ -35,6 +35,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from adverbs.skills.fetch_slide.table import picture_axes
 from adverbs.skills.labels.wording import (
@@ -65,7 +66,7 @@ AXES = ("vertical", "horizontal")
 
 
 def levels_between(
-    first: Sequence[float], second: Sequence[float], thresholds: Sequence[float] = THRESHOLDS
+    first: ArrayLike, second: ArrayLike, thresholds: Sequence[float] = THRESHOLDS
 ) -> tuple[int, int]:
     """Signed (vertical, horizontal) levels of where ``second`` lies as seen from ``first``."""
     up, right = picture_axes(np.asarray(second, dtype=float) - np.asarray(first, dtype=float))
@@ -128,7 +129,7 @@ class CrowdWorker:
         self._small = degree_words(grammar, SMALL_DEGREES, SMALL)
         self._large = degree_words(grammar, LARGE_DEGREES, LARGE)
 
-    def perceive(self, first: Sequence[float], second: Sequence[float]) -> np.ndarray:
+    def perceive(self, first: ArrayLike, second: ArrayLike) -> np.ndarray:
         """The (up, right) displacement the worker sees between the two pucks."""
         seen = picture_axes(np.asarray(second, dtype=float) - np.asarray(first, dtype=float))
         if self.perception:
@@ -138,7 +139,7 @@ class CrowdWorker:
             ) + self.perception * self.rng.standard_normal(2)
         return seen
 
-    def levels(self, first: Sequence[float], second: Sequence[float]) -> tuple[int, int]:
+    def levels(self, first: ArrayLike, second: ArrayLike) -> tuple[int, int]:
         """The signed (vertical, horizontal) levels the worker will put into words."""
         up, right = self.perceive(first, second)
         vertical = int(np.sign(up)) * level(abs(up), self.thresholds)
@@ -146,7 +147,7 @@ class CrowdWorker:
         return omit_one((vertical, horizontal), self.omission, self.rng)
 
     def sample_levels(
-        self, first: Sequence[float], seconds: np.ndarray, copies: int, rng: np.random.Generator
+        self, first: ArrayLike, seconds: np.ndarray, copies: int, rng: np.random.Generator
     ) -> np.ndarray:
         """What ``copies`` workers drawn from this worker's noise model (each with thresholds
         of their own) make of each of ``seconds`` seen after ``first``: signed levels of shape
@@ -204,7 +205,7 @@ class CrowdWorker:
         """The levels in the grammar's axis order (what its parse of the words must give)."""
         return in_grammar_order(self.grammar, AXES, levels)
 
-    def describe(self, first: Sequence[float], second: Sequence[float]) -> str | None:
+    def describe(self, first: ArrayLike, second: ArrayLike) -> str | None:
         """How the puck at ``second`` lies relative to the puck at ``first``, in words."""
         levels = self.levels(first, second)
         return checked(self.grammar, self.words(levels), self.raw(levels))

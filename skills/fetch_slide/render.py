@@ -22,6 +22,7 @@ from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from adverbs.skills.fetch_slide.env import PUCK_START
 from adverbs.skills.fetch_slide.table import (
@@ -63,21 +64,21 @@ PANEL = (VIEW[0][1] - VIEW[0][0], VIEW[1][1] - VIEW[1][0])
 """Width and height of the view, in metres."""
 
 
-def describe(result: Sequence[float]) -> str:
+def describe(result: ArrayLike) -> str:
     """Where the puck stopped, in the picture's words: ``"the puck stopped 38 cm higher and
     5 cm to the left of where it started"``."""
     return (
-        f"the puck stopped {in_words(np.asarray(result[:2], dtype=float) - PUCK_START)} "
+        f"the puck stopped {in_words(np.asarray(result, dtype=float)[:2] - PUCK_START)} "
         f"of where it started"
     )
 
 
-def describe_target(target: Sequence[float]) -> str:
+def describe_target(target: ArrayLike) -> str:
     """Where the target lies, in the picture's words, from the puck's start."""
-    return f"{in_words(np.asarray(target[:2], dtype=float) - PUCK_START)} of the puck's start"
+    return f"{in_words(np.asarray(target, dtype=float)[:2] - PUCK_START)} of the puck's start"
 
 
-def describe_step(delta: Sequence[float]) -> str:
+def describe_step(delta: ArrayLike) -> str:
     """A step of the aim in the picture's words (``"aim 10 cm higher and 2 cm to the right"``)."""
     return f"aim {in_words(delta)}"
 
@@ -111,12 +112,12 @@ def table_figure(puck, target=None, gripper_path=None, title: str | None = None,
 
 def table_picture(
     path: str | Path,
-    puck: Sequence[float],
-    target: Sequence[float] | None = None,
+    puck: ArrayLike,
+    target: ArrayLike | None = None,
     gripper_path: np.ndarray | None = None,
     title: str | None = None,
     dpi: int = DPI,
-    previous: Sequence[float] | None = None,
+    previous: ArrayLike | None = None,
 ) -> Path:
     """One execution: the puck where it rests, and optionally the target, the gripper's path
     and where the puck stopped the previous time (faded, with an arrow to this time's)."""
@@ -139,11 +140,7 @@ def pair_figure(first, second, title: str | None = None):
 
 
 def pair_picture(
-    path: str | Path,
-    first: Sequence[float],
-    second: Sequence[float],
-    dpi: int = DPI,
-    title: str | None = None,
+    path: str | Path, first: ArrayLike, second: ArrayLike, dpi: int = DPI, title: str | None = None
 ) -> Path:
     """The labeller's view: the FIRST and the SECOND execution's puck side by side.
 
@@ -156,8 +153,8 @@ def pair_picture(
 
 def search_picture(
     path: str | Path,
-    results: Sequence[Sequence[float]],
-    target: Sequence[float],
+    results: ArrayLike,
+    target: ArrayLike,
     phrases: Sequence[str | None] = (),
     title: str | None = "one adverb-guided search",
     dpi: int = DPI,
@@ -170,7 +167,7 @@ def search_picture(
     draw_target(ax, target)
     world = np.asarray(results, dtype=float).reshape(-1, 2)
     points = to_picture(world)
-    shades = np.linspace(FADED_ALPHA, 1.0, len(points)) if len(points) else []
+    shades = np.linspace(FADED_ALPHA, 1.0, len(points))
     for i, (xy, shade) in enumerate(zip(world, shades)):
         draw_puck(ax, xy, alpha=float(shade), label=str(i))
         if i + 1 < len(points):

@@ -22,12 +22,12 @@ paired with where its puck came to rest. The shipped model lives in ``skills/fet
 from __future__ import annotations
 
 import json
-from collections.abc import Sequence
 from importlib import resources
 from pathlib import Path
 from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from adverbs.io.atomic import replacing, write_text
 from adverbs.skills.core.errors import SkillError
@@ -53,7 +53,7 @@ SHIPPED_SKILL = "fetch_slide_skill.npz"
 SHIPPED_PROVENANCE = "fetch_slide_skill.json"
 
 
-def unpack(theta: Sequence[float]) -> tuple[np.ndarray, np.ndarray, float]:
+def unpack(theta: ArrayLike) -> tuple[np.ndarray, np.ndarray, float]:
     """``theta`` -> (weights of shape (2, 5), DMP goal (2,), duration in seconds)."""
     theta = np.asarray(theta, dtype=float)
     if theta.shape != (N_PARAMETERS,) or not np.all(np.isfinite(theta)):
@@ -67,7 +67,7 @@ def unpack(theta: Sequence[float]) -> tuple[np.ndarray, np.ndarray, float]:
     return weights, goal, duration
 
 
-def pack(weights: np.ndarray, goal: Sequence[float], duration: float) -> np.ndarray:
+def pack(weights: np.ndarray, goal: ArrayLike, duration: float) -> np.ndarray:
     """The inverse of :func:`unpack`."""
     return np.concatenate(
         [
@@ -79,9 +79,9 @@ def pack(weights: np.ndarray, goal: Sequence[float], duration: float) -> np.ndar
 
 
 def demonstration_path(
-    goal: Sequence[float],
-    start: Sequence[float],
-    puck: Sequence[float] = PUCK_START,
+    goal: ArrayLike,
+    start: ArrayLike,
+    puck: ArrayLike = PUCK_START,
     back: float = 0.12,
     through: float = 0.10,
     samples: int = 200,
@@ -110,10 +110,10 @@ def demonstration_path(
 
 
 def demonstration_theta(
-    goal: Sequence[float],
+    goal: ArrayLike,
     duration: float,
-    start: Sequence[float],
-    puck: Sequence[float] = PUCK_START,
+    start: ArrayLike,
+    puck: ArrayLike = PUCK_START,
     back: float = 0.12,
     through: float = 0.10,
 ) -> np.ndarray:
@@ -149,7 +149,7 @@ class StrikePolicy:
     def start(self) -> np.ndarray:
         return self.env.initial_gripper[:2]
 
-    def trajectory(self, theta: Sequence[float]) -> np.ndarray:
+    def trajectory(self, theta: ArrayLike) -> np.ndarray:
         """The DMP's planned gripper xy at every control instant: shape ``(n_steps + 1, 2)``."""
         weights, goal, duration = unpack(theta)
         env = self.env
@@ -157,7 +157,7 @@ class StrikePolicy:
             self.start, goal, weights, duration, env.max_steps, env.dt, self.substeps
         )
 
-    def run(self, theta: Sequence[float], goal: Sequence[float]) -> Episode:
+    def run(self, theta: ArrayLike, goal: ArrayLike) -> Episode:
         """Strike with ``theta`` toward the env goal ``goal`` (only the env's reward uses it)."""
         plan = self.trajectory(theta)
         height = float(self.env.initial_gripper[2])
@@ -168,12 +168,12 @@ class StrikePolicy:
             action[2] = (height - gripper[2]) / STEP_REACH
             return action
 
-        episode = self.env.run(goal, controller)
+        episode = self.env.run(np.asarray(goal, dtype=float), controller)
         episode.info["plan"] = plan
         return episode
 
     def demonstration(
-        self, goal: Sequence[float], duration: float, back: float = 0.12, through: float = 0.10
+        self, goal: ArrayLike, duration: float, back: float = 0.12, through: float = 0.10
     ) -> np.ndarray:
         """:func:`demonstration_theta` from this env's gripper start and puck."""
         return demonstration_theta(
@@ -290,12 +290,12 @@ class FetchSlideSkill:
         return cls(outcomes, thetas, n_neighbors or k, provenance, policy)
 
     # ------------------------------------------------------------- the skill
-    def parameters(self, tau: Sequence[float]) -> np.ndarray:
+    def parameters(self, tau: ArrayLike) -> np.ndarray:
         """Theta(tau): the DMP parameters the regression gives for the puck goal ``tau``."""
         tau = self.task_space.check(tau)
         return self.regressor.predict(tau[None])[0]
 
-    def execute(self, tau: Sequence[float]) -> Outcome:
+    def execute(self, tau: ArrayLike) -> Outcome:
         """Strike for the puck goal ``tau``; the result is where the puck came to rest (x, y)."""
         tau = self.task_space.check(tau)
         theta = self.parameters(tau)

@@ -14,8 +14,10 @@ below the picture, outside the table.
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from adverbs.skills.fetch_slide.env import PUCK_RADIUS, PUCK_START, SUCCESS_RADIUS, TABLE_X, TABLE_Y
 
@@ -39,7 +41,7 @@ VIEW = ((LEFT - MARGIN, RIGHT + MARGIN), (ROBOT_BASE_X - 0.13, TABLE_X[1] + MARG
 """(horizontal, vertical) limits of every picture of the table, in picture coordinates (m)."""
 
 
-def picture_axes(delta_xy: Sequence[float]) -> np.ndarray:
+def picture_axes(delta_xy: ArrayLike) -> np.ndarray:
     """A world displacement (dx, dy) seen in a picture: (up, right) = (dx, -dy).
 
     Up is away from the robot (+x); right is the robot's right (-y).
@@ -48,13 +50,13 @@ def picture_axes(delta_xy: Sequence[float]) -> np.ndarray:
     return np.stack([delta[..., 0], -delta[..., 1]], axis=-1)
 
 
-def to_picture(xy: Sequence[float]) -> np.ndarray:
+def to_picture(xy: ArrayLike) -> np.ndarray:
     """World (x, y) -> picture (horizontal, vertical) plotting coordinates (right, up)."""
     xy = np.asarray(xy, dtype=float)
     return np.stack([-xy[..., 1], xy[..., 0]], axis=-1)
 
 
-def to_world(point: Sequence[float]) -> np.ndarray:
+def to_world(point: ArrayLike) -> np.ndarray:
     """Picture (right, up) plotting coordinates -> world (x, y); the inverse of
     :func:`to_picture`.
     """
@@ -62,7 +64,7 @@ def to_world(point: Sequence[float]) -> np.ndarray:
     return np.stack([point[..., 1], -point[..., 0]], axis=-1)
 
 
-def in_words(delta_xy: Sequence[float], places: int = 0) -> str:
+def in_words(delta_xy: ArrayLike, places: int = 0) -> str:
     """A world displacement as a person reads it off a picture: ``"12 cm higher and 3 cm to the
     left"`` (an axis that moved less than half the last place is left out)."""
     up, right = picture_axes(delta_xy)
@@ -201,7 +203,7 @@ def draw_table(ax, title: str | None = None) -> None:
     )
     ax.add_patch(
         Circle(
-            to_picture(PUCK_START),
+            _xy(to_picture(PUCK_START)),
             PUCK_RADIUS,
             facecolor="none",
             edgecolor="#555555",
@@ -221,6 +223,11 @@ def draw_table(ax, title: str | None = None) -> None:
         ax.set_title(title, fontsize=11)
 
 
+def _xy(point: np.ndarray) -> tuple[float, float]:
+    """A point of the picture as matplotlib's patches take it."""
+    return float(point[0]), float(point[1])
+
+
 def _on_view(point: np.ndarray) -> tuple[np.ndarray, bool]:
     """``point`` (picture coordinates) moved onto the view's edge when it lies beyond it."""
     (h0, h1), (v0, v1) = VIEW
@@ -234,7 +241,7 @@ def _on_view(point: np.ndarray) -> tuple[np.ndarray, bool]:
 
 
 def draw_puck(
-    ax, xy: Sequence[float], colour=PUCK_COLOUR, alpha: float = 1.0, label: str | None = None
+    ax, xy: ArrayLike, colour=PUCK_COLOUR, alpha: float = 1.0, label: str | None = None
 ) -> None:
     """A puck resting at world ``xy``; a puck beyond the picture sits at its edge, marked."""
     from matplotlib.patches import Circle
@@ -242,7 +249,7 @@ def draw_puck(
     centre, moved = _on_view(to_picture(np.asarray(xy, dtype=float)[:2]))
     ax.add_patch(
         Circle(
-            centre,
+            _xy(centre),
             PUCK_RADIUS,
             facecolor=colour,
             alpha=alpha,
@@ -273,14 +280,14 @@ def draw_puck(
         )
 
 
-def draw_target(ax, xy: Sequence[float]) -> None:
+def draw_target(ax, xy: ArrayLike) -> None:
     """The target: a cross inside the dashed circle of the success radius (5 cm)."""
     from matplotlib.patches import Circle
 
     centre = to_picture(np.asarray(xy, dtype=float)[:2])
     ax.add_patch(
         Circle(
-            centre,
+            _xy(centre),
             SUCCESS_RADIUS,
             facecolor="none",
             edgecolor=TARGET_COLOUR,
@@ -299,7 +306,7 @@ def draw_strike(ax, gripper_path) -> None:
     ax.plot(*line[-1], marker="o", markersize=3, color=STRIKE_COLOUR, zorder=3)
 
 
-def draw_arrow(ax, start_xy: Sequence[float], end_xy: Sequence[float], alpha: float = 0.6) -> None:
+def draw_arrow(ax, start_xy: ArrayLike, end_xy: ArrayLike, alpha: float = 0.6) -> None:
     """An arrow between two pucks (from where one stopped to where the next did)."""
     ax.annotate(
         "",
@@ -326,7 +333,8 @@ def add_legend(fig, kinds: Sequence[str], columns: int = 2) -> None:
     """Name the things drawn (keys of :data:`LEGEND`) below the picture, outside the table."""
     from matplotlib.lines import Line2D
 
-    look = {
+    # Keyword arguments of matplotlib's Line2D, one set for each kind of mark.
+    look: dict[str, dict[str, Any]] = {
         "puck": dict(
             marker="o",
             color="none",
