@@ -48,7 +48,11 @@ def describe_tasks() -> list[dict]:
 
     rows = []
     for name, source in task_sources().items():
-        row = {"name": name, "package": source.origin, "source": source.describe()}
+        row: dict[str, object] = {
+            "name": name,
+            "package": source.origin,
+            "source": source.describe(),
+        }
         try:
             task = get_task(name)
             grammar = load_grammar(task.grammar)

@@ -95,9 +95,9 @@ def summarise(
     worth, withheld = adverb_worth(methods_stats, methods)
     ratio = {}
     if FLOOR in methods:
-        for level, stats in by_noise.items():
+        for noise_name, stats in by_noise.items():
             floor = stats[FLOOR]["paper_episodes_mean"]
-            ratio[level] = {
+            ratio[noise_name] = {
                 m: (stats[m]["paper_episodes_mean"] / floor if floor else None)
                 for m in methods
                 if m in ADVERB_METHODS and m != FLOOR

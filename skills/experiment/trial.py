@@ -104,12 +104,12 @@ def run_trial(
     """
     cpu_started = time.process_time()
     source = task if isinstance(task, TaskSource) else task_source(task)
-    task = adopt(source)
+    adopted = adopt(source)
     skill = _skill(source)
     trial_seq = _child(np.random.SeedSequence(seed), index)
     draw = np.random.default_rng(_child(trial_seq, 0))
-    start = task.task_space.sample(draw)
-    target = task.task_space.sample(draw)
+    start = adopted.task_space.sample(draw)
+    target = adopted.task_space.sample(draw)
     # Every trial keeps the paths the search figure draws (the adverb searches', PI²-CMA's),
     # so that it can show any trial; trial 0 keeps every method's.
     kept_paths = set(METHODS) if index == 0 else set(ADVERB_METHODS) | {"pi2cma"}
@@ -123,19 +123,24 @@ def run_trial(
     for name in methods:
         if name in REWARD_METHODS:
             rng = np.random.default_rng(_child(trial_seq, 1, STREAMS[name]))
-            searcher = reward_searcher(name, task, start, rng)
+            searcher = reward_searcher(name, adopted, start, rng)
             result = run_search(
-                searcher, skill, target, task.error, task.converged, max_episodes=task.max_episodes
+                searcher,
+                skill,
+                target,
+                adopted.error,
+                adopted.converged,
+                max_episodes=adopted.max_episodes,
             )
             out["reward"][name] = _summary(result, keep_trace, name in kept_paths)
     adverb = [m for m in methods if m in ADVERB_METHODS]
-    counts = tuple(pairs) or (task.training_pairs,)
+    counts = tuple(pairs) or (adopted.training_pairs,)
     for level_index, level in enumerate(noise):
         first = level_index == 0
         out["adverb"].append(
             _adverb_runs(
                 source,
-                task,
+                adopted,
                 skill,
                 trial_seq,
                 level,
@@ -154,7 +159,7 @@ def run_trial(
             out["by_pairs"] = {
                 str(n): _adverb_runs(
                     source,
-                    task,
+                    adopted,
                     skill,
                     trial_seq,
                     level,
@@ -193,7 +198,7 @@ def _adverb_runs(
     from adverbs.skills.labels.labelled import fit_grounding, generate_pairs
     from adverbs.skills.searchers.levels import fit_level_model
 
-    runs = {}
+    runs: dict[str, dict] = {}
     if not names:
         return runs
     grammar = _grammar(source)

@@ -93,7 +93,7 @@ class TaskSource:
     token: str = ""
 
     def describe(self) -> str:
-        return self.target or getattr(self.factory, "__qualname__", repr(self.factory))
+        return self.target or str(getattr(self.factory, "__qualname__", repr(self.factory)))
 
 
 _lock = threading.Lock()
@@ -216,32 +216,38 @@ def _build(source: TaskSource) -> Task:
         task = _built.get(source)
     if task is not None:
         return task
-    factory = source.factory
+    factory: Callable[[], object] | None = source.factory
     where = f"task {source.name!r} (from {source.origin})"
     if factory is None:
         module, _, attribute = (source.target or "").partition(":")
         if not module or not attribute:
             raise TaskLoadError(f"{where}: {source.target!r} names no module:attribute")
         try:
-            factory = import_module(module)
+            found: object = import_module(module)
             for name in attribute.split("."):
-                factory = getattr(factory, name)
+                found = getattr(found, name)
         except Exception as error:  # a missing or broken module of another package
             raise TaskLoadError(
                 f"{where} is unavailable: cannot load {source.target} "
                 f"({type(error).__name__}: {error})"
             ) from error
+        if not callable(found):
+            raise TaskLoadError(
+                f"{where}: {source.target} is a {type(found).__name__}, not callable"
+            )
+        factory = found
     try:
-        task = factory()
+        built = factory()
     except Exception as error:  # any failure inside another package's factory
         raise TaskLoadError(
             f"{where}: building it failed: {type(error).__name__}: {error}"
         ) from error
-    if not isinstance(task, Task):
+    if not isinstance(built, Task):
         raise TaskLoadError(
             f"{where}: {source.describe()} returned a "
-            f"{type(task).__name__}, not an adverbs.skills.core.protocols.Task"
+            f"{type(built).__name__}, not an adverbs.skills.core.protocols.Task"
         )
+    task = built
     if task.name != source.name:
         raise TaskLoadError(
             f"{where}: {source.describe()} returned a task named "
