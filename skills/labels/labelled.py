@@ -131,7 +131,7 @@ def load_labels(
         not the pair its seed draws, with the file and line; or a file with no labelled pair.
     """
     answers = read_label_file(path, grammar, task_space)
-    pairs = [answer.labelled for answer in answers if answer.phrase is not None]
+    pairs = [pair for pair in (answer.labelled for answer in answers) if pair is not None]
     if not pairs:
         raise LabelFileError(path, None, "the label file holds no labelled pair")
     return pairs

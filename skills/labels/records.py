@@ -75,7 +75,11 @@ class LabelAnswer:
 
     @property
     def labelled(self) -> LabelledPair | None:
-        return None if self.phrase is None else LabelledPair(self.phrase, self.tau, self.tau_prime)
+        if self.phrase is None:
+            return None
+        # Only a "same" line of an old file lacks the pair it answered.
+        assert self.tau is not None and self.tau_prime is not None, self
+        return LabelledPair(self.phrase, self.tau, self.tau_prime)
 
 
 @dataclass(frozen=True)

@@ -38,6 +38,7 @@ def pair_at(space: TaskSpace, seed: int, index: int) -> tuple[np.ndarray, np.nda
     default), so pair ``index`` starts ``2 · dim · index`` outputs in, and the generator jumps
     there (``advance``, logarithmic in the distance).
     """
-    rng = np.random.default_rng(seed)
-    rng.bit_generator.advance(2 * space.dim * index)
+    bits = np.random.PCG64(seed)  # what default_rng(seed) builds
+    bits.advance(2 * space.dim * index)
+    rng = np.random.Generator(bits)
     return space.sample(rng), space.sample(rng)

@@ -25,8 +25,10 @@ from adverbs.skills.core.errors import SkillError
 
 try:
     import fcntl
+
+    HAVE_FLOCK = True
 except ImportError:  # a system without flock (Windows): files are opened, not locked
-    fcntl = None
+    HAVE_FLOCK = False
 
 __all__ = ["FileLockedError", "acquire", "release", "lock_holder"]
 
@@ -38,7 +40,8 @@ class FileLockedError(SkillError):
 
     def __init__(self, path: Path, holder: tuple[int, str] | None, hint: str = "") -> None:
         self.path = Path(path)
-        self.pid, self.command = holder if holder else (None, None)
+        self.pid: int | None = holder[0] if holder else None
+        self.command: str | None = holder[1] if holder else None
         self.message = (
             f"{path} is being written by another process ({describe(holder)}); "
             f"one process at a time writes it" + (f"; {hint}" if hint else "")
@@ -129,7 +132,7 @@ def acquire(
             fd, created = _open(path)
         except FileNotFoundError:  # removed between the two opens: try again
             continue
-        if fcntl is None:
+        if not HAVE_FLOCK:
             return fd, created
         try:
             try:

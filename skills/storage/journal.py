@@ -158,6 +158,7 @@ class JsonLinesJournal:
                 f"record this toolkit writes ({error.message}); it was left as it "
                 f"is: end it with a line feed or remove it",
             ) from None
+        assert entry is not None  # the tail is not blank
         self._write(b"\n")
         entries.append(entry)
         if entry.comment and not entry.record:
