@@ -25,6 +25,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 from scipy.sparse import issparse
 from sklearn.base import BaseEstimator, RegressorMixin, clone
 from sklearn.compose import TransformedTargetRegressor
@@ -95,8 +96,8 @@ class AdverbGrounding(RegressorMixin, BaseEstimator):
     def __init__(
         self,
         regressor: str | BaseEstimator = "mlp",
-        low: Sequence[float] | None = None,
-        high: Sequence[float] | None = None,
+        low: ArrayLike | None = None,
+        high: ArrayLike | None = None,
         axes: tuple[str, ...] | None = None,
         grammar: str | None = None,
         random_state: int | None = None,
@@ -254,7 +255,7 @@ class AdverbGrounding(RegressorMixin, BaseEstimator):
         delta = self._steps(self._validate(X), clip)
         return delta[:, 0] if self.y_train_.ndim == 1 else delta
 
-    def step(self, tau: Sequence[float], vector: Sequence[float]) -> np.ndarray:
+    def step(self, tau: ArrayLike, vector: ArrayLike) -> np.ndarray:
         """Λ(l, τ) for one task parameter and one phrase vector, shape ``(n_tau,)``."""
         self._check_fitted()
         # The hot path of a search: a shape and finiteness check in place of validate_data.
