@@ -269,7 +269,7 @@ def _ask(
         if answer.kind == "good":
             say("  'good' ends a teaching session; here say how the second differs, or 'same'.")
             continue
-        if answer.kind == "rejected":
+        if answer.error is not None:
             say(explain(text, answer.error))
             session.reject(shown, text, answer.error)
             continue

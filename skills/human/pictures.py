@@ -19,11 +19,11 @@ from __future__ import annotations
 
 import inspect
 import sys
-from collections.abc import Sequence
 from pathlib import Path
 from typing import IO, Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from adverbs.io.atomic import write_bytes
 from adverbs.skills.core.protocols import Outcome, Task, TaskSpace
@@ -33,12 +33,12 @@ DESCRIBE_FAILURES = (ValueError, TypeError, LookupError, ArithmeticError)
 another length or of non-numbers)."""
 
 
-def format_point(values: Sequence[float], space: TaskSpace) -> str:
+def format_point(values: ArrayLike, space: TaskSpace) -> str:
     """``t_goal 2.00 s, y_goal +3.00 m``: a point of task space in its names and units."""
     units = tuple(space.units) + ("",) * (space.dim - len(space.units))
     return ", ".join(
         f"{name} {float(v):+.3g}{(' ' + unit) if unit else ''}"
-        for name, v, unit in zip(space.names, values, units)
+        for name, v, unit in zip(space.names, np.asarray(values, dtype=float), units)
     )
 
 

@@ -206,9 +206,10 @@ def _ask(session: TeachingSession, reader: LineReader, say, hide_numbers: bool) 
         elif reply.kind in ("same", "undo"):
             if text.strip():
                 say("  say how it should change, or 'good' when it is right.")
-        elif reply.kind == "rejected":
+        elif reply.error is not None:
             say(explain(text, reply.error))
         else:
+            assert reply.step is not None  # a phrase, which moved the search
             words = session.drawer.describe_step(reply.step)
             step = (
                 ""

@@ -207,7 +207,7 @@ class TeachingSession:
     def tell(self, text: str) -> Reply:
         """Take one line the person said about the latest execution."""
         answer = interpret(text, self.grammar)
-        if answer.kind == "rejected":
+        if answer.error is not None:
             self.transcript.phrase(
                 {"text": text, "accepted": False, "error": error_record(answer.error)}
             )

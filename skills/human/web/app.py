@@ -21,7 +21,7 @@ import re
 import secrets
 import threading
 from pathlib import Path
-from typing import Any
+from typing import Any, TypeVar
 
 from adverbs import AdverbError
 from adverbs.skills.human.answers import error_record, interpret
@@ -56,7 +56,7 @@ def check_phrase(text: str, grammar) -> dict[str, Any]:
     answer = interpret(text, grammar)
     if answer.kind == "phrase":
         return {"kind": "phrase", "reading": str(answer.reading.meaning)}
-    if answer.kind == "rejected":
+    if answer.error is not None:
         return rejection(answer.error)
     return {"kind": answer.kind}
 
@@ -100,6 +100,9 @@ class Page:
         return f"/s/{self.token}/picture/{path.name}?v={self.shown}"
 
 
+PageType = TypeVar("PageType", bound=Page)
+
+
 class PageApp:
     """Pages by token, behind one lock; ``finished`` is set once the app has nothing left to
     serve (a single participant's session ended)."""
@@ -110,7 +113,7 @@ class PageApp:
         self.lock = threading.Lock()
         self.finished = threading.Event()
 
-    def add(self, page: Page) -> Page:
+    def add(self, page: PageType) -> PageType:
         self.pages[page.token] = page
         return page
 

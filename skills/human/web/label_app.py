@@ -23,7 +23,7 @@ from adverbs import AdverbError
 from adverbs.skills.core.protocols import Task
 from adverbs.skills.human.answers import interpret
 from adverbs.skills.human.label import QUESTION, said_undone
-from adverbs.skills.human.label_session import LabelSession
+from adverbs.skills.human.label_session import LabelSession, Shown
 from adverbs.skills.human.pictures import Pictures
 from adverbs.skills.human.web.app import NAME_RULE, Page, PageApp, rejection, valid_name
 
@@ -55,7 +55,7 @@ class LabelPage(Page):
             stderr=stderr if stderr is not None else sys.stderr,
         )
         self.skill = task.make_skill()
-        self.current = None
+        self.current: Shown | None = None
         self.picture: str | None = None
         self.summaries: list[str] | None = None
         self._prepare()
@@ -77,6 +77,13 @@ class LabelPage(Page):
             else [self.drawer.describe(first), self.drawer.describe(second)]
         )
         self.current = shown.restarted()
+
+    @property
+    def _pair(self) -> Shown:
+        # A page in progress always shows a pair, and the app takes no answer for a page that
+        # is done.
+        assert self.current is not None, "no pair is shown"
+        return self.current
 
     def state(self) -> dict[str, Any]:
         session = self.session
@@ -102,8 +109,8 @@ class LabelPage(Page):
         if not text.strip():
             return {"kind": "empty"}
         answer = interpret(text, self.grammar)
-        if answer.kind == "rejected":
-            self.session.reject(self.current, text, answer.error)
+        if answer.error is not None:
+            self.session.reject(self._pair, text, answer.error)
             self.message = ""
             return rejection(answer.error, text)
         if answer.kind in ("same", "undo"):
@@ -124,7 +131,7 @@ class LabelPage(Page):
             return {"kind": answer.kind}
         phrase = text.strip()
         try:
-            self.session.answer(self.current, phrase)
+            self.session.answer(self._pair, phrase)
         except AdverbError as error:
             return rejection(error, text)
         self.message = f"Saved '{phrase}' ({answer.reading.meaning})."
@@ -133,7 +140,7 @@ class LabelPage(Page):
 
     def call(self, name: str, body: dict[str, Any]) -> dict[str, Any]:
         if name == "same":
-            self.session.answer(self.current, None)
+            self.session.answer(self._pair, None)
             self.message = "Saved: no difference worth a word."
             self._prepare()
             return {"kind": "same"}
@@ -192,6 +199,8 @@ class LabelApp(PageApp):
         return self.add(page)
 
     def join(self, name: Any) -> dict[str, Any]:
+        if self.folder is None:  # one participant's page: nobody joins
+            return super().join(name)
         if not valid_name(name):
             return {"error": f"a name is {NAME_RULE}"}
         page = self.by_name.get(name)

@@ -109,6 +109,7 @@ def label_on_the_web(
         stderr=stderr,
     )
     if study is None:
+        assert out is not None, "one participant's page writes one file"
         page = app.open_page(out, who)
         if page.done:
             page.close()

@@ -78,7 +78,7 @@ def static_file(name: str) -> Answer:
     suffix = name[name.rfind(".") :] if "." in name else ""
     if "/" in name or name.startswith(".") or suffix not in STATIC_TYPES:
         raise NotFound(name)
-    resource = resources.files("adverbs.skills.human.web").joinpath("static", name)
+    resource = resources.files("adverbs.skills.human.web").joinpath("static").joinpath(name)
     try:
         data = resource.read_bytes()
     except (FileNotFoundError, IsADirectoryError, NotADirectoryError):

@@ -85,7 +85,7 @@ class TeachPage(Page):
 
     def answer(self, text: str) -> dict[str, Any]:
         reply = self.session.tell(text)
-        if reply.kind == "rejected":
+        if reply.error is not None:
             self.message = ""
             return rejection(reply.error, text)
         if reply.kind == "good":
@@ -97,6 +97,7 @@ class TeachPage(Page):
         elif reply.kind in ("same", "undo"):
             self.message = "Say how the next execution should change, or 'good' when it is right."
         else:
+            assert reply.step is not None  # a phrase, which moved the search
             meaning = str(reply.reading.meaning)
             step = ", ".join(f"{d:+.3g}" for d in reply.step)
             words = self.session.drawer.describe_step(reply.step)
