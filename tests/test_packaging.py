@@ -295,3 +295,47 @@ def test_python_m_pytest_from_the_checkout_stops_with_a_message(wheel, tmp_path)
         command, cwd=elsewhere, env=environment, capture_output=True, text=True, timeout=120
     )
     assert installed.returncode == 0, installed.stdout + installed.stderr
+
+
+def test_the_wheel_ships_the_type_marker(wheel):
+    # PEP 561: without py.typed a type checker ignores the installed package's annotations
+    # (adverbs.skills and adverbs.grammars lie under it and are covered by the one marker).
+    assert "adverbs/py.typed" in set(zipfile.ZipFile(wheel).namelist())
+
+
+def _lint_pins() -> dict[str, str]:
+    config = tomllib.loads((CHECKOUT / "pyproject.toml").read_text())
+    pins = {}
+    for requirement in config["project"]["optional-dependencies"]["lint"]:
+        name, _, version = requirement.partition("==")
+        assert version, f"the lint extra pins every tool exactly: {requirement!r}"
+        pins[name.strip()] = version.strip()
+    return pins
+
+
+def test_pre_commit_runs_the_lint_extra_s_versions():
+    yaml = pytest.importorskip("yaml")
+    pins = _lint_pins()
+    config = yaml.safe_load((CHECKOUT / ".pre-commit-config.yaml").read_text())
+    by_hook = {hook["id"]: (repo, hook) for repo in config["repos"] for hook in repo["hooks"]}
+    ruff_repo, _ = by_hook["ruff-check"]
+    assert ruff_repo["rev"] == "v" + pins["ruff"]
+    assert "ruff-format" in by_hook
+    # mypy runs as CI runs it, on the installed package, with the lint extra's mypy.
+    mypy_repo, mypy_hook = by_hook["mypy"]
+    assert mypy_repo["repo"] == "local" and mypy_hook["entry"] == "bash .ci/typecheck"
+    assert pins["mypy"] in mypy_hook["name"]
+
+
+def test_ci_lints_and_type_checks_before_the_tests():
+    ci = [line.strip() for line in (CHECKOUT / ".ci" / "run").read_text().splitlines()]
+    steps = ci[:-1]
+    for step in (
+        '.venv/bin/pip install ".[lint]"',
+        ".venv/bin/ruff check .",
+        ".venv/bin/ruff format --check .",
+        "bash .ci/typecheck",
+    ):
+        assert step in steps, step
+    # Each on a line of its own, so that set -e stops the run at a finding.
+    assert steps.index('.venv/bin/pip install ".[lint]"') < steps.index("bash .ci/typecheck")
