@@ -1,9 +1,11 @@
 """Reading a label file: one definition of a line, a pair and a duplicate for every reader.
 
-``adverbs fit``, ``adverbs experiment --labels``, ``adverbs agreement`` and the resume of
-``adverbs label`` all read label files through :func:`read_label_file`, so a file one accepts
-the others read alike. A label file is a journal (:mod:`adverbs.skills.storage.journal`: lines end
-at a line feed only, records read within bounds), one labelled pair per line::
+``adverbs fit``, ``adverbs experiment --labels``, ``adverbs agreement``, the resume of
+``adverbs label`` and :func:`adverbs.read_labels` all read label files through
+:func:`read_label_records`, so a file one accepts the others read alike. A label file is a
+journal (:mod:`adverbs.skills.storage.journal`: lines end at a line feed only, records read
+within bounds) in JSON Lines: one JSON object per line. A labelled pair is a record without a
+``kind``::
 
     {"phrase": "a little faster and much higher", "tau": [2.1, -3.0],
      "tau_prime": [1.7, 9.5], "delta": [-0.4, 12.5],
@@ -17,26 +19,33 @@ the file is read against, and τ and τ' must lie in the task space. ``pair`` an
 the seed's sequence (:func:`pair_sequence`); τ and τ' are checked against it
 (:func:`pair_at` finds any pair at once, however large its number).
 
-A comment ``# {"kind": "same", "same": true, "pair": 7, "seed": 0, "tau": ..., ...}`` records
-that the person saw no difference worth a word in that pair. Four more kinds of comment say
-something to a reader; any other comment (another ``kind``, a note in words) decides nothing:
+Every other record has a ``kind`` (:func:`~adverbs.skills.labels.records.record_kind`); five
+say something to a reader, any other kind decides nothing:
 
-- ``# {"kind": "repeat", "phrase": "higher" or null, "pair": 3, "seed": 0, "tau": ..., ...}``:
+- ``{"kind": "same", "same": true, "pair": 7, "seed": 0, "tau": ..., ...}``: the person saw no
+  difference worth a word in that pair.
+- ``{"kind": "repeat", "phrase": "higher" or null, "pair": 3, "seed": 0, "tau": ..., ...}``:
   a consistency check, pair 3 shown again after it was answered and answered again (``null``:
   called "same"). Its fields are checked as an answer's; it needs an answer of pair 3 before it,
   and a pair is repeated once. Repeats are not labels: :func:`read_label_file` leaves them out
   (``adverbs fit`` never trains on a pair twice); ``adverbs agreement`` compares them with the
   first answers, each person with themselves.
-- ``# {"kind": "withdrawn", "withdraws": "answer" | "repeat", "pair": 3, "seed": 0, ...}``:
+- ``{"kind": "withdrawn", "withdraws": "answer" | "repeat", "pair": 3, "seed": 0, ...}``:
   the person took back (undid) the answer, or the repeat, of pair 3 standing before it. From
   there on that answer counts nowhere and the pair may be answered again; an answer whose repeat
   stands is withdrawn only after the repeat.
-- ``# {"kind": "rejected", "phrase": "fastr", "error": {...}, "pair": 3, ...}``: an attempt the
+- ``{"kind": "rejected", "phrase": "fastr", "error": {...}, "pair": 3, ...}``: an attempt the
   grammar refused, kept for the study and counted by :func:`read_label_records`.
-- ``# {"kind": "study", "order": "shuffled", "labeller": "P01", ...}``: how the pairs were
-  ordered for this person (:mod:`adverbs.skills.human.study`); at most one.
+- ``{"kind": "study", "order": "shuffled", "labeller": "P01", ...}``: how the pairs were
+  ordered for this person (:mod:`adverbs.skills.human.study`); at most one, the first line.
 
 Every answer may carry ``seconds``, the time from showing the pair to the answer.
+
+*The older format*, which files written before kept, held every record but the labelled pairs
+as a ``#`` line (``# {"kind": "study", ...}``, a "same" answer ``# {"same": true, ...}``; a
+``#`` line of words was a note). It reads as before; ``adverbs label`` going on in such a file
+writes its new records the same way, so that the file keeps one format
+(:func:`~adverbs.skills.labels.convert.convert_label_file` copies it into JSON Lines).
 
 *One answer per pair.* A pair answered twice (the same pair number of the same seed, or the
 same τ and τ') is refused at its second line, naming the first and saying whether the two
@@ -46,19 +55,23 @@ agree: duplicates would leak across cross-validation folds and count twice in tr
 from __future__ import annotations
 
 from pathlib import Path
+from typing import NoReturn
 
 import numpy as np
 
 from adverbs.skills.core.protocols import TaskSpace
 from adverbs.skills.labels.records import (
+    LABEL,
     REJECTED,
     REPEAT,
+    SAME,
     STUDY,
     WITHDRAWN,
     LabelAnswer,
     LabelFileError,
     LabelledPair,
     LabelRecords,
+    record_kind,
 )
 from adverbs.skills.labels.seed_pairs import pair_at, pair_sequence
 from adverbs.skills.storage.journal import Entry, JournalError, iter_journal
@@ -76,6 +89,8 @@ __all__ = [
     "WITHDRAWN",
     "REJECTED",
     "STUDY",
+    "SAME",
+    "record_kind",
 ]
 
 
@@ -113,15 +128,18 @@ class _Reader:
         self.rejected: list[dict] = []
         self.study: dict | None = None
         self.withdrawn = 0
+        self.older: bool | None = None  # the format of the first record that is no pair
 
-    def fail(self, entry: Entry, message: str, column: int | None = None):
+    def fail(self, entry: Entry, message: str, column: int | None = None) -> NoReturn:
         raise LabelFileError(self.path, entry.line, message, column)
 
     def read(self, entry: Entry) -> None:
-        """Take one entry: an answer, or a comment of a kind that says something."""
+        """Take one entry: an answer, or a record of a kind that says something."""
         record = entry.record
-        kind = record.get("kind") if entry.comment else None
-        if not entry.comment:
+        if self.older is None and record and (entry.comment or "kind" in record):
+            self.older = entry.comment
+        kind = record_kind(record, entry.comment)
+        if kind == LABEL:
             self._first(entry, self.answer(entry, record.get("phrase")))
         elif kind == REPEAT:
             self._repeat(entry)
@@ -137,16 +155,17 @@ class _Reader:
             self.study = {**record, "line": entry.line}
         elif kind == REJECTED:
             self.rejected.append({**record, "line": entry.line})
-        elif record.get("same") is True:
-            self._first(entry, self.answer(entry, None))
+        elif kind == SAME:
+            self._first(entry, self.answer(entry, None, same=True))
 
-    def answer(self, entry: Entry, phrase, repeat: bool = False) -> LabelAnswer:
+    def answer(self, entry: Entry, phrase, repeat: bool = False, same: bool = False) -> LabelAnswer:
         """The answer of a line (``phrase`` ``None`` for "same"), its fields checked."""
         record = entry.record
+        required: tuple[str, ...]
         if repeat:
             required = ("phrase", "tau", "tau_prime", "pair", "seed")
         else:
-            required = ("phrase", "tau", "tau_prime", "axes") if not entry.comment else ()
+            required = () if same else ("phrase", "tau", "tau_prime", "axes")
         missing = [k for k in required if k not in record]
         if missing:
             self.fail(entry, f"missing field(s) {', '.join(missing)}")
@@ -157,9 +176,10 @@ class _Reader:
                 f"{record.get('grammar')!r}), not for the {self.grammar.name!r} "
                 f"grammar's axes {self.axes!r}",
             )
-        if (phrase is not None or not (entry.comment or repeat)) and not isinstance(phrase, str):
+        if (phrase is not None or not (same or repeat)) and not isinstance(phrase, str):
             self.fail(entry, f"'phrase' must be text, got {phrase!r}")
-        tau = tau_prime = None
+        tau: tuple[float, ...] | None = None
+        tau_prime: tuple[float, ...] | None = None
         if "tau" in record or "tau_prime" in record:
             tau = _vector(record.get("tau"), "tau", self.path, entry.line, self.dim)
             tau_prime = _vector(
@@ -168,7 +188,8 @@ class _Reader:
             self._check_step(entry, tau, tau_prime)
         if phrase is not None:
             self._check_phrase(entry, phrase)
-        pair = seed = None
+        pair: int | None = None
+        seed: int | None = None
         if "pair" in record or "seed" in record:
             pair, seed = self._numbered(entry)
             self._check_drawn(entry, pair, seed, tau, tau_prime)
@@ -237,7 +258,7 @@ class _Reader:
 
     @staticmethod
     def _keys(answer: LabelAnswer) -> list[tuple]:
-        keys = []
+        keys: list[tuple] = []
         if answer.pair is not None:
             keys.append(("pair", answer.seed, answer.pair))
         if answer.tau is not None:
@@ -253,7 +274,8 @@ class _Reader:
                 what = (
                     f"pair {answer.pair}"
                     if answer.pair is not None
-                    else f"the pair tau {list(answer.tau)}, tau_prime {list(answer.tau_prime)}"
+                    else f"the pair tau {list(answer.tau or ())}, "
+                    f"tau_prime {list(answer.tau_prime or ())}"
                 )
                 self.fail(
                     entry,
@@ -267,16 +289,18 @@ class _Reader:
     def _repeat(self, entry: Entry) -> None:
         """Take a consistency check: a pair answered before, shown and answered again."""
         answer = self.answer(entry, entry.record.get("phrase"), repeat=True)
-        if ("pair", answer.seed, answer.pair) not in self.first:
+        assert answer.seed is not None and answer.pair is not None  # a repeat needs both
+        key = (answer.seed, answer.pair)
+        if ("pair", *key) not in self.first:
             self.fail(entry, f"a repeat of pair {answer.pair}, which has no answer before it")
-        earlier = self.repeats.get((answer.seed, answer.pair))
+        earlier = self.repeats.get(key)
         if earlier is not None:
             self.fail(
                 entry,
                 f"pair {answer.pair} is repeated a second time (first repeat on "
                 f"line {earlier.line})",
             )
-        self.repeats[(answer.seed, answer.pair)] = answer
+        self.repeats[key] = answer
         self.standing[answer.line] = answer
 
     def _withdraw(self, entry: Entry) -> None:
@@ -286,6 +310,7 @@ class _Reader:
         if what not in ("answer", "repeat"):
             self.fail(entry, f"'withdraws' must be 'answer' or 'repeat', got {what!r}")
         repeat = self.repeats.get((seed, pair))
+        target: LabelAnswer | None
         if what == "repeat":
             if repeat is None:
                 self.fail(entry, f"withdraws the repeat of pair {pair}, which has none standing")
@@ -314,6 +339,7 @@ class _Reader:
             tuple(self.rejected),
             self.study,
             self.withdrawn,
+            bool(self.older),
         )
 
 

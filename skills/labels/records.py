@@ -6,6 +6,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 from adverbs.skills.core.errors import SkillError
 
@@ -18,10 +19,35 @@ __all__ = [
     "WITHDRAWN",
     "REJECTED",
     "STUDY",
+    "SAME",
+    "LABEL",
+    "record_kind",
 ]
 
-REPEAT, WITHDRAWN, REJECTED, STUDY = "repeat", "withdrawn", "rejected", "study"
-"""The kinds of comment record that say something to a reader (see the module docstring)."""
+REPEAT, WITHDRAWN, REJECTED, STUDY, SAME = "repeat", "withdrawn", "rejected", "study", "same"
+"""The kinds of record besides a labelled pair that say something to a reader (see
+:mod:`adverbs.skills.labels.label_file`)."""
+LABEL = "label"
+"""What :func:`record_kind` calls a labelled pair, the one record without a ``kind``."""
+_SPOKEN = (REPEAT, WITHDRAWN, REJECTED, STUDY, SAME)
+
+
+def record_kind(record: dict[str, Any], comment: bool = False) -> str | None:
+    """What one record of a label file is: :data:`LABEL`, one of the kinds that say something
+    (:data:`SAME`, :data:`REPEAT`, :data:`WITHDRAWN`, :data:`REJECTED`, :data:`STUDY`), or
+    ``None`` for a record that decides nothing (another ``kind``, a note).
+
+    ``comment`` marks a ``#`` line of the older format, which held every record but the
+    labelled pairs; there a "same" answer is a record with ``"same": true``.
+    """
+    kind = record.get("kind")
+    if comment:
+        if kind in _SPOKEN and kind != SAME:
+            return str(kind)
+        return SAME if record.get("same") is True else None
+    if "kind" not in record:
+        return LABEL
+    return str(kind) if kind in _SPOKEN else None
 
 
 class LabelFileError(SkillError, ValueError):
@@ -87,13 +113,15 @@ class LabelRecords:
     """What a label file says: the standing ``answers`` (one per pair, in file order), the
     standing ``repeats`` (consistency checks), the ``rejected`` attempts (their records, each
     with its ``line``), the ``study`` record (with its ``line``) or ``None``, and how many
-    answers were ``withdrawn``."""
+    answers were ``withdrawn``; ``commented`` whether the file is of the older format, in which
+    every record but a labelled pair was a ``#`` line (its first such record is one)."""
 
     answers: tuple[LabelAnswer, ...]
     repeats: tuple[LabelAnswer, ...]
     rejected: tuple[dict, ...]
     study: dict | None
     withdrawn: int
+    commented: bool = False
 
     @property
     def history(self) -> list[LabelAnswer]:
