@@ -57,19 +57,18 @@ def spawn(*args: str, cwd: Path | None = None) -> subprocess.Popen:
     )
 
 
+def records_of(path: Path) -> list[dict]:
+    """Every record of a label file, which is JSON Lines: one object a line."""
+    return [json.loads(line) for line in path.read_text().splitlines()]
+
+
 def label_lines(path: Path) -> list[dict]:
-    return [
-        json.loads(line)
-        for line in path.read_text().splitlines()
-        if line.strip() and not line.startswith("#")
-    ]
+    """The labelled pairs: the records without a kind."""
+    return [record for record in records_of(path) if "kind" not in record]
 
 
 def comment_lines(path: Path, kind: str) -> list[dict]:
-    records = [
-        json.loads(line[1:]) for line in path.read_text().splitlines() if line.startswith("# {")
-    ]
-    return [record for record in records if record.get("kind") == kind]
+    return [record for record in records_of(path) if record.get("kind") == kind]
 
 
 def same_lines(path: Path) -> list[dict]:
@@ -566,9 +565,9 @@ def test_a_note_added_to_a_label_file_decides_nothing_on_a_rerun(tmp_path, cli):
         == 1
     )
     with open(labels, "a") as handle:
-        handle.write('# {"pair": 40, "note": "skip this one"}\n')
-        handle.write('# {"pair": 2, "note": "looked odd"}\n')
-        handle.write('# {"pair": 3, "same": "maybe"}\n')
+        handle.write('{"kind": "note", "pair": 40, "note": "skip this one"}\n')
+        handle.write('{"kind": "note", "pair": 2, "note": "looked odd"}\n')
+        handle.write('{"kind": "remark", "pair": 3, "same": "maybe"}\n')
     rerun = cli(
         "label",
         "ball-throw",
@@ -589,7 +588,7 @@ def test_a_note_added_to_a_label_file_decides_nothing_on_a_rerun(tmp_path, cli):
         (2, "lower"),
         (3, "much faster"),
     ]
-    assert '# {"pair": 40, "note": "skip this one"}' in labels.read_text()
+    assert '{"kind": "note", "pair": 40, "note": "skip this one"}' in labels.read_text()
 
 
 def test_a_failing_describe_is_reported_once_and_the_numbers_stand_in(tmp_path, monkeypatch):

@@ -128,7 +128,7 @@ def test_a_label_session_appends_answers_under_its_lock_and_reads_back(tmp_path)
             session.add_same(index, tau, tau_prime, "web")
         assert session.next_pair()[0] == 2 and session.labels == 1
     kinds = [(e.comment, e.record.get("kind")) for e in read_journal(path)]
-    assert kinds == [(True, "rejected"), (False, None), (True, "same")]
+    assert kinds == [(False, "rejected"), (False, None), (False, "same")]
     answers = read_label_file(path, GRAMMAR, TASK.task_space)
     assert [(a.pair, a.phrase) for a in answers] == [(0, "a little faster"), (1, None)]
     again = LabelSession.open(path, GRAMMAR, TASK.task_space, seed=4)

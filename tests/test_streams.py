@@ -106,9 +106,9 @@ def test_label_asks_again_and_keeps_the_next_answer(env, tmp_path):
     assert code == 0 and "Traceback" not in err, err
     assert "line 1 of the input is not UTF-8 text (byte 0xe9 at column 4)" in out
     lines = labels.read_text("utf-8").splitlines()
-    assert [json.loads(line)["phrase"] for line in lines if not line.startswith("#")] == ["higher"]
-    comments = [json.loads(line[2:]) for line in lines if line.startswith("# ")]
-    (refused,) = [c for c in comments if c["kind"] == "rejected"]  # kept, as the study wants
+    records = [json.loads(line) for line in lines]  # JSON Lines: one object a line
+    assert [r["phrase"] for r in records if "kind" not in r] == ["higher"]
+    (refused,) = [r for r in records if r.get("kind") == "rejected"]  # kept, as the study wants
     assert refused["phrase"] == "caf\\xe9 higher"
     assert refused["error"]["kind"] == "UndecodableLineError"
 

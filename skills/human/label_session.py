@@ -7,19 +7,21 @@ the first (or waits), and every method that changes the file appends its record 
 file's first one, the study record) and returns once it is on disk (a rejected attempt
 within a second).
 
-Records (see :mod:`adverbs.skills.labels.label_file` for the fields a reader checks)::
+Records, one JSON object a line (see :mod:`adverbs.skills.labels.label_file` for the fields a
+reader checks)::
 
-    # {"kind": "study", "order": "shuffled", "labeller": "P01", "seed": 0, "block": 30,
-       "repeat_every": 10, "at": "..."}
+    {"kind": "study", "order": "shuffled", "labeller": "P01", "seed": 0, "block": 30,
+     "repeat_every": 10, "at": "..."}
     {"phrase": "much higher", "tau": [...], "tau_prime": [...], "delta": [...],
      "grammar": "ball-throw", "axes": ["speed", "height"],
      "pair": 3, "seed": 0, "labeller": "P01", "labelled_at": "...", "seconds": 6.2}
-    # {"kind": "same", "same": true, "pair": 4, ..., "seconds": 2.5}
-    # {"kind": "rejected", "phrase": "fastr", "error": {"kind": "UnknownWordError",
-       "message": "...", "column": 1}, "pair": 5, "seed": 0, "labeller": "P01", "at": "...",
-       "seconds": 3.1}
-    # {"kind": "repeat", "phrase": "higher", "pair": 3, ..., "seconds": 4.0}
-    # {"kind": "withdrawn", "withdraws": "answer", "phrase": "much higher", "pair": 3, ...}
+    {"kind": "same", "same": true, "pair": 4, ..., "seconds": 2.5}
+    {"kind": "rejected", "phrase": "fastr", "error": {...}, "pair": 5, ..., "seconds": 3.1}
+    {"kind": "repeat", "phrase": "higher", "pair": 3, ..., "seconds": 4.0}
+    {"kind": "withdrawn", "withdraws": "answer", "phrase": "much higher", "pair": 3, ...}
+
+A file of the older format (its records other than labelled pairs ``#`` lines) gets its new
+records in that format too, so that no file mixes the two; opening it says so in ``warnings``.
 
 *Which pairs.* :meth:`LabelSession.show` puts the next pair before the person: a repeat when
 one is due, else the first pair of the participant's order
@@ -42,12 +44,13 @@ import numpy as np
 
 from adverbs.skills.core.protocols import TaskSpace
 from adverbs.skills.human.answers import error_record
-from adverbs.skills.human.resume import answered_pairs, resumed_plan
+from adverbs.skills.human.resume import answered_pairs, older_format, resumed_plan
 from adverbs.skills.human.study import StudyPlan
 from adverbs.skills.labels.label_file import (
     REJECTED,
     REPEAT,
     WITHDRAWN,
+    LabelAnswer,
     LabelFileError,
     LabelRecords,
     pair_at,
@@ -80,6 +83,11 @@ class Shown:
         return replace(self, shown_at=time.monotonic())
 
 
+def _number(answer: LabelAnswer) -> int:
+    assert answer.pair is not None, answer
+    return answer.pair
+
+
 class LabelSession:
     """A label file, locked for this process, with the answers it holds.
 
@@ -102,9 +110,14 @@ class LabelSession:
         self.journal, self.grammar, self.space, self.seed = journal, grammar, space, seed
         self.plan, self.who, self.warnings = plan, plan.labeller, warnings
         self.answered = answered_pairs(list(records.answers), journal.path, seed)
-        self.repeated = {a.pair: a.phrase is not None for a in records.repeats}
+        # Numbered, each of them: answered_pairs refuses an answer without a pair number, and a
+        # repeat without one is refused on reading.
+        self.repeated = {_number(a): a.phrase is not None for a in records.repeats}
         # The answers standing, in the order given: (pair, repeat, phrase); the last is undone.
-        self.history = [(a.pair, a.repeat, a.phrase) for a in records.history]
+        self.history = [(_number(a), a.repeat, a.phrase) for a in records.history]
+        self.commented = records.commented  # a file of the older format keeps to it
+        if self.commented:
+            self.warnings.append(older_format(journal.path))
         self.rejected = len(records.rejected)
         self._begun = records.study is not None or plan.plain
         self._position = 0  # no position of the order before it holds an unanswered pair
@@ -211,11 +224,13 @@ class LabelSession:
 
     # Writing ----------------------------------------------------------------------------------
 
-    def _append(self, record: dict[str, Any], comment: bool = False, sync: bool = True) -> None:
+    def _append(self, record: dict[str, Any], sync: bool = True) -> None:
+        """Write ``record`` (the study record first, before the file's first): a line of JSON,
+        or in a file of the older format a ``#`` line for every record but a labelled pair."""
         if not self._begun:
-            self.journal.append(self.plan.record(), comment=True)
+            self.journal.append(self.plan.record(), comment=self.commented)
             self._begun = True
-        self.journal.append(record, comment=comment, sync=sync)
+        self.journal.append(record, comment=self.commented and "kind" in record, sync=sync)
 
     def _pair(self, index: int, tau, tau_prime, who: str | None) -> dict[str, Any]:
         return {
@@ -277,8 +292,7 @@ class LabelSession:
                 "grammar": self.grammar.name,
                 "axes": list(self.grammar.axes),
                 **self._timed(seconds),
-            },
-            comment=True,
+            }
         )
         self.answered[int(index)] = False
         self.history.append((int(index), False, None))
@@ -299,8 +313,7 @@ class LabelSession:
                 "grammar": self.grammar.name,
                 "axes": list(self.grammar.axes),
                 **self._timed(seconds),
-            },
-            comment=True,
+            }
         )
         self.repeated[int(index)] = phrase is not None
         self.history.append((int(index), True, phrase))
@@ -345,8 +358,7 @@ class LabelSession:
                 "seed": self.seed,
                 "labeller": self.who,
                 "at": now(),
-            },
-            comment=True,
+            }
         )
         self.history.pop()
         if repeat:
@@ -364,7 +376,7 @@ class LabelSession:
         sync: bool = False,
         **fields: Any,
     ) -> None:
-        """Append a comment record that decides nothing (a rejected attempt, a remark): not of
+        """Append a record that decides nothing (a rejected attempt, a remark): not of
         a kind a reader acts on (``same``, ``repeat``, ``withdrawn``, ``study``). It reaches
         the disk with the next answer, or within a second (``sync`` forces it at once)."""
         if kind in ("same", REPEAT, WITHDRAWN, "study"):
@@ -378,6 +390,5 @@ class LabelSession:
                 "labeller": who or self.who,
                 "at": now(),
             },
-            comment=True,
             sync=sync,
         )

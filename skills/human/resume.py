@@ -8,7 +8,17 @@ from pathlib import Path
 from adverbs.skills.human.study import StudyPlan, plain_plan
 from adverbs.skills.labels.label_file import LabelAnswer, LabelFileError, LabelRecords
 
-__all__ = ["answered_pairs", "resumed_plan"]
+__all__ = ["answered_pairs", "resumed_plan", "older_format"]
+
+
+def older_format(path: Path) -> str:
+    """The warning for going on in a label file of the older format (``#`` lines)."""
+    return (
+        f"{path} is a label file of the older format, whose records other than labelled "
+        f"pairs are '#' lines; its new records are written the same way, so that it keeps one "
+        f"format (every adverbs command and adverbs.read_labels read it; convert_label_file "
+        f"of adverbs.skills.labels.convert copies it into plain JSON Lines)"
+    )
 
 
 def answered_pairs(answers: list[LabelAnswer], path: Path, seed: int) -> dict[int, bool]:
