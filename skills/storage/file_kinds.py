@@ -42,13 +42,28 @@ class FileKind:
     description: str
 
 
+LABEL_RECORDS = ("same", "repeat", "withdrawn", "rejected")
+"""The kinds of record of a label file besides its labelled pairs and its study record, each
+naming the pair (``pair``, ``seed``) it is about (:mod:`adverbs.skills.labels.label_file`)."""
+_LABELS = FileKind("labels", "a label file (labelled pairs, JSON Lines)")
+
+
+def _is_label_record(record: dict) -> bool:
+    kind = record.get("kind")
+    if kind == "study":
+        return {"order", "labeller", "seed"} <= set(record)
+    return (kind in LABEL_RECORDS or record.get("same") is True) and "pair" in record
+
+
 def _record_kind(record: dict, comment: bool) -> FileKind | None:
+    # A label file's records other than its pairs: JSON Lines records with a kind, or '#'
+    # lines in the older format.
+    if _is_label_record(record):
+        return _LABELS
     if comment:
-        if record.get("same") is True and "pair" in record:
-            return FileKind("labels", "a label file (labelled pairs, JSON Lines)")
         return None  # a note, or a comment of another kind: look further
     if {"phrase", "tau", "tau_prime"} <= set(record):
-        return FileKind("labels", "a label file (labelled pairs, JSON Lines)")
+        return _LABELS
     if record.get("format") == TEACH_JOURNAL:
         return FileKind("transcript", "a teaching transcript written by 'adverbs teach'")
     if record.get("format") == TRIAL_JOURNAL:
