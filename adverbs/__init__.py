@@ -32,6 +32,9 @@ Errors: :class:`AdverbError` > :class:`PhraseError` (``phrase``, ``column``, ``m
     PhraseTooLongError; :class:`GrammarFileError` (``path``, ``line``, ``column``, ``expected``).
 ``AdverbGrounding`` (imported on first use, as it brings scikit-learn)
     The adverb-skill grounding, a scikit-learn regressor; see :mod:`adverbs.grounding.estimator`.
+``read_labels(path, grammar=None, task_space=None, all_records=False)`` (imported on first use)
+    A label file's standing answers as a pandas DataFrame (the ``pandas`` extra); see
+    :mod:`adverbs.skills.labels.frames`.
 ``__version__``
     The installed distribution's version (``"0+unknown"`` for a checkout never installed).
 Categories and combinators: :mod:`adverbs.language.categories` (``Category.parse``, ``forward``,
@@ -91,6 +94,7 @@ __all__ = [
     "GrammarFileError",
     "RealiseError",
     "AdverbGrounding",
+    "read_labels",
 ]
 
 try:
@@ -105,6 +109,11 @@ def __getattr__(name: str):
         from adverbs.grounding.estimator import AdverbGrounding
 
         return AdverbGrounding
+    # Label files are the skills' data; their reader lives with them, above the language.
+    if name == "read_labels":
+        from adverbs.skills.labels.frames import read_labels
+
+        return read_labels
     raise AttributeError(f"module 'adverbs' has no attribute {name!r}")
 
 

@@ -184,7 +184,9 @@ def modules() -> dict[str, Path]:
 
 @pytest.fixture(scope="module")
 def imports(modules) -> list[Import]:
-    return import_graph(modules)
+    graph = import_graph(modules)
+    assert {(edge.source, edge.target) for edge in graph} >= FACADE
+    return [edge for edge in graph if (edge.source, edge.target) not in FACADE]
 
 
 def test_the_walk_finds_every_layer(modules):
@@ -245,6 +247,10 @@ LAYERS = (
 # adverbs.skills may use its options; nothing else of adverbs.skills may import it.
 COMMAND_LINE = "adverbs.cli"
 COMMAND_LINE_USERS = ("adverbs.__main__", "adverbs.cli", "adverbs.skills.commands")
+# The public names the root package hands out on first use (its module __getattr__), though they
+# live in a layer above it: nothing of the language imports them, and importing adverbs does
+# not import them.
+FACADE = {("adverbs", "adverbs.skills.labels.frames")}
 
 
 def group_of(module: str) -> str:
