@@ -126,7 +126,13 @@ def read_pair_answers(
             same.add(answer.pair)
         else:
             phrases[answer.pair] = answer.phrase
-    repeats = {answer.pair: answer.phrase for answer in records.repeats if answer.seed == seed}
+    # A labelled pair stands, and every answer has its pair number and seed.
+    assert seed is not None
+    repeats = {
+        answer.pair: answer.phrase
+        for answer in records.repeats
+        if answer.seed == seed and answer.pair is not None
+    }
     said = {*phrases.values(), *(p for p in repeats.values() if p is not None)}
     level_of = {phrase: signed_levels(grammar.parse(phrase)) for phrase in said}
     levels = {i: level_of[phrase] for i, phrase in phrases.items()}

@@ -115,7 +115,7 @@ class StudyPlan:
             The record lacks a field or holds one of the wrong type.
         """
         fields = {"order": str, "labeller": str, "seed": int, "block": int, "repeat_every": int}
-        values = {}
+        values: dict[str, Any] = {}  # each checked against its field's type
         for name, kind in fields.items():
             value = record.get(name)
             if not isinstance(value, kind) or isinstance(value, bool):
