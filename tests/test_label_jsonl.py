@@ -221,3 +221,40 @@ def test_without_pandas_read_labels_names_the_extra(tmp_path, monkeypatch):
     monkeypatch.setattr(frames, "HAVE_PANDAS", False)
     with pytest.raises(ImportError, match=r"pip install 'adverbs\[pandas\]'"):
         adverbs.read_labels(tmp_path / "any.jsonl")
+
+
+def test_fit_experiment_and_agreement_read_a_file_of_the_older_format_as_its_copy(tmp_path, cli):
+    new = tmp_path / "new.jsonl"
+    assert (
+        cli("label", "ball-throw", "--simulated", "--pairs", "30", "--out", str(new)).returncode
+        == 0
+    )
+    old = tmp_path / "old.jsonl"
+    _to_older_format(new, old)
+    assert old.read_text() != new.read_text()  # a "same" answer at least is a '#' line
+    trained = {}
+    for path in (new, old):
+        model = tmp_path / f"{path.stem}.model.json"
+        done = cli("fit", "ball-throw", "--labels", str(path), "--out", str(model))
+        assert done.returncode == 0, done.stderr
+        trained[path.stem] = json.loads(model.read_text())["training"]
+    assert trained["old"] == trained["new"]
+    done = cli(
+        "experiment",
+        "ball-throw",
+        "--trials",
+        "1",
+        "--noise",
+        "0",
+        "--methods",
+        "asg",
+        "--labels",
+        str(old),
+        "--out",
+        str(tmp_path / "run"),
+        "--no-plots",
+    )
+    assert done.returncode == 0, done.stderr
+    done = cli("agreement", "ball-throw", str(new), str(old), "--json")
+    assert done.returncode == 0, done.stderr
+    assert "30 labels" in cli("agreement", "ball-throw", str(new), str(old)).stdout
