@@ -3,8 +3,8 @@
 Files labelled with the same task and seed hold answers about the same pairs ``(τ, τ')`` (pair
 ``i`` is the ``i``-th draw of the seed, :func:`adverbs.skills.labels.label_file.pair_sequence`). For
 each file and a reference (the simulated person, say), the pairs both answered are split into those
-both gave a phrase for and those one side or both called "same" (the ``# {"same": true}`` comment
-lines). Every phrase is parsed through the task's grammar; on each axis a phrase has a *signed
+both gave a phrase for and those one side or both called "same" (the ``{"kind": "same"}``
+records). Every phrase is parsed through the task's grammar; on each axis a phrase has a *signed
 level*, its normalised value times 3 (Spiegel & Konidaris 2022, §3: "a little" 1, a bare adverb 2,
 "much" 3; minus for the negative pole word, 0 for an axis the phrase does not mention), and per axis
 the two sides agree

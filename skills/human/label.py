@@ -19,14 +19,15 @@ nowhere) and shows that pair again; each ``undo`` goes one answer further back.
 *A study.* Each person sees the pairs in an order of their own and, every
 :data:`~adverbs.skills.human.study.REPEAT_EVERY` labels, a pair labelled before again
 (:mod:`adverbs.skills.human.study`); each answer records the seconds from showing the pair to
-the answer, and each phrase the grammar refused is kept as a ``rejected`` comment.
+the answer, and each phrase the grammar refused is kept as a ``rejected`` record.
 
 *No difference.* An empty line or ``same`` means the person sees no difference worth a word:
 like the simulated labeller's ``None``, the pair gets no phrase and the next pair of the
 sequence takes its place, so N labels are N phrases. The decision is kept in the file as a
-comment line (``# {"kind": "same", "same": true, "pair": 7, ...}``), which label readers skip,
-so a rerun does not ask about that pair again. Any other comment line (a note a person adds,
-such as ``# {"pair": 40, "note": "skip this one"}``) is kept and decides nothing.
+record of its own kind (``{"kind": "same", "same": true, "pair": 7, ...}``), which a reader of
+labelled pairs leaves out, so a rerun does not ask about that pair again. A record of any other
+kind (a note a person adds, such as ``{"kind": "note", "pair": 40, "note": "skip this one"}``)
+is kept and decides nothing.
 
 *Resuming.* A rerun with the same file reads it, drops a last line that a crash cut short (a
 record begun by this command; any other text without a line end is kept and the file refused,
