@@ -11,7 +11,8 @@ repos:
   # dependencies, and the lint extra's mypy and stubs): in the checkout, mypy cannot follow
   # skills/ and grammars/ to adverbs.skills and adverbs.grammars (docs/contributing.md). So the
   # hook is the project's script, not mypy in an environment of pre-commit's own, and it needs
-  # .venv made as docs/contributing.md says (a strict editable install with the lint extra).
+  # .venv made as docs/contributing.md says (a strict editable install with the test and lint
+  # extras).
   - repo: local
     hooks:
       - id: mypy

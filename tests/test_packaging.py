@@ -331,11 +331,11 @@ def test_ci_lints_and_type_checks_before_the_tests():
     ci = [line.strip() for line in (CHECKOUT / ".ci" / "run").read_text().splitlines()]
     steps = ci[:-1]
     for step in (
-        '.venv/bin/pip install ".[lint]"',
+        '.venv/bin/pip install ".[test,lint]"',
         ".venv/bin/ruff check .",
         ".venv/bin/ruff format --check .",
         "bash .ci/typecheck",
     ):
         assert step in steps, step
     # Each on a line of its own, so that set -e stops the run at a finding.
-    assert steps.index('.venv/bin/pip install ".[lint]"') < steps.index("bash .ci/typecheck")
+    assert steps.index('.venv/bin/pip install ".[test,lint]"') < steps.index("bash .ci/typecheck")
