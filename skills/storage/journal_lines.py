@@ -10,10 +10,11 @@ split, and shows the same in a terminal as in an editor.
 deep, integers of at most 20 digits, no NaN); a line beyond them is refused with the file,
 line and the key that holds the value, never a ``RecursionError`` or a hang.
 
-*A comment* is ``#`` and a space, then a JSON object: a record of its own, which readers of
-plain JSON Lines that skip ``#`` lines ignore (a decision that is not a data row, such as a
-pair a person saw no difference in; its ``kind`` says what it is). A ``#`` line that holds no
-JSON object is a note in words, kept and read as an empty comment.
+*A comment* is ``#`` and a space, then a JSON object. Files of an older format held some
+records as comments (a label file's "same" answers, say); the journals begun now hold none,
+so that every line is JSON (``pandas.read_json(path, lines=True)`` and ``jq`` read them), and
+comments are read for those older files. A ``#`` line that holds no JSON object is a note in
+words, kept and read as an empty comment.
 
 *A cut record.* :func:`is_cut_record` tells the beginning of a record :func:`record_line`
 wrote, cut short by a crash (``{"`` or ``# {"`` and a JSON text cut short,
