@@ -47,6 +47,7 @@ class MeaningError(Exception):
     def __init__(self, message: str, child: int):
         super().__init__(message)
         self.message, self.child = message, child
+        self.column: int | None = None  # set by the parser, which knows where the child is
 
 
 @dataclass(frozen=True, slots=True)

@@ -51,7 +51,7 @@ class Restated:
 
     __slots__ = ("described", "commanded")
 
-    def __init__(self, described: Terms, commanded: Terms) -> None:
+    def __init__(self, described: Terms, commanded: list[Term]) -> None:
         self.described, self.commanded = described, commanded
 
 

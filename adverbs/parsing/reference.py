@@ -58,9 +58,10 @@ def canonical_words(text: str, trailing=()) -> tuple[str, ...]:
 class _Reference:
     def __init__(self, grammar):
         entries = list(getattr(grammar.lexicon, "entries", grammar.lexicon))
-        self.items: dict[tuple[str, ...], list] = {}
+        grouped: dict[tuple[str, ...], list] = {}
         for entry in entries:
-            self.items.setdefault(tuple(w.lower() for w in entry.words), []).append(entry)
+            grouped.setdefault(tuple(w.lower() for w in entry.words), []).append(entry)
+        self.items: dict[tuple[str, ...], list | str] = dict(grouped)  # entries, or FILLER
         for filler in getattr(grammar, "fillers", ()):
             self.items.setdefault(tuple(filler.lower().replace(",", " , ").split()), FILLER)
         self.coordinable = tuple(_attribute(grammar, "coordinable"))
@@ -100,7 +101,7 @@ class _Reference:
         """Entries and fillers covering the words: the cut that leaves the fewest words over,
         the longest entry first among equal cuts; ``None`` if a word is left over."""
         n = len(words)
-        best = {n: (0, [])}
+        best: dict[int, tuple[int, list]] = {n: (0, [])}
         for start in range(n - 1, -1, -1):
             options = [(best[start + 1][0] + 1, -(start + 1), None)]
             for stop in range(start + 1, min(n, start + self.longest) + 1):
@@ -142,7 +143,7 @@ class _Reference:
                 stop -= 1
             while stop > start and roles[stop - 1] == ",":
                 stop -= 1
-        kept = []
+        kept: list[int] = []
         for index in range(start, stop):
             if roles[index] == FILLER:
                 continue
@@ -156,7 +157,8 @@ class _Reference:
 
     def tagged(self, items):
         """Each item's signs after the rule for words with several categories."""
-        signs, following = [None] * len(items), None
+        signs: list[set] = [set() for _ in items]
+        following: set | None = None
         for index in range(len(items) - 1, -1, -1):
             entries = items[index]
             right = [

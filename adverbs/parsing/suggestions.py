@@ -75,7 +75,8 @@ def flips(entries) -> bool:
 
 def signature(entries):
     """What a candidate would mean: signs per axis of its adverbs, or its degree's size."""
-    signs, scales = {}, set()
+    signs: dict[int, set[bool]] = {}
+    scales: set[Fraction] = set()
     for entry in entries:
         if isinstance(entry.meaning, Shift):
             for axis, n in enumerate(entry.meaning.numerators):

@@ -122,8 +122,9 @@ class _TokenFeeder(Lexer):
     def __init__(self, conf):
         pass
 
-    def lex(self, data):
-        yield from data
+    def lex(self, lexer_state, parser_state=None):
+        # lark hands a custom lexer the parser's input: here, the list of tokens.
+        yield from lexer_state
 
 
 def _driver_op(production: Production, children: tuple) -> int:

@@ -49,12 +49,12 @@ class Tagger:
     """
 
     def __init__(self, lexicon, combined):
-        self.classes: dict[tuple[str, ...], tuple] = {}
+        groups: dict[tuple[str, ...], list] = {}
         for entry in lexicon.entries:
-            self.classes.setdefault(entry.words, []).append(entry)
-        self.classes = {
+            groups.setdefault(entry.words, []).append(entry)
+        self.classes: dict[tuple[str, ...], tuple] = {
             words: tuple(sorted(group, key=lambda e: _key(e.category)))
-            for words, group in self.classes.items()
+            for words, group in groups.items()
         }
         category_sets = sorted(
             {tuple(e.category for e in group) for group in self.classes.values()},
