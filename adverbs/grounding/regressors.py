@@ -103,7 +103,7 @@ def _param_value(value):
     if isinstance(value, numbers.Integral):
         return int(value)
     if isinstance(value, numbers.Real):
-        return float(value) if np.isfinite(value) else repr(value)
+        return float(value) if np.isfinite(float(value)) else repr(value)
     if isinstance(value, (tuple, list)) and all(
         v is None or isinstance(v, (bool, str, numbers.Real)) for v in value
     ):

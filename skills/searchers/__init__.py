@@ -15,15 +15,23 @@ __all__ = ["PI2CMA", "CMAES", "CEM", "BayesOpt", "AdverbSearch", "PosteriorSearc
 def __getattr__(name):
     # Each searcher's module (and the library it wraps) is imported only when it is asked for.
     if name in ("CMAES", "CEM"):
-        from adverbs.skills.searchers import cmaes as module
-    elif name == "BayesOpt":
-        from adverbs.skills.searchers import bayesopt as module
-    elif name == "AdverbSearch":
-        from adverbs.skills.searchers import adverb as module
-    elif name == "PosteriorSearch":
-        from adverbs.skills.searchers import posterior as module
-    elif name == "OracleSearch":
-        from adverbs.skills.searchers import oracle as module
-    else:
-        raise AttributeError(f"module 'adverbs.skills.searchers' has no attribute {name!r}")
-    return getattr(module, name)
+        from adverbs.skills.searchers import cmaes
+
+        return getattr(cmaes, name)
+    if name == "BayesOpt":
+        from adverbs.skills.searchers import bayesopt
+
+        return bayesopt.BayesOpt
+    if name == "AdverbSearch":
+        from adverbs.skills.searchers import adverb
+
+        return adverb.AdverbSearch
+    if name == "PosteriorSearch":
+        from adverbs.skills.searchers import posterior
+
+        return posterior.PosteriorSearch
+    if name == "OracleSearch":
+        from adverbs.skills.searchers import oracle
+
+        return oracle.OracleSearch
+    raise AttributeError(f"module 'adverbs.skills.searchers' has no attribute {name!r}")
