@@ -258,3 +258,31 @@ def test_fit_experiment_and_agreement_read_a_file_of_the_older_format_as_its_cop
     done = cli("agreement", "ball-throw", str(new), str(old), "--json")
     assert done.returncode == 0, done.stderr
     assert "30 labels" in cli("agreement", "ball-throw", str(new), str(old)).stdout
+
+
+def test_what_the_web_page_and_a_study_server_write_through_the_session_is_json_lines(tmp_path):
+    from adverbs.skills.human.label_session import LabelSession
+
+    path = tmp_path / "web.jsonl"
+    with LabelSession.open(
+        path, GRAMMAR, TASK.task_space, 0, who="W01", order="shuffled", repeat_every=2
+    ) as session:
+        session.answer(session.show(), "higher")
+        session.reject(session.show(), "fastr", {"kind": "UnknownWordError", "column": 1})
+        session.answer(session.show(), None)
+        assert session.undo() is not None
+        session.answer(session.show(), "a little slower")
+        session.answer(session.show(), "much lower")  # the repeat due after two labels
+        session.add_comment("remark", None, text="the screen flickered")
+    records, _ = loads_everywhere(path)
+    assert [record.get("kind") for record in records] == [
+        "study",
+        None,
+        "rejected",
+        "same",
+        "withdrawn",
+        None,
+        "repeat",
+        "remark",
+    ]
+    assert list(adverbs.read_labels(path)["phrase"]) == ["higher", "a little slower"]
