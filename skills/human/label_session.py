@@ -121,6 +121,9 @@ class LabelSession:
         self.rejected = len(records.rejected)
         self._begun = records.study is not None or plan.plain
         self._position = 0  # no position of the order before it holds an unanswered pair
+        # The time each record is stamped with: now, or (an export from a store) the time the
+        # answer was given.
+        self.clock: Callable[[], str] = now
 
     @property
     def path(self) -> Path:
@@ -228,7 +231,7 @@ class LabelSession:
         """Write ``record`` (the study record first, before the file's first): a line of JSON,
         or in a file of the older format a ``#`` line for every record but a labelled pair."""
         if not self._begun:
-            self.journal.append(self.plan.record(), comment=self.commented)
+            self.journal.append({**self.plan.record(), "at": self.clock()}, comment=self.commented)
             self._begun = True
         self.journal.append(record, comment=self.commented and "kind" in record, sync=sync)
 
@@ -237,7 +240,7 @@ class LabelSession:
             "pair": int(index),
             "seed": self.seed,
             "labeller": who or self.who,
-            "labelled_at": now(),
+            "labelled_at": self.clock(),
             "tau": [float(v) for v in tau],
             "tau_prime": [float(v) for v in tau_prime],
         }
@@ -357,7 +360,7 @@ class LabelSession:
                 "pair": index,
                 "seed": self.seed,
                 "labeller": self.who,
-                "at": now(),
+                "at": self.clock(),
             }
         )
         self.history.pop()
@@ -388,7 +391,7 @@ class LabelSession:
                 "pair": index,
                 "seed": self.seed,
                 "labeller": who or self.who,
-                "at": now(),
+                "at": self.clock(),
             },
             sync=sync,
         )
