@@ -73,7 +73,7 @@ HELP = (
 
 def _static(name: str) -> Response:
     package, kind = STATIC[name]
-    data = resources.files(package).joinpath("static", name).read_bytes()
+    data = resources.files(package).joinpath("static").joinpath(name).read_bytes()
     return Response(data, media_type=kind, headers={"cache-control": "no-cache"})
 
 

@@ -45,7 +45,7 @@ class TimedH11Protocol(H11Protocol):
 
     head_timeout = 10.0
 
-    def connection_made(self, transport) -> None:  # type: ignore[override]
+    def connection_made(self, transport) -> None:
         super().connection_made(transport)
         self._head_timer: asyncio.TimerHandle | None = None
         self._arm()
