@@ -20,8 +20,8 @@ def _swap(source, target, words):
     pattern = re.compile(r"\b(" + "|".join(words) + r")\b")
     lines = []
     for line in source.read_text().splitlines():
-        if line.startswith("{"):
-            record = json.loads(line)
+        record = json.loads(line)
+        if "kind" not in record:  # a labelled pair
             record["phrase"] = pattern.sub(lambda m: SWAPPED[m.group(1)], record["phrase"])
             line = json.dumps(record)
         lines.append(line)
