@@ -169,11 +169,8 @@ def test_fit_then_repl_apply_gives_the_steps_it_gave_before(tmp_path, cli):
     assert held["folds"] == 5
     assert [f"{v:.3g}" for v in held["mean_abs_error"]] == ["0.282", "2.41"]
     assert [f"{v:.3g}" for v in held["no_step_mean_abs_error"]] == ["1.12", "11.6"]
-    phrases = [
-        json.loads(line)["phrase"]
-        for line in labels.read_text().splitlines()
-        if line.startswith("{")
-    ]
+    records = [json.loads(line) for line in labels.read_text().splitlines()]
+    phrases = [record["phrase"] for record in records if "kind" not in record]
     assert [p["phrase"] for p in document["training"]["pairs"]] == phrases
 
     knn = tmp_path / "knn.model"

@@ -133,11 +133,8 @@ def test_the_simulated_person_labels_lamp_pairs_in_the_lamps_words(site, tmp_pat
         site, tmp_path, "label", "lamp", "--simulated", "--pairs", "6", "--out", "labels.jsonl"
     )
     assert run.returncode == 0, run.stderr
-    labels = [
-        json.loads(line)
-        for line in (tmp_path / "labels.jsonl").read_text().splitlines()
-        if not line.startswith("#")
-    ]
+    records = [json.loads(line) for line in (tmp_path / "labels.jsonl").read_text().splitlines()]
+    labels = [record for record in records if "kind" not in record]  # the labelled pairs
     assert len(labels) == 6
     assert {label["grammar"] for label in labels} == {"lamp"}
     assert all(label["axes"] == ["brightness", "warmth"] for label in labels)

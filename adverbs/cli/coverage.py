@@ -81,7 +81,7 @@ class Report:
 
 
 Expectation = tuple[Fraction, ...] | str
-"""A raw vector, or :data:`REFUSED`."""
+"""A raw vector, or ``"ERR"`` (``REFUSED``): the phrase must be refused."""
 
 
 def read_lines(path: Path, axes: int) -> list[tuple[int, str, Expectation | None]]:
