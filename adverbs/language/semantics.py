@@ -47,6 +47,7 @@ class MeaningError(Exception):
     def __init__(self, message: str, child: int):
         super().__init__(message)
         self.message, self.child = message, child
+        self.column: int | None = None  # set by the parser, which knows where the child is
 
 
 @dataclass(frozen=True, slots=True)
@@ -103,7 +104,10 @@ class Shift:
             for a, b in zip(self.numerators, other.numerators)
             if a or b
         }
-        return len(ratios) == 1 and None not in ratios and next(iter(ratios)) < 0
+        if len(ratios) != 1:
+            return False
+        (ratio,) = ratios
+        return ratio is not None and ratio < 0
 
 
 @dataclass(frozen=True, slots=True)

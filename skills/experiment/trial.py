@@ -173,12 +173,12 @@ def _trial(
     task, index, seed, noise, regressor, methods, grounding, keep_trace, pairs, level_model, clock
 ) -> dict:
     source = task if isinstance(task, TaskSource) else task_source(task)
-    task = adopt(source)
+    adopted = adopt(source)
     skill = _skill(source)
     trial_seq = _child(np.random.SeedSequence(seed), index)
     draw = np.random.default_rng(_child(trial_seq, 0))
-    start = task.task_space.sample(draw)
-    target = task.task_space.sample(draw)
+    start = adopted.task_space.sample(draw)
+    target = adopted.task_space.sample(draw)
     # Every trial keeps the paths the search figure draws (the adverb searches', PI²-CMA's),
     # so that it can show any trial; trial 0 keeps every method's.
     kept_paths = set(METHODS) if index == 0 else set(ADVERB_METHODS) | {"pi2cma"}
@@ -193,19 +193,19 @@ def _trial(
         if name in REWARD_METHODS:
             with clock.part(name):
                 rng = np.random.default_rng(_child(trial_seq, 1, STREAMS[name]))
-                searcher = reward_searcher(name, task, start, rng)
+                searcher = reward_searcher(name, adopted, start, rng)
                 result = run_search(
                     searcher,
                     skill,
                     target,
-                    task.error,
-                    task.converged,
-                    max_episodes=task.max_episodes,
+                    adopted.error,
+                    adopted.converged,
+                    max_episodes=adopted.max_episodes,
                 )
                 out["reward"][name] = _summary(result, keep_trace, name in kept_paths)
     adverb = [m for m in methods if m in ADVERB_METHODS]
-    counts = tuple(pairs) or (task.training_pairs,)
-    shared = _Shared(source, task, skill, trial_seq, start, target, regressor, clock)
+    counts = tuple(pairs) or (adopted.training_pairs,)
+    shared = _Shared(source, adopted, skill, trial_seq, start, target, regressor, clock)
     for level_index, level in enumerate(noise):
         first = level_index == 0
         out["adverb"].append(
