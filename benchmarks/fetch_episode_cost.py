@@ -29,8 +29,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--seed", type=int, default=0)
     args = parser.parse_args(argv)
 
-    from adverbs.skills.fetch_slide.env import _make_gym_env
+    from adverbs.skills.fetch_slide.env import ENV_ID
     from adverbs.skills.fetch_slide.skill import STEP_REACH, FetchSlideSkill
+    from adverbs.skills.runtime.fetch_robot import make_gym_env
 
     skill = FetchSlideSkill.load()
     env = skill.policy.env
@@ -47,7 +48,7 @@ def main(argv: list[str] | None = None) -> int:
         a[:, :2] = (plan[1:] - gripper[:-1, :2]) / STEP_REACH
         a[:, 2] = (env.initial_gripper[2] - gripper[:-1, 2]) / STEP_REACH
         actions.append(np.clip(a, -1, 1))
-    bare = _make_gym_env()
+    bare = make_gym_env(ENV_ID)
     bare.reset(seed=args.seed)
 
     def skill_run():

@@ -7,13 +7,8 @@ import os
 import numpy as np
 import pytest
 
-from adverbs.skills.fetch_slide.env import (
-    PUCK_START,
-    THREAD_VARIABLES,
-    FetchSlide,
-    pin_threads,
-    process_env,
-)
+from adverbs.skills.fetch_slide.env import PUCK_START, FetchSlide, process_env
+from adverbs.skills.runtime.fetch_robot import THREAD_VARIABLES, pin_threads
 
 GOAL = (1.5, 0.8)
 
@@ -125,7 +120,7 @@ def test_building_the_env_prints_no_adroit_notice():
 
 def test_only_the_adroit_notice_is_silenced(tmp_path):
     """Whatever else gymnasium_robotics writes at import still reaches stderr."""
-    from adverbs.skills.fetch_slide.env import ADROIT_NOTICE
+    from adverbs.skills.runtime.fetch_robot import ADROIT_NOTICE
 
     package = tmp_path / "gymnasium_robotics"
     package.mkdir()
@@ -135,7 +130,7 @@ def test_only_the_adroit_notice_is_silenced(tmp_path):
         "print('a warning of its own', file=sys.stderr)\n"
     )
     run = _python(
-        "from adverbs.skills.fetch_slide.env import import_gymnasium_robotics as i\n"
+        "from adverbs.skills.runtime.fetch_robot import import_gymnasium_robotics as i\n"
         "print(i().__version__)",
         path=str(tmp_path),
     )

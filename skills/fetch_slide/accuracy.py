@@ -56,9 +56,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--neighbors", type=int, default=None, help="K of the regression")
     args = parser.parse_args(argv)
 
-    from adverbs.skills.fetch_slide.env import pin_threads
     from adverbs.skills.fetch_slide.render import accuracy_map
     from adverbs.skills.fetch_slide.skill import FetchSlideSkill
+    from adverbs.skills.runtime.fetch_robot import pin_threads
 
     pin_threads()
     skill = FetchSlideSkill.load(args.skill, n_neighbors=args.neighbors)

@@ -15,9 +15,10 @@ from typing import Any
 
 import numpy as np
 
-from adverbs.skills.fetch_slide.env import PUCK_START, SUCCESS_RADIUS, import_gymnasium_robotics
+from adverbs.skills.fetch_slide.env import PUCK_START, SUCCESS_RADIUS
 from adverbs.skills.fetch_slide.goal_search import MIN_PUCK_MOVE, BuildConfig
 from adverbs.skills.fetch_slide.skill import GOAL_HIGH, GOAL_LOW, N_PARAMETERS, FetchSlideSkill
+from adverbs.skills.runtime.fetch_robot import import_gymnasium_robotics
 
 __all__ = ["training_pairs", "provenance", "check_pair", "write_skill"]
 

@@ -32,7 +32,7 @@ __all__ = ["build", "BuildConfig", "CheckpointError", "DEMONSTRATIONS"]
 
 
 def _search_task(index: int, goal: list[float], config: BuildConfig) -> dict[str, Any]:
-    from adverbs.skills.fetch_slide.env import pin_threads
+    from adverbs.skills.runtime.fetch_robot import pin_threads
 
     pin_threads()
     seed = np.random.SeedSequence([config.seed, index])

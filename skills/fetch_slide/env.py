@@ -9,18 +9,18 @@ wrapper's observation, reward and checker overhead is skipped. ``tests/test_fetc
 checks the identity.
 
 One env per process: MuJoCo data are not shared between processes, and each process keeps its
-numerical libraries to one thread (:func:`pin_threads`, called by :func:`process_env`).
+numerical libraries to one thread (:func:`adverbs.skills.runtime.fetch_robot.pin_threads`, called
+by :func:`process_env`).
 """
 
 from __future__ import annotations
 
-import os
-import threading
-import warnings
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
+
+from adverbs.skills.runtime.fetch_robot import make_gym_env, mocap_weld, move_mocap, one_per_thread
 
 PUCK_START = (1.113, 0.749)
 """Where every episode's puck starts: 10 cm ahead of the gripper's start, along +x."""
@@ -34,25 +34,6 @@ SUCCESS_RADIUS = 0.05
 
 ENV_ID = "FetchSlideDense-v4"
 _FINGER_JOINTS = ("robot0:l_gripper_finger_joint", "robot0:r_gripper_finger_joint")
-_GRIPPER_ROTATION = np.array([1.0, 0.0, 1.0, 0.0])
-
-
-THREAD_VARIABLES = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")
-
-
-def pin_threads() -> None:
-    """Keep the BLAS and OpenMP thread pools of this process to one thread.
-
-    Two envs on one core run 2-3x slower when their linear algebra spreads over threads. The
-    pools already loaded (numpy's BLAS at least) are limited through ``threadpoolctl``, since
-    they read the environment only once, when they load; the environment variables are set
-    as well, for libraries loaded later in this process and for its child processes.
-    """
-    from threadpoolctl import threadpool_limits
-
-    for name in THREAD_VARIABLES:
-        os.environ[name] = "1"
-    threadpool_limits(1)
 
 
 @dataclass
@@ -101,50 +82,6 @@ def puck_off_table(position: np.ndarray) -> bool:
     )
 
 
-ADROIT_NOTICE = (
-    "AdroitHandRelocateDense-v1, AdroitHandHammerDense-v1, AdroitHandDoorDense-v1 "
-    "environment's reward functions were updated"
-)
-"""The start of the notice gymnasium-robotics 1.4 prints on stderr when it is imported, about
-environments this toolkit never uses; every Fetch command (and every worker process) would
-print it."""
-
-
-def import_gymnasium_robotics():
-    """``gymnasium_robotics``, imported without its Adroit notice (:data:`ADROIT_NOTICE`).
-
-    Whatever else the import writes to stderr is passed on unchanged, after the import.
-    """
-    import contextlib
-    import io
-    import sys
-
-    captured = io.StringIO()
-    try:
-        with contextlib.redirect_stderr(captured):
-            import gymnasium_robotics
-    finally:
-        kept = [
-            line
-            for line in captured.getvalue().splitlines(keepends=True)
-            if not line.startswith(ADROIT_NOTICE)
-        ]
-        if kept:
-            sys.stderr.write("".join(kept))
-    return gymnasium_robotics
-
-
-def _make_gym_env():
-    import gymnasium as gym
-
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        gymnasium_robotics = import_gymnasium_robotics()
-
-        gym.register_envs(gymnasium_robotics)
-        return gym.make(ENV_ID)
-
-
 class FetchSlide:
     """``FetchSlideDense-v4`` with the puck always starting at ``puck_start``.
 
@@ -160,7 +97,7 @@ class FetchSlide:
         import mujoco
 
         self._mujoco = mujoco
-        self.env = _make_gym_env()
+        self.env = make_gym_env(ENV_ID)
         self.max_steps = int(max_steps)
         self.puck_start = tuple(float(v) for v in puck_start)
         u = self.env.unwrapped
@@ -183,16 +120,7 @@ class FetchSlide:
         self._finger_qpos = [
             int(m.jnt_qposadr[name2id(m, mujoco.mjtObj.mjOBJ_JOINT, n)]) for n in _FINGER_JOINTS
         ]
-        welds = [i for i in range(m.neq) if m.eq_type[i] == mujoco.mjtEq.mjEQ_WELD]
-        if len(welds) != 1 or m.nmocap != 1 or m.nu != 0:
-            raise RuntimeError(
-                f"{ENV_ID} changed shape (welds {len(welds)}, mocaps {m.nmocap}, actuators "
-                f"{m.nu}); this wrapper steps its simulation directly and needs updating"
-            )
-        a, b = int(m.eq_obj1id[welds[0]]), int(m.eq_obj2id[welds[0]])
-        self._mocap_body = a if m.body_mocapid[a] != -1 else b
-        self._welded_body = b if self._mocap_body == a else a
-        self._mocap = int(m.body_mocapid[self._mocap_body])
+        self._mocap, self._welded_body = mocap_weld(m, ENV_ID)
         self.goal = np.array([*self.puck_start, self.goal_height])
 
     # ------------------------------------------------------------------ state
@@ -227,9 +155,7 @@ class FetchSlide:
     def step(self, action: np.ndarray) -> None:
         """One control step with the env's action semantics (``a[:3]`` moves the gripper target)."""
         mujoco, m, d = self._mujoco, self.model, self.data
-        a = np.clip(np.asarray(action, dtype=float)[:3], -1.0, 1.0)
-        d.mocap_pos[self._mocap] = d.xpos[self._welded_body] + 0.05 * a
-        d.mocap_quat[self._mocap] = d.xquat[self._welded_body] + _GRIPPER_ROTATION
+        move_mocap(d, self._mocap, self._welded_body, np.asarray(action, dtype=float)[:3])
         mujoco.mj_step(m, d, nstep=self.n_substeps)
         for q in self._finger_qpos:
             d.qpos[q] = 0.0
@@ -265,14 +191,8 @@ class FetchSlide:
         self.env.close()
 
 
-_PROCESS_ENV: dict[tuple, FetchSlide] = {}
-
-
 def process_env(puck_start: tuple[float, float] = PUCK_START) -> FetchSlide:
     """The one :class:`FetchSlide` of this process and thread (built on first use): a Dask
     worker may run several searches in threads, and two must never step one simulator."""
-    key = (threading.get_ident(), *puck_start)
-    if key not in _PROCESS_ENV:
-        pin_threads()
-        _PROCESS_ENV[key] = FetchSlide(puck_start=tuple(puck_start))
-    return _PROCESS_ENV[key]
+    start = tuple(float(v) for v in puck_start)
+    return one_per_thread(lambda: FetchSlide(puck_start=start), *start)
