@@ -57,9 +57,8 @@ def main(argv: list[str] | None = None) -> int:
         f"  median {np.median(mm):.2f} mm, 90th percentile {np.percentile(mm, 90):.2f} mm, "
         f"mean {mm.mean():.2f} mm, largest {mm.max():.2f} mm"
     )
-    print(
-        f"  within the env's {100 * SUCCESS_RADIUS:.0f} cm: {np.mean(mm < 1000 * SUCCESS_RADIUS):.3f}"
-    )
+    within = np.mean(mm < 1000 * SUCCESS_RADIUS)
+    print(f"  within the env's {100 * SUCCESS_RADIUS:.0f} cm: {within:.3f}")
     print("at the corners of the task space:")
     for corner in corners:
         error = 1000 * skill.execute(corner).info["distance"]
