@@ -129,13 +129,21 @@ def test_exact_arithmetic_over_mixed_denominators():
 
 # ----------------------------------------------------------------------------- API shape
 def test_shipped_grammars(fetch, ball):
-    assert adverbs.list_grammars() == ["ball-throw", "fetch-slide"]
+    assert adverbs.list_grammars() == ["ball-throw", "fetch-place", "fetch-slide"]
     assert ball.name == "ball-throw" and ball.axes == ("speed", "height")
     assert ball.poles == {"speed": ("faster", "slower"), "height": ("higher", "lower")}
     assert "throw" in ball.verbs and "throw it" in ball.verbs
     assert fetch.name == "fetch-slide" and fetch.axes == ("vertical", "horizontal")
     assert fetch.poles == {"vertical": ("higher", "lower"), "horizontal": ("right", "left")}
     assert {"hit", "hit it", "hit the puck", "slide the puck", "push it"} <= set(fetch.verbs)
+    place = adverbs.load_grammar("fetch-place")
+    assert place.axes == ("height", "side", "reach")
+    assert place.poles == {
+        "height": ("higher", "lower"),
+        "side": ("right", "left"),
+        "reach": ("further", "closer"),
+    }
+    assert {"place it", "place the block"} <= set(place.verbs)
     # Both share one core file.
     core = [s for s in fetch.sources if s.endswith("core.ccg")]
     assert core and core == [s for s in ball.sources if s.endswith("core.ccg")]
@@ -226,7 +234,7 @@ def test_tokens_have_categories_and_columns(fetch):
     assert tokens[-1].kind == "trailing"
 
 
-@pytest.mark.parametrize("name", ["ball-throw", "fetch-slide"])
+@pytest.mark.parametrize("name", ["ball-throw", "fetch-slide", "fetch-place"])
 def test_realise_then_parse_gives_the_raw_vector(name):
     grammar = adverbs.load_grammar(name)
     for raw in itertools.product(range(-3, 4), repeat=len(grammar.axes)):

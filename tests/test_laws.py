@@ -21,7 +21,7 @@ from adverbs.parsing.reference import meanings as reference_meanings
 from adverbs.testing import Vocabulary, conjuncts, phrases, render, sum_raw, word_soup
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
-GRAMMARS = {name: load_grammar(name) for name in ("ball-throw", "fetch-slide")}
+GRAMMARS = {name: load_grammar(name) for name in ("ball-throw", "fetch-slide", "fetch-place")}
 FETCH = GRAMMARS["fetch-slide"]
 GRIPPER_FILE = EXAMPLES / "gripper.ccg"
 GRIPPER = load_grammar(GRIPPER_FILE)

@@ -19,7 +19,7 @@ from adverbs import ContradictionError, load_grammar
 from adverbs.parsing.reference import meanings as reference_meanings
 from adverbs.testing import Vocabulary, conjuncts, descriptions, phrases
 
-GRAMMARS = {name: load_grammar(name) for name in ("ball-throw", "fetch-slide")}
+GRAMMARS = {name: load_grammar(name) for name in ("ball-throw", "fetch-slide", "fetch-place")}
 VOCABULARIES = {name: Vocabulary.from_grammar(grammar) for name, grammar in GRAMMARS.items()}
 names = st.sampled_from(sorted(GRAMMARS))
 some = settings(max_examples=80, deadline=None)

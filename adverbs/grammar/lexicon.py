@@ -328,7 +328,12 @@ def assemble(paths, foreign_paths=()) -> Lexicon:
         if words in fillers:
             raise _fault(statement, f"{' '.join(words)!r} is both refused and a filler")
     refuse_hidden_readings(by_words, tuple(coordinable))
-    foreign = _foreign_words(foreign_paths, set(by_words) | set(fillers))
+    # A word this grammar refuses keeps its own reason, even when another skill has it.
+    foreign = {
+        words: owner
+        for words, owner in _foreign_words(foreign_paths, set(by_words) | set(fillers)).items()
+        if words not in refused
+    }
     return Lexicon(
         name=name,
         axes=tuple(axes),
