@@ -11,7 +11,7 @@ import pytest
 from adverbs.skills.tasks.registry import get_task
 
 
-@pytest.mark.parametrize("task_name", ["ball-throw", "fetch-slide"])
+@pytest.mark.parametrize("task_name", ["ball-throw", "fetch-slide", "fetch-place"])
 def test_a_noiseless_person_says_the_same_either_way(task_name):
     task = get_task(task_name)
     person = task.make_labeller(0.0, np.random.default_rng(110))
@@ -23,7 +23,7 @@ def test_a_noiseless_person_says_the_same_either_way(task_name):
         assert [tuple(row) for row in many] == one
 
 
-@pytest.mark.parametrize("task_name", ["ball-throw", "fetch-slide"])
+@pytest.mark.parametrize("task_name", ["ball-throw", "fetch-slide", "fetch-place"])
 def test_a_noisy_person_says_each_phrase_as_often_either_way(task_name):
     task = get_task(task_name)
     rng = np.random.default_rng(112)

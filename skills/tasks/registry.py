@@ -50,6 +50,7 @@ __all__ = [
 SHIPPED = {
     "ball-throw": "adverbs.skills.ball_throw.task:make_task",
     "fetch-slide": "adverbs.skills.fetch_slide.task:make_task",
+    "fetch-place": "adverbs.skills.fetch_place.task:make_task",
 }
 ENTRY_POINT_GROUP = "adverbs.tasks"
 _NAME = re.compile(r"[A-Za-z0-9][A-Za-z0-9_.-]*")

@@ -1,0 +1,161 @@
+"""The Fetch Place experiment as a :class:`adverbs.skills.core.protocols.Task`.
+
+Task space: the place ``tau = (x, y, z)`` in metres
+(:data:`adverbs.skills.fetch_place.skill.TASK_SPACE`); an execution's result is where the block
+is at the end of the episode. The person's target is hidden from the robot, which learns it only
+from the phrases.
+
+Error: the distance in metres between the block and the target, the dense reward of the env
+negated; reward-based searchers minimise it (PI²-CMA with 5 rollouts per update, as on Fetch
+Slide).
+
+Convergence: the env's own success test, the block within 5 cm of the target (its
+``distance_threshold``), for every method. The noiseless worker has nothing to say about a block
+within 2 cm of the target on every axis, a box well inside that sphere.
+"""
+
+from __future__ import annotations
+
+from functools import cache
+from pathlib import Path
+
+import numpy as np
+
+from adverbs.skills.core.protocols import Task
+from adverbs.skills.fetch_place.env import SUCCESS_RADIUS
+
+GRAMMAR = "fetch-place"
+
+
+def error(result: np.ndarray, target: np.ndarray) -> float:
+    """Distance in metres between the block and the target (the env's dense cost)."""
+    diff = np.asarray(result, dtype=float)[:3] - np.asarray(target, dtype=float)[:3]
+    return float(np.sqrt(diff @ diff))
+
+
+def converged(result: np.ndarray, target: np.ndarray) -> bool:
+    """The env's success test: the block lies within 5 cm of the target."""
+    return error(result, target) < SUCCESS_RADIUS
+
+
+def make_skill():
+    from adverbs.skills.fetch_place.skill import FetchPlaceSkill
+
+    return FetchPlaceSkill()
+
+
+@cache
+def _grammar():
+    # Read once per process: a crowd of simulated workers shares one (immutable) grammar.
+    from adverbs import load_grammar
+
+    return load_grammar(GRAMMAR)
+
+
+def make_labeller(noise: float, rng: np.random.Generator):
+    """The crowd worker at one noise level, as Fetch Slide's: ``perception = 0.05 noise`` m,
+    ``threshold_spread = noise``, ``omission = noise / 2``, ``synonyms = min(1, 2 noise)``."""
+    from adverbs.skills.fetch_place.labeller import CrowdWorker
+
+    noise = float(noise)
+    return CrowdWorker(
+        _grammar(),
+        perception=0.05 * noise,
+        threshold_spread=noise,
+        omission=min(1.0, noise / 2),
+        synonyms=min(1.0, 2 * noise),
+        rng=rng,
+    )
+
+
+def plot_search_from_above(results: dict, out_dir: str | Path, method: str = "asg") -> list[Path]:
+    """One trial's adverb search seen from above and from the side, one block per execution,
+    each phrase the worker said written beside the step it asked for.
+
+    The trial is ``results["shown_trial"]`` (trial 0 when unset); its record holds where each
+    block was placed and what the worker said.
+    """
+    from adverbs.skills.fetch_place.render import search_picture
+
+    trial = int(results.get("shown_trial") or 0)
+    runs = results["per_trial"][trial].get("adverb") or [{}]
+    run = runs[0].get(method)
+    if not run or "results" not in run:
+        return []
+    said = sum(phrase is not None for phrase in run["phrases"])
+    path = Path(out_dir) / "search_from_above.png"
+    search_picture(
+        path,
+        run["results"],
+        results["per_trial"][trial]["target"],
+        run["phrases"],
+        title=f"trial {trial}, {method}: {said} phrase{'' if said == 1 else 's'}"
+        + ("" if run["converged"] else " (not converged)"),
+    )
+    return [path]
+
+
+class FetchPlaceRenderer:
+    """Fetch Place's pictures and words (the :class:`~adverbs.skills.core.protocols.Renderer`
+    protocol): the table from above and from the side, drawn by
+    :mod:`adverbs.skills.fetch_place.render`, and one search in both views as the experiment's
+    own plot."""
+
+    def execution(self, outcome, target, path, title=None, previous=None):
+        from adverbs.skills.fetch_place.render import execution_picture
+
+        trajectory = outcome.info.get("trajectory") or {}
+        gripper = trajectory.get("gripper") if isinstance(trajectory, dict) else None
+        return execution_picture(
+            path,
+            outcome.result,
+            target,
+            gripper_path=gripper,
+            title=title,
+            previous=None if previous is None else previous.result,
+        )
+
+    def pair(self, first, second, path, title=None):
+        from adverbs.skills.fetch_place.render import pair_picture
+
+        return pair_picture(path, first.result, second.result, title=title)
+
+    def describe(self, outcome) -> str:
+        from adverbs.skills.fetch_place import render
+
+        return render.describe(outcome.result)
+
+    def describe_target(self, target) -> str:
+        from adverbs.skills.fetch_place import render
+
+        return render.describe_target(target)
+
+    def describe_step(self, delta) -> str:
+        from adverbs.skills.fetch_place import render
+
+        return render.describe_step(delta)
+
+    def plots(self, results: dict, out_dir: str | Path) -> list[Path]:
+        return plot_search_from_above(results, out_dir)
+
+
+def make_task() -> Task:
+    from adverbs.skills.fetch_place.skill import TASK_SPACE
+
+    return Task(
+        name="fetch-place",
+        grammar=GRAMMAR,
+        make_skill=make_skill,
+        make_labeller=make_labeller,
+        error=error,
+        converged=converged,
+        convergence_error=SUCCESS_RADIUS,
+        task_space=TASK_SPACE,
+        default_regressor="svr",
+        training_pairs=50,
+        rollouts_per_update=5,
+        trials=18,
+        exploration=(0.25, 0.1, 0.5),
+        error_label="distance to the target (m)",
+        renderer=FetchPlaceRenderer,
+    )
