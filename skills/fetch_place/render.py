@@ -73,7 +73,8 @@ def describe_target(target: Sequence[float]) -> str:
 def describe_step(delta: Sequence[float]) -> str:
     """A step of the place in the pictures' words (``"place it 10 cm higher and 2 cm
     closer"``)."""
-    return f"place it {in_words(delta)}"
+    words = in_words(delta)
+    return "place it where it was" if words == "no change" else f"place it {words}"
 
 
 def _figure(height: float = 6.2, extra_width: float = 0.0):
