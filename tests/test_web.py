@@ -365,6 +365,41 @@ def test_a_person_teaches_fetch_slide_in_the_browser_to_the_end(tmp_path, browse
     assert [p["text"] for p in transcript["steps"][0]["phrases"]] == ["a little more to the left"]
 
 
+def test_a_person_labels_and_teaches_fetch_place_in_the_browser(tmp_path, browser, served):
+    labels = tmp_path / "place.jsonl"
+    server = served("label", "fetch-place", "--pairs", "1", "--out", str(labels))
+    page = browser.new_page()
+    page.goto(server.url)
+    expect(page.locator("#instructions")).to_contain_text("further / closer")
+    picture_loaded(page, "#picture")
+    expect(page.locator("#summary-first")).to_contain_text("than at its start")
+    page.keyboard.type("much higher, a bit to the left and closer", delay=10)
+    expect(page.locator("#reading")).to_have_text("reads as: 3·higher + 1·left + 2·closer")
+    page.keyboard.press("Enter")
+    expect(page.locator("#done-title")).to_have_text("Finished")
+    assert server.wait()[0] == 0
+    (saved,) = [json.loads(line) for line in labels.read_text().splitlines() if line[0] == "{"]
+    assert saved["phrase"] == "much higher, a bit to the left and closer"
+    assert saved["axes"] == ["height", "side", "reach"]
+
+    out = tmp_path / "session"
+    server = served("teach", "fetch-place", "--seed", "1", "--out", str(out))
+    page = browser.new_page()
+    page.goto(server.url)
+    expect(page.locator("#progress")).to_have_text("execution 0 · 0 correction(s)")
+    picture_loaded(page, "#latest-picture")
+    page.keyboard.type("a little higher and further away", delay=10)
+    expect(page.locator("#reading")).to_have_text("reads as: 1·higher + 2·further")
+    page.keyboard.press("Enter")
+    expect(page.locator("#progress")).to_have_text("execution 1 · 1 correction(s)")
+    if not page.locator("#done").is_visible():
+        page.keyboard.press("Alt+G")
+    expect(page.locator("#done-title")).to_have_text("Finished")
+    code, _, err = server.wait()
+    assert code == 0, err
+    assert read_transcript(out)["corrections"] == 1
+
+
 # the server -----------------------------------------------------------------------------------
 
 
