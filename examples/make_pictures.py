@@ -7,7 +7,8 @@ anyone can make them again and get the same pictures::
 
 The commands run in a scratch folder; the PNGs they write are copied into ``--out`` with 128
 colours (the pictures are flat colours and lines, so they look the same at a fraction of the
-size). It takes about ten minutes on two idle cores, most of it the Fetch Slide experiment.
+size). It takes about ten minutes on two idle cores, most of it the two Fetch experiments;
+``--only fetch-place`` makes the pictures of one task alone.
 """
 
 from __future__ import annotations
@@ -51,6 +52,18 @@ PICTURES = [
         ["label", "fetch-slide", "--pairs", "1", "--seed", "0", "--out", "fetch-slide.jsonl"],
         "much lower and a little to the right\n",
     ),
+    (
+        "fetch-place-teach.png",
+        "teach-fetch-place/step-01.png",
+        ["teach", "fetch-place", "--seed", "3", "--out", "teach-fetch-place"],
+        "much higher and closer\n",
+    ),
+    (
+        "fetch-place-label.png",
+        "fetch-place-pictures/pair-000.png",
+        ["label", "fetch-place", "--pairs", "1", "--seed", "0", "--out", "fetch-place.jsonl"],
+        "much higher, a lot more to the left and much closer\n",
+    ),
 ]
 FIGURES = [
     (
@@ -66,6 +79,13 @@ FIGURES = [
         {
             "fetch-slide-error-curves.png": "fetch-slide-run/error_curves.png",
             "fetch-slide-search-from-above.png": "fetch-slide-run/search_from_above.png",
+        },
+    ),
+    (
+        ["experiment", "fetch-place", "--seed", "0", "--out", "fetch-place-run"],
+        {
+            "fetch-place-error-curves.png": "fetch-place-run/error_curves.png",
+            "fetch-place-search-from-above.png": "fetch-place-run/search_from_above.png",
         },
     ),
 ]
@@ -100,20 +120,29 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", type=Path, default=Path("docs/pictures"))
     parser.add_argument("--jobs", default="2", help="trials run in parallel (2)")
+    parser.add_argument(
+        "--only",
+        default="",
+        metavar="PREFIX",
+        help="make only the pictures whose names start with PREFIX, e.g. 'fetch-place'",
+    )
     args = parser.parse_args(argv)
     args.out.mkdir(parents=True, exist_ok=True)
     out = args.out.resolve()
     with tempfile.TemporaryDirectory() as scratch:
         work = Path(scratch)
         for name, written, command, typed in PICTURES:
-            run([ADVERBS, *command], work, typed)
-            keep(work / written, out / name)
+            if name.startswith(args.only):
+                run([ADVERBS, *command], work, typed)
+                keep(work / written, out / name)
         for command, written in FIGURES:
-            run([ADVERBS, *command, "--jobs", args.jobs], work)
-            for name, source in written.items():
-                keep(work / source, out / name)
-        run([sys.executable, *ACCURACY], work)
-        keep(work / "fetch-slide-accuracy/accuracy_map.png", out / "fetch-slide-accuracy.png")
+            if any(name.startswith(args.only) for name in written):
+                run([ADVERBS, *command, "--jobs", args.jobs], work)
+                for name, source in written.items():
+                    keep(work / source, out / name)
+        if "fetch-slide-accuracy.png".startswith(args.only):
+            run([sys.executable, *ACCURACY], work)
+            keep(work / "fetch-slide-accuracy/accuracy_map.png", out / "fetch-slide-accuracy.png")
     total = sum(path.stat().st_size for path in out.glob("*.png"))
     print(f"{len(list(out.glob('*.png')))} pictures in {args.out}, {total // 1024} KB in all")
     return 0

@@ -98,7 +98,8 @@ def test_bad_noise_levels_get_clear_errors_through_the_api():
 def test_unknown_task(tmp_path, capsys):
     assert main(["experiment", "juggling", "--out", str(tmp_path)]) == 2
     assert (
-        "unknown task 'juggling'; known tasks: ball-throw, fetch-slide" in capsys.readouterr().err
+        "unknown task 'juggling'; known tasks: ball-throw, fetch-place, fetch-slide"
+        in capsys.readouterr().err
     )
 
 

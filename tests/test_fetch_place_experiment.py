@@ -70,8 +70,10 @@ def test_a_three_trial_experiment_converges_and_keeps_its_promises(small):
     pi2cma = first["reward"]["pi2cma"]
     assert pi2cma["paper_episodes"] % small.rollouts_per_update == 0
 
-    again = experiment.run_experiment(dataclasses.replace(config, trials=1), progress=None)
-    assert json.dumps(again["per_trial"][0], sort_keys=True) == json.dumps(first, sort_keys=True)
+    # the same seed gives the same numbers, whatever the number of trials and of jobs
+    again = experiment.run_experiment(dataclasses.replace(config, trials=2, jobs=2), progress=None)
+    for trial, same in zip(results["per_trial"], again["per_trial"]):
+        assert json.dumps(same, sort_keys=True) == json.dumps(trial, sort_keys=True)
 
 
 def test_the_command_prints_the_table_and_writes_the_results_and_figures(small, tmp_path, cli):

@@ -170,4 +170,7 @@ def test_a_person_teaches_the_lamp_and_sees_its_pictures(site, tmp_path):
 def test_an_unknown_task_names_the_installed_ones(site, tmp_path):
     run = adverbs(site, tmp_path, "teach", "lamps")
     assert run.returncode == 2
-    assert "unknown task 'lamps'; known tasks: ball-throw, fetch-slide, lamp" in run.stderr
+    assert (
+        "unknown task 'lamps'; known tasks: ball-throw, fetch-place, fetch-slide, lamp"
+        in run.stderr
+    )

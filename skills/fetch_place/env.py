@@ -220,5 +220,5 @@ class FetchPlace:
 
 def process_env(block_start: tuple[float, float] = BLOCK_START) -> FetchPlace:
     """The one :class:`FetchPlace` of this process and thread (built on first use)."""
-    start = tuple(float(v) for v in block_start)
+    start = (float(block_start[0]), float(block_start[1]))
     return one_per_thread(lambda: FetchPlace(block_start=start), *start)

@@ -195,7 +195,7 @@ class CrowdWorker:
         return bool(self.synonyms) and self.rng.random() < self.synonyms
 
     def _choose(self, words: Sequence[str]) -> str:
-        return words[self.rng.integers(len(words))] if self._vary() else words[0]
+        return words[int(self.rng.integers(len(words)))] if self._vary() else words[0]
 
     def words(self, levels: Sequence[int]) -> str | None:
         """Signed (height, side, reach) levels as a phrase, or None when all are 0."""

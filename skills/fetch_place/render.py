@@ -164,7 +164,7 @@ def search_picture(
     step from execution ``i``) beside the side view, and the target."""
     fig, axes = _figure(extra_width=4.5)  # room for the phrases beside the side view
     placed = np.asarray(results, dtype=float).reshape(-1, 3)
-    shades = np.linspace(FADED_ALPHA, 1.0, len(placed)) if len(placed) else []
+    shades = np.linspace(FADED_ALPHA, 1.0, len(placed))
     for view, ax in axes.items():
         draw_scene(ax, view)
         draw_target(ax, view, target)

@@ -32,6 +32,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from adverbs.skills.core.protocols import Outcome, TaskSpace
 from adverbs.skills.fetch_place.env import Episode, FetchPlace, Snapshot, process_env
@@ -64,7 +65,7 @@ class PlaceController:
         Where the block should go.
     """
 
-    def __init__(self, place: Sequence[float]) -> None:
+    def __init__(self, place: ArrayLike) -> None:
         self.place = np.asarray(place, dtype=float)
         self._action = np.zeros(4)
 
@@ -110,10 +111,10 @@ class FetchPlaceSkill:
             self._grasp = env.snapshot(GRASP_STEPS, start.block, start.gripper)
         return self._grasp
 
-    def run(self, tau: Sequence[float]) -> Episode:
+    def run(self, tau: ArrayLike) -> Episode:
         """One whole episode placing the block at ``tau`` (continued from the grasp)."""
-        tau = np.asarray(tau, dtype=float)
-        return self.env.run(tau, PlaceController(tau), start=self.grasp())
+        place = np.asarray(tau, dtype=float)
+        return self.env.run(place, PlaceController(place), start=self.grasp())
 
     def execute(self, tau: Sequence[float]) -> Outcome:
         """Place the block at ``tau``; the result is where the block is at the episode's end."""

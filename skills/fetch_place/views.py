@@ -16,8 +16,10 @@ and :func:`draw_path`, and named by :func:`add_legend` below the picture.
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from adverbs.skills.fetch_place.env import (
     BLOCK_HALF,
@@ -51,27 +53,27 @@ SIDE_VIEW = ((ROBOT_X[1] - 0.12, TABLE_X[1] + 0.09), (TABLE_TOP - 0.08, 0.97))
 """(horizontal, vertical) limits of the view from the side (m)."""
 
 
-def place_axes(delta: Sequence[float]) -> np.ndarray:
+def place_axes(delta: ArrayLike) -> np.ndarray:
     """A world displacement ``(dx, dy, dz)`` in the person's words: ``(up, right, further) =
     (dz, -dy, dx)``, the grammar's axis order (height, side, reach)."""
-    delta = np.asarray(delta, dtype=float)
-    return np.stack([delta[..., 2], -delta[..., 1], delta[..., 0]], axis=-1)
+    d = np.asarray(delta, dtype=float)
+    return np.stack([d[..., 2], -d[..., 1], d[..., 0]], axis=-1)
 
 
-def to_view(view: str, xyz: Sequence[float]) -> np.ndarray:
+def to_view(view: str, xyz: ArrayLike) -> np.ndarray:
     """World ``(x, y, z)`` -> plotting coordinates of ``view``: from above ``(-y, x)`` (right,
     up), from the side ``(x, z)``."""
-    xyz = np.asarray(xyz, dtype=float)
+    p = np.asarray(xyz, dtype=float)
     if view == TOP:
-        return np.stack([-xyz[..., 1], xyz[..., 0]], axis=-1)
-    return np.stack([xyz[..., 0], xyz[..., 2]], axis=-1)
+        return np.stack([-p[..., 1], p[..., 0]], axis=-1)
+    return np.stack([p[..., 0], p[..., 2]], axis=-1)
 
 
 def limits(view: str):
     return TOP_VIEW if view == TOP else SIDE_VIEW
 
 
-def in_words(delta: Sequence[float], places: int = 0) -> str:
+def in_words(delta: ArrayLike, places: int = 0) -> str:
     """A world displacement as a person reads it off the pictures: ``"12 cm higher, 3 cm to the
     left and 5 cm further"`` (an axis that moved less than half the last place is left out)."""
     parts = []
@@ -251,7 +253,7 @@ def draw_target(ax, view: str, xyz) -> None:
     centre = to_view(view, xyz)
     ax.add_patch(
         Circle(
-            centre,
+            (float(centre[0]), float(centre[1])),
             SUCCESS_RADIUS,
             facecolor="none",
             edgecolor=TARGET_COLOUR,
@@ -296,8 +298,8 @@ def add_legend(fig, kinds: Sequence[str], columns: int = 3) -> None:
     """Name the things drawn (keys of :data:`LEGEND`) below the pictures."""
     from matplotlib.lines import Line2D
 
-    square = dict(marker="s", color="none", markersize=10, linestyle="none")
-    look = {
+    square: dict[str, Any] = dict(marker="s", color="none", markersize=10, linestyle="none")
+    look: dict[str, dict[str, Any]] = {
         "block": dict(square, markerfacecolor=BLOCK_COLOUR, markeredgecolor="black"),
         "last": dict(
             square, markerfacecolor=BLOCK_COLOUR, alpha=FADED_ALPHA, markeredgecolor="none"
