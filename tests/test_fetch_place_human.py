@@ -151,3 +151,17 @@ def test_a_scripted_person_teaches_the_place_until_the_target_is_reached(tmp_pat
     final = transcript["steps"][-1]
     assert TASK.converged(np.array(final["result"]), np.array(transcript["target"]))
     assert 1 <= transcript["corrections"] <= 6
+
+
+def test_the_task_is_listed_with_its_axes_and_task_space(cli):
+    run = cli("tasks", "--json")
+    assert run.returncode == 0, run.stderr
+    rows = {row["name"]: row for row in map(json.loads, run.stdout.splitlines())}
+    place = rows["fetch-place"]
+    assert place["grammar"] == "fetch-place" and place["pictures"] is True
+    assert place["axes"] == ["height", "side", "reach"]
+    assert [(c["name"], c["low"], c["high"]) for c in place["task_space"]] == [
+        ("x", 1.192, 1.492),
+        ("y", 0.599, 0.899),
+        ("z", 0.425, 0.875),
+    ]
