@@ -155,7 +155,11 @@ def make_task() -> Task:
         training_pairs=50,
         rollouts_per_update=5,
         trials=18,
-        exploration=(0.25, 0.1, 0.5),
+        # The floor that gives PI²-CMA its fewest reward samples here, the strongest baseline of
+        # those tried (python benchmarks/exploration_floor.py fetch-place: 18 trials, seed 0,
+        # paper_episodes: floor 0.01 -> 100.0, 0.05 -> 47.2, 0.1 -> 34.7, 0.15 -> 30.8,
+        # 0.2 -> 24.2, 0.25 -> 30.3, 0.3 -> 35.8).
+        exploration=(0.25, 0.2, 0.5),
         error_label="distance to the target (m)",
         renderer=FetchPlaceRenderer,
     )
