@@ -20,7 +20,7 @@ clipped to the env's [-1, 1]:
 The first three phases do not depend on ``tau`` and the block always starts at one place, so
 the grasp is simulated once per env (a :class:`~adverbs.skills.fetch_place.env.Snapshot`) and
 every execution carries the block from there: bit-identical to running the whole episode
-(``tests/test_fetch_place_env.py``), in about half the time.
+(``tests/test_fetch_place_env.py``), in about two thirds of the time.
 
 Accuracy (``python benchmarks/fetch_place_accuracy.py``, which prints the figures over many
 places): a median of a fraction of a millimetre; the largest errors, a few millimetres, lie at
