@@ -120,13 +120,24 @@ def test_teach_moves_the_block_the_way_each_phrase_says(tmp_path, model):
         assert abs(step[coordinate]) == np.abs(step).max(), (phrase, step)
 
 
-def test_a_scripted_person_teaches_the_place_until_the_target_is_reached(tmp_path):
+def test_a_scripted_person_teaches_the_place_until_the_target_is_reached(tmp_path, model):
     """The noiseless worker reads each execution from the transcript and says how the target
     lies from it; the session ends when the block lies within 5 cm of the target."""
     person = TASK.make_labeller(0.0, np.random.default_rng(0))
     out = tmp_path / "session"
     process = subprocess.Popen(
-        [ADVERBS, "teach", "fetch-place", "--seed", "5", "--no-pictures", "--out", str(out)],
+        [
+            ADVERBS,
+            "teach",
+            "fetch-place",
+            "--model",
+            str(model),
+            "--seed",
+            "5",
+            "--no-pictures",
+            "--out",
+            str(out),
+        ],
         stdin=subprocess.PIPE,
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
