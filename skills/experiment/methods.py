@@ -71,13 +71,19 @@ def adverb_searcher(
     noise: float,
     rng: np.random.Generator,
     level_model=None,
+    belief: str | None = None,
 ):
     """A searcher told phrases, by name.
 
     ``grounding`` serves the paper's update and its variants; ``level_model`` (fitted on the
     same pairs, :func:`adverbs.skills.searchers.levels.fit_level_model`) the posterior search;
     the oracle needs neither and draws copies of the person at ``noise`` from ``rng``.
+    ``belief`` is the belief of the posterior search and the oracle (``"auto"``, ``"grid"``,
+    ``"factored"``, ``"particles"``; :mod:`adverbs.skills.searchers.beliefs`); None takes the
+    task's ``extra["belief"]``, else ``"auto"``.
     """
+    if belief is None:
+        belief = str(task.extra.get("belief", "auto"))
     kind = ADVERB_METHODS.get(name)
     if kind is None:
         raise ValueError(f"unknown adverb method {name!r}; known: {', '.join(ADVERB_METHODS)}")
@@ -92,13 +98,15 @@ def adverb_searcher(
             outcome_of=lambda tau: skill.execute(tau).result,
             copies=1 if noise == 0 else ORACLE_COPIES,
             rng=rng,
+            belief=belief,
+            noiseless=lambda stream: task.make_labeller(0.0, stream),
         )
     if kind == "posterior":
         from adverbs.skills.searchers.posterior import PosteriorSearch
 
         if level_model is None:
             raise ValueError("the posterior search needs a level model fitted on the pairs")
-        return PosteriorSearch(level_model, grammar, task.task_space, start)
+        return PosteriorSearch(level_model, grammar, task.task_space, start, belief=belief, rng=rng)
     from adverbs.skills.searchers.adverb import AdverbSearch
 
     return AdverbSearch(grounding, grammar, start, update=kind)

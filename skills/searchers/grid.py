@@ -17,7 +17,7 @@ import numpy as np
 
 from adverbs.skills.core.protocols import TaskSpace
 
-__all__ = ["GridBelief", "grid_points", "default_points_per_axis"]
+__all__ = ["GridBelief", "grid_points", "default_points_per_axis", "log_normalise"]
 
 MAX_CELLS = 25_000
 """Cells a default grid holds at most, whatever the number of coordinates."""
@@ -28,6 +28,11 @@ def default_points_per_axis(dim: int, max_cells: int = MAX_CELLS) -> int:
     if dim < 1:
         raise ValueError(f"a task space has at least one coordinate, got {dim}")
     return max(5, int(np.floor(max_cells ** (1.0 / dim) + 1e-9)))
+
+
+def log_normalise(log_weights: np.ndarray) -> np.ndarray:
+    """Log weights shifted so that the largest is 0 (the same belief, never underflowing)."""
+    return log_weights - log_weights.max()
 
 
 def grid_points(space: TaskSpace, points_per_axis: int) -> np.ndarray:
@@ -81,8 +86,16 @@ class GridBelief:
             )
         if not np.all(np.isfinite(log_likelihood)):
             raise ValueError("log-likelihoods must be finite (floor the probabilities)")
-        combined = self.log_weights + log_likelihood
-        self.log_weights = combined - combined.max()
+        self.log_weights = log_normalise(self.log_weights + log_likelihood)
+
+    def observe(self, evidence) -> None:
+        """Fold in one observation: ``evidence(points)`` gives its log-likelihood at points."""
+        self.update(evidence(self.points, None))
+
+    def marginal(self, coordinate: int) -> tuple[np.ndarray, np.ndarray]:
+        """The grid values of one coordinate and the posterior's weights on them."""
+        values, where = np.unique(self.points[:, coordinate], return_inverse=True)
+        return values, np.bincount(where, weights=self.weights)
 
     def extend(self, points: np.ndarray, log_weights: np.ndarray) -> None:
         """Add points (inside the box) with their log weights, relative to the current ones."""
@@ -91,8 +104,7 @@ class GridBelief:
         if points.shape[1] != self.points.shape[1] or not np.all(np.isfinite(log_weights)):
             raise ValueError("new points need the grid's coordinates and finite log weights")
         self.points = np.vstack([self.points, points])
-        combined = np.concatenate([self.log_weights, log_weights])
-        self.log_weights = combined - combined.max()
+        self.log_weights = log_normalise(np.concatenate([self.log_weights, log_weights]))
 
     @property
     def weights(self) -> np.ndarray:

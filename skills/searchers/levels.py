@@ -30,14 +30,21 @@ import warnings
 from collections.abc import Sequence
 
 import numpy as np
-from scipy.optimize import minimize
-from scipy.special import expit
 from sklearn.base import BaseEstimator
 from sklearn.exceptions import ConvergenceWarning
 from sklearn.linear_model import LogisticRegression
 from threadpoolctl import threadpool_limits
 
 from adverbs.language.semantics import SCALE_OF_MAXIMUM
+from adverbs.skills.searchers.ordinal import (
+    TINY,
+    TOP,
+    class_probabilities,
+    fit_ordinal,
+    log_magnitude,
+    ordinal_cumulative,
+    ordinal_level_proba,
+)
 
 __all__ = [
     "PhraseLevelModel",
@@ -50,10 +57,8 @@ __all__ = [
 ]
 
 MAGNITUDES = ("ordinal", "multinomial")
-TOP = int(SCALE_OF_MAXIMUM)
 LEVELS = np.arange(-TOP, TOP + 1)
 """The signed levels, in the order of the last axis of :meth:`PhraseLevelModel.log_proba`."""
-_TINY = 1e-6
 
 
 def phrase_levels(vector: Sequence[float]) -> np.ndarray:
@@ -94,51 +99,6 @@ def fit_level_model(grounding, space, **params) -> PhraseLevelModel:
     """A :class:`PhraseLevelModel` fitted on the pairs ``grounding`` was trained on: the
     posterior search learns from exactly the labels the paper's update learns from."""
     return PhraseLevelModel(**params).fit(*grounding_arrays(grounding, space))
-
-
-def _log_magnitude(u: np.ndarray) -> np.ndarray:
-    return np.log(np.abs(u) + 1e-4)
-
-
-def _ordinal_cumulative(params: np.ndarray, x: np.ndarray, tau: np.ndarray) -> np.ndarray:
-    """``P(|s| ≥ j)`` for ``j = 1..TOP`` (shape ``(m, TOP)``), non-increasing in ``j``."""
-    n = tau.shape[1]
-    alpha = params[0]
-    offsets = np.cumsum(np.concatenate([params[1:2], np.exp(params[2 : TOP + 1])]))
-    slopes = params[TOP + 1 :].reshape(TOP, n)
-    eta = alpha * x[:, None] - offsets[None, :] - tau @ slopes.T
-    return np.minimum.accumulate(expit(eta), axis=1)
-
-
-def _class_probabilities(cumulative: np.ndarray) -> np.ndarray:
-    upper = np.hstack([np.ones((len(cumulative), 1)), cumulative])
-    lower = np.hstack([cumulative, np.zeros((len(cumulative), 1))])
-    return np.clip(upper - lower, _TINY, 1.0)
-
-
-def fit_ordinal(
-    x: np.ndarray, tau: np.ndarray, magnitude: np.ndarray, penalty: float
-) -> np.ndarray:
-    """Maximum penalised likelihood of the cumulative-logit model (see the module docstring).
-
-    ``penalty`` is an L2 weight on ``α`` and the τ slopes (and, lightly, the first offset), so
-    that separable labels from a noiseless person give sharp but finite thresholds.
-    """
-    n = tau.shape[1]
-    spread = np.quantile(x, [0.25, 0.5, 0.75])
-    start = np.concatenate(
-        [[2.0, 2.0 * spread[0]], np.log(np.maximum(np.diff(2.0 * spread), 0.1)), np.zeros(TOP * n)]
-    )
-
-    def loss(params):
-        probabilities = _class_probabilities(_ordinal_cumulative(params, x, tau))
-        nll = -np.log(probabilities[np.arange(len(x)), magnitude]).sum()
-        return nll + penalty * (
-            params[0] ** 2 / 100.0 + 1e-2 * params[1] ** 2 + np.sum(params[TOP + 1 :] ** 2)
-        )
-
-    result = minimize(loss, start, method="L-BFGS-B")
-    return result.x
 
 
 class PhraseLevelModel(BaseEstimator):
@@ -212,7 +172,7 @@ class PhraseLevelModel(BaseEstimator):
             u = deltas @ self.directions_[axis]
             flips = int(np.sum(said & (np.sign(u) != np.sign(s))))
             self.flip_rate_[axis] = max(flips / (said.sum() + 1.0), float(self.min_flip_rate))
-            x = _log_magnitude(u)
+            x = log_magnitude(u)
             self.magnitude_models_.append(self._fit_magnitude(x, taus, np.abs(s)))
 
     def _fit_magnitude(self, x, taus, magnitude):
@@ -232,9 +192,9 @@ class PhraseLevelModel(BaseEstimator):
         """``P(|s_a| = j)`` for ``j = 0..TOP``: shape ``(m, TOP + 1)``."""
         taus, deltas = np.broadcast_arrays(np.atleast_2d(taus), np.atleast_2d(deltas))
         kind, model = self.magnitude_models_[axis]
-        x = _log_magnitude(deltas @ self.directions_[axis])
+        x = log_magnitude(deltas @ self.directions_[axis])
         if kind == "ordinal":
-            out = _class_probabilities(_ordinal_cumulative(model, x, taus))
+            out = class_probabilities(ordinal_cumulative(model, x, taus))
         else:
             out = np.zeros((len(x), TOP + 1))
             if kind == "constant":
@@ -243,6 +203,41 @@ class PhraseLevelModel(BaseEstimator):
                 out[:, model.classes_] = model.predict_proba(np.column_stack([x, taus]))
         floor = float(self.magnitude_floor)
         return (1.0 - floor) * out + floor / (TOP + 1)
+
+    def axis_log_proba(self, tau: np.ndarray, u: np.ndarray, levels: np.ndarray) -> np.ndarray:
+        """``log P(s_a = levels_a | τ, u_a)`` for one execution ``τ`` (unit box, shape ``(n,)``)
+        and many displacements ``u`` along the axes (shape ``(m, axes)``, ``u_a = w_a · δ``):
+        shape ``(m, axes)``.
+
+        The same probabilities as :meth:`log_proba` at the one level heard on each axis, for
+        all axes at once: the kernel every belief evaluates a phrase with.
+        """
+        tau = np.asarray(tau, dtype=float).reshape(-1)
+        u = np.atleast_2d(np.asarray(u, dtype=float))
+        levels = np.asarray(levels, dtype=int).reshape(-1)
+        size = np.abs(levels)
+        out = np.empty(u.shape)
+        ordinal = [a for a, (kind, _) in enumerate(self.magnitude_models_) if kind == "ordinal"]
+        if ordinal:
+            params = np.array([self.magnitude_models_[a][1] for a in ordinal])
+            out[:, ordinal] = ordinal_level_proba(params, u[:, ordinal], tau, size[ordinal])
+        for axis, (kind, model) in enumerate(self.magnitude_models_):
+            if kind != "ordinal":
+                x = log_magnitude(u[:, axis])
+                if kind == "constant":
+                    out[:, axis] = float(size[axis] == model)
+                else:
+                    features = np.column_stack([x, np.broadcast_to(tau, (len(x), len(tau)))])
+                    p = np.zeros((len(x), TOP + 1))
+                    p[:, model.classes_] = model.predict_proba(features)
+                    out[:, axis] = p[:, size[axis]]
+        floor = float(self.magnitude_floor)
+        out = (1.0 - floor) * out + floor / (TOP + 1)
+        agree = np.where(u > 0, 1.0, np.where(u < 0, 0.0, 0.5))
+        eps = self.flip_rate_[None, :]
+        positive = agree * (1 - eps) + (1 - agree) * eps
+        sign = np.where(levels > 0, positive, np.where(levels < 0, 1 - positive, 1.0))
+        return np.log(np.clip(out * sign, TINY, 1.0))
 
     def log_proba(self, taus: np.ndarray, deltas: np.ndarray) -> np.ndarray:
         """``log P(s_a = level | τ, δ)``: shape ``(m, axes, 2 TOP + 1)``, levels as :data:`LEVELS`.
@@ -260,7 +255,7 @@ class PhraseLevelModel(BaseEstimator):
             out[:, axis, TOP] = size[:, 0]
             out[:, axis, TOP + 1 :] = size[:, 1:] * positive
             out[:, axis, :TOP] = (size[:, 1:] * (1 - positive))[:, ::-1]
-        return np.log(np.clip(out, _TINY, 1.0))
+        return np.log(np.clip(out, TINY, 1.0))
 
 
 def _sign_fit(projections: np.ndarray, positive: np.ndarray) -> tuple[np.ndarray, float]:

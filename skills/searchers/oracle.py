@@ -23,6 +23,14 @@ A labeller without ``sample_levels`` is asked one candidate and one copy at a ti
 :data:`SLOW_CALLS` calls per phrase, with at most :data:`SLOW_COPIES` copies and a grid
 coarsened to fit, so the floor stays a few seconds per trial at the price of a coarser
 estimate. A task that wants the exact floor gives its labeller a vectorised ``sample_levels``.
+
+Beyond two coordinates the belief is chosen from the person
+(:mod:`adverbs.skills.searchers.beliefs`): a noiseless copy is asked about random pairs while
+one coordinate of the target at a time sweeps its range
+(:func:`adverbs.skills.searchers.person.axis_dependence`). A person whose every axis speaks of
+one coordinate (or of two) gets a factored belief, one fine grid per block, asked at one probe
+per grid cell whatever ``d``; a person whose axes mix more coordinates gets particles. The
+skill's miss is then taken again at the next execution, now from the belief's mean.
 """
 
 from __future__ import annotations
@@ -33,8 +41,10 @@ from typing import Any
 import numpy as np
 
 from adverbs.skills.core.protocols import TaskSpace
+from adverbs.skills.searchers.beliefs import choose_belief, make_belief
 from adverbs.skills.searchers.grid import GridBelief, default_points_per_axis
 from adverbs.skills.searchers.levels import phrase_levels
+from adverbs.skills.searchers.person import PersonEvidence, PersonLevels, axis_dependence
 from adverbs.skills.searchers.told_phrases import PhraseSearch
 
 __all__ = ["OracleSearch"]
@@ -47,6 +57,13 @@ SLOW_CALLS = 20_000
 
 SLOW_COPIES = 8
 """Copies of a noisy person the oracle draws at most when the labeller is not vectorised."""
+
+SLOW_PARTICLES = 200
+"""Particles of the oracle's particle belief when the labeller is not vectorised."""
+
+PARTICLE_COPIES = 16
+"""Copies of a noisy person per particle at most: every move asks them at every particle
+again, for every phrase heard, and their share at 16 copies is estimate enough."""
 
 
 class OracleSearch(PhraseSearch):
@@ -71,6 +88,15 @@ class OracleSearch(PhraseSearch):
     points_per_axis : int, optional
         The grid's resolution (default: at most 25,000 cells, or :data:`SLOW_CALLS` labeller
         calls per phrase for a labeller without ``sample_levels``).
+    belief : {"auto", "grid", "factored", "particles"}
+        The belief over targets (see the module docstring; ``"auto"`` keeps the grid at two
+        coordinates or fewer).
+    noiseless : callable (rng) -> Labeller, optional
+        A noiseless copy of the person, asked which coordinates each axis speaks of; without
+        it a noisy person's axes are taken as coupled.
+    particles : int
+        Particles of a particle belief (:data:`SLOW_PARTICLES` for a labeller without
+        ``sample_levels``).
     """
 
     def __init__(
@@ -83,6 +109,9 @@ class OracleSearch(PhraseSearch):
         copies: int = 1,
         rng: np.random.Generator | None = None,
         points_per_axis: int | None = None,
+        belief: str = "auto",
+        noiseless: Callable[[np.random.Generator], Any] | None = None,
+        particles: int = 2000,
     ) -> None:
         if int(copies) != copies or copies < 1:
             raise ValueError(f"copies must be a positive integer, got {copies!r}")
@@ -100,7 +129,17 @@ class OracleSearch(PhraseSearch):
         self.grammar = grammar
         self.space = space
         self.outcome_of = outcome_of
-        self.belief = GridBelief(space, points_per_axis)
+        self.person = PersonLevels(self.labellers, grammar)
+        self.belief_kind = self._choose(belief, noiseless)
+        if self.belief_kind == "grid":
+            self.belief = GridBelief(space, points_per_axis)
+        else:
+            count = particles if self._vectorised else min(particles, SLOW_PARTICLES)
+            if self.belief_kind == "particles":
+                self.copies = min(self.copies, PARTICLE_COPIES)
+            self.belief = make_belief(
+                self.belief_kind, space, self.dependence, self.rng, particles=count
+            )
         self._tau = space.check(start)
         self._readings: dict[str, tuple[int, ...]] = {}
         # A noiseless person rules a target out (a millionth of its weight is kept, so the
@@ -110,10 +149,31 @@ class OracleSearch(PhraseSearch):
         self.history: list[tuple[np.ndarray, str | None]] = []
         self._heard: list[tuple[np.ndarray, np.ndarray]] = []
 
+    def _choose(self, belief: str, noiseless) -> str:
+        """The belief's kind, from the person's dependence on the coordinates (asked of a
+        noiseless copy) unless two coordinates or a forced grid make asking needless."""
+        self.dependence = None
+        if belief == "grid" or (belief == "auto" and self.space.dim <= 2):
+            return choose_belief(self.space.dim, None, belief)
+        probe = noiseless(self.rng) if noiseless is not None else None
+        if probe is None and self.copies == 1:
+            probe = self.labellers[0]
+        if probe is not None:
+            self.dependence = axis_dependence(
+                PersonLevels([probe], self.grammar), self.space, self.rng
+            )
+        return choose_belief(self.space.dim, self.dependence, belief)
+
     def tell(self, taus: np.ndarray, feedback: Sequence[Any]) -> None:
         tau, phrase = self._told(taus, feedback)
         heard = np.array(self._read(phrase))
         result = np.asarray(self.outcome_of(tau), dtype=float)
+        if self.belief_kind != "grid":
+            self.belief.observe(
+                PersonEvidence(self.person, result, heard, self.copies, self.rng, self.smallest)
+            )
+            self._tau = self.space.clip(self.belief.mean - (result - tau))
+            return
         alive = np.flatnonzero(self.belief.log_weights > ALIVE)
         hits = np.zeros(len(alive))
         for chunk in np.array_split(

@@ -16,9 +16,16 @@ at most ``η / 7`` per axis and never zeroes it, so phrases that contradict one 
 the belief spread over what they jointly allow rather than empty. A turn in which the person
 says nothing is evidence too (every axis level 0).
 
+The belief is held on a grid, on one small grid per block of coordinates, or by particles
+(:mod:`adverbs.skills.searchers.beliefs` chooses from the task: the level model's axis
+directions say which coordinates each axis speaks of). The likelihood is the observation
+model of :mod:`adverbs.skills.searchers.evidence`: the level term above, and any further
+terms a caller gives.
+
 The next execution is the belief's mean (``choose="mean"``), or the point among the mean and
-the heaviest grid points that the model gives the highest probability of the person having
-nothing to say (``choose="accept"``), i.e. ``Σ_c p(c) Π_a P(s_a = 0 | x, c − x)``.
+the heaviest grid points (or draws of the belief) that the model gives the highest probability
+of the person having nothing to say (``choose="accept"``), i.e.
+``Σ_c p(c) Π_a P(s_a = 0 | x, c − x)``.
 """
 
 from __future__ import annotations
@@ -29,8 +36,10 @@ from typing import Any
 import numpy as np
 
 from adverbs.skills.core.protocols import TaskSpace
+from adverbs.skills.searchers.beliefs import choose_belief, make_belief
+from adverbs.skills.searchers.evidence import Observation, ObservationModel, Term
 from adverbs.skills.searchers.grid import GridBelief
-from adverbs.skills.searchers.levels import LEVELS, TOP, phrase_levels
+from adverbs.skills.searchers.levels import phrase_levels
 from adverbs.skills.searchers.told_phrases import PhraseSearch
 
 __all__ = ["PosteriorSearch", "CHOICES"]
@@ -39,12 +48,12 @@ CHOICES = ("mean", "accept")
 
 
 class PosteriorSearch(PhraseSearch):
-    """Ask/tell adverb search over a grid belief (``feedback = "phrase"``).
+    """Ask/tell adverb search over a belief about the target (``feedback = "phrase"``).
 
     Parameters
     ----------
     model : fitted PhraseLevelModel
-        ``log_proba(τ_unit, δ_scaled)`` for every axis and signed level.
+        ``axis_log_proba(τ_unit, u, levels)`` for every axis, and the axes' ``directions_``.
     grammar : grammar
         Every phrase goes through ``grammar.parse``; its axes are the model's.
     space : TaskSpace
@@ -58,6 +67,14 @@ class PosteriorSearch(PhraseSearch):
         The grid's resolution (default: at most 25,000 cells).
     candidates : int
         Grid points (by weight) considered by ``choose="accept"`` besides the mean.
+    belief : {"auto", "grid", "factored", "particles"}
+        The belief (:func:`adverbs.skills.searchers.beliefs.choose_belief` for ``"auto"``).
+    rng : numpy.random.Generator, optional
+        The particles' draws (default: a fixed seed, so the search is deterministic).
+    particles : int
+        Particles of a particle belief.
+    terms : sequence of Term
+        Likelihood terms besides the level model's (:mod:`~adverbs.skills.searchers.evidence`).
     """
 
     def __init__(
@@ -70,6 +87,10 @@ class PosteriorSearch(PhraseSearch):
         choose: str = "mean",
         points_per_axis: int | None = None,
         candidates: int = 48,
+        belief: str = "auto",
+        rng: np.random.Generator | None = None,
+        particles: int = 2000,
+        terms: Sequence[Term] = (),
     ) -> None:
         if choose not in CHOICES:
             raise ValueError(f"unknown choice {choose!r}; known: {', '.join(CHOICES)}")
@@ -85,8 +106,13 @@ class PosteriorSearch(PhraseSearch):
         self.floor = float(floor)
         self.choose = choose
         self.candidates = int(candidates)
-        self.belief = GridBelief(space, points_per_axis)
-        self._grid_unit = space.to_unit(self.belief.points)
+        self.rng = rng if rng is not None else np.random.default_rng(0)
+        self.observations = ObservationModel.from_level_model(model, self.floor, terms)
+        dependence = self.observations.dependence()
+        self.belief_kind = choose_belief(space.dim, dependence, belief)
+        self.belief = make_belief(
+            self.belief_kind, space, dependence, self.rng, points_per_axis, particles
+        )
         self._tau = space.check(start)
         self.corrections = 0
         self.history: list[tuple[np.ndarray, str | None]] = []
@@ -100,32 +126,34 @@ class PosteriorSearch(PhraseSearch):
         else:
             levels = phrase_levels(self.grammar.parse(phrase).vector)
             self.corrections += 1
-        self.belief.update(self.log_likelihood(tau, levels))
-        self._tau = self._next()
+        self.observe(tau, Observation(tuple(int(v) for v in levels)))
 
-    def log_likelihood(self, tau: np.ndarray, levels: np.ndarray) -> np.ndarray:
-        """``log p(levels | τ, c)`` for every grid point ``c``, floored (module docstring)."""
-        tau_unit = self.space.to_unit(tau)
-        deltas = self._grid_unit - tau_unit
-        log_p = self.model.log_proba(tau_unit[None, :], deltas)
-        said = log_p[:, np.arange(log_p.shape[1]), np.asarray(levels) + TOP]
-        floored = np.log((1.0 - self.floor) * np.exp(said) + self.floor / len(LEVELS))
-        return floored.sum(axis=1)
+    def observe(self, tau: np.ndarray, observation: Observation) -> None:
+        """Fold in an observation about the execution of ``tau`` and choose the next one."""
+        self.belief.observe(self.observations.evidence(self.space, tau, observation))
+        self._tau = self._next()
 
     def _next(self) -> np.ndarray:
         mean = self.space.clip(self.belief.mean)
         if self.choose == "mean":
             return mean
-        support = self.belief.support(0.999, max_points=4000)
-        weights = self.belief.weights[support]
+        if isinstance(self.belief, GridBelief):
+            support = self.belief.support(0.999, max_points=4000)
+            weights = self.belief.weights[support]
+            cells = self.belief.points[support]
+            heaviest = cells[: self.candidates]
+        else:
+            cells = self.belief.draw(2000, self.rng)
+            weights = np.full(len(cells), 1.0)
+            heaviest = cells[: self.candidates]
         weights = weights / weights.sum()
-        heaviest = support[: self.candidates]
-        options = np.vstack([mean[None, :], self.belief.points[heaviest]])
+        options = np.vstack([mean[None, :], heaviest])
         options_unit = self.space.to_unit(options)
-        cells_unit = self._grid_unit[support]
+        cells_unit = self.space.to_unit(cells)
+        directions = self.observations.directions
+        silent_levels = np.zeros(len(directions), dtype=int)
         scores = np.empty(len(options))
         for i, x in enumerate(options_unit):
-            log_p = self.model.log_proba(x[None, :], cells_unit - x)
-            silent = np.exp(log_p[:, :, TOP].sum(axis=1))
-            scores[i] = weights @ silent
+            log_p = self.model.axis_log_proba(x, (cells_unit - x) @ directions.T, silent_levels)
+            scores[i] = weights @ np.exp(log_p.sum(axis=1))
         return options[int(np.argmax(scores))]
