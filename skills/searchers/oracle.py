@@ -61,6 +61,9 @@ SLOW_COPIES = 8
 SLOW_PARTICLES = 200
 """Particles of the oracle's particle belief when the labeller is not vectorised."""
 
+NOISY_PARTICLES = 1000
+"""Particles of the oracle's particle belief for a noisy person."""
+
 PARTICLE_COPIES = 16
 """Copies of a noisy person per particle at most: every move asks them at every particle
 again, for every phrase heard, and their share at 16 copies is estimate enough."""
@@ -135,8 +138,9 @@ class OracleSearch(PhraseSearch):
             self.belief = GridBelief(space, points_per_axis)
         else:
             count = particles if self._vectorised else min(particles, SLOW_PARTICLES)
-            if self.belief_kind == "particles":
+            if self.belief_kind == "particles" and self.copies > 1:
                 self.copies = min(self.copies, PARTICLE_COPIES)
+                count = min(count, NOISY_PARTICLES)
             self.belief = make_belief(
                 self.belief_kind, space, self.dependence, self.rng, particles=count
             )

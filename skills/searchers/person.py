@@ -102,11 +102,12 @@ def axis_dependence(
 class PersonEvidence:
     """A heard phrase's evidence at candidate targets, from copies of the person.
 
-    With one copy (a noiseless person) an axis that the person would have said otherwise
-    costs a factor ``smallest`` (each axis apart, so a candidate wrong on more axes is less
-    likely still); with several, the likelihood of a group of axes is the share of copies that
-    say the heard levels on all of them, plus half a copy, ``(hits + ½) / (copies + 1)``.
-    Either way no log-likelihood exceeds ``upper`` = 0.
+    Each axis counts apart, so a candidate wrong on more axes is less likely still: with one
+    copy (a noiseless person) an axis that the person would have said otherwise costs a factor
+    ``smallest``; with several, an axis's likelihood is the share of copies that say its heard
+    level, plus half a copy, ``(hits_a + ½) / (copies + 1)``. (A phrase of many axes is rarely
+    said whole by any copy of a noisy person; its axes one by one are.) No log-likelihood
+    exceeds ``upper`` = 0.
     """
 
     upper = 0.0
@@ -122,13 +123,11 @@ class PersonEvidence:
     def __call__(self, points: np.ndarray, groups=None) -> np.ndarray:
         said = self.levels(self.result, points, self.copies, self.rng)
         wanted = [np.arange(len(self.heard))] if groups is None else [list(g) for g in groups]
-        columns = []
-        for group in wanted:
-            match = said[..., group] == self.heard[group]
-            if self.copies == 1:
-                columns.append(self.log_smallest * (~match[0]).sum(axis=-1))
-            else:
-                hits = np.all(match, axis=-1).sum(axis=0)
-                columns.append(np.log((hits + 0.5) / (self.copies + 1)))
+        if self.copies == 1:
+            per_axis = self.log_smallest * (said[0] != self.heard)
+        else:
+            hits = (said == self.heard).sum(axis=0)
+            per_axis = np.log((hits + 0.5) / (self.copies + 1))
+        columns = [per_axis[:, group].sum(axis=1) for group in wanted]
         out = np.stack(columns, axis=1)
         return out[:, 0] if groups is None else out
