@@ -251,43 +251,54 @@ def write_csv(rows: list[dict]) -> str:
 
 
 def draw_figure(rows: list[dict], title: str):
-    """Phrases, converged fraction and compute per phrase against ``d``: one line per method,
-    one line style per family."""
+    """Phrases, converged fraction and compute per phrase (rows) against ``d`` for each
+    family (columns), one line per method."""
+    from matplotlib.ticker import NullFormatter, ScalarFormatter
+
     from adverbs.skills.runtime.plotting import new_figure
 
-    fig = new_figure((13.0, 4.2))
-    axes = fig.subplots(1, 3)
-    styles = {"separable": "-", "mixed": "--", "coupled": ":"}
-    colours = {m: f"C{i}" for i, m in enumerate(METHODS)}
-    for family, style in styles.items():
-        for method in METHODS:
+    families = [f for f in FAMILIES if any(r["family"] == f for r in rows)]
+    fig = new_figure((4.2 * len(families), 9.0))
+    grid = np.array(fig.subplots(3, len(families), squeeze=False, sharex=True))
+    metrics = (
+        ("paper_episodes_mean", "paper-episodes to converge", "log"),
+        ("converged_fraction", "converged fraction", "linear"),
+        ("compute_ms_per_phrase", "compute per phrase (ms)", "log"),
+    )
+    for column, family in enumerate(families):
+        for method_index, method in enumerate(METHODS):
             mine = sorted(
                 (r for r in rows if r["family"] == family and r["method"] == method),
                 key=lambda r: r["d"],
             )
             if not mine:
                 continue
-            dims = [r["d"] for r in mine]
-            label = f"{method} ({family})" if family == "separable" else None
-            for ax, key in zip(
-                axes, ("paper_episodes_mean", "converged_fraction", "compute_ms_per_phrase")
-            ):
-                values = [r[key] for r in mine]
-                ax.plot(dims, values, style, marker="o", color=colours[method], label=label)
-    axes[0].set_yscale("log")
-    axes[0].set_ylabel("paper-episodes to converge")
-    axes[1].set_ylabel("converged fraction")
-    axes[1].set_ylim(-0.02, 1.02)
-    axes[2].set_yscale("log")
-    axes[2].set_ylabel("compute per phrase (ms)")
-    axes[2].axhline(20.0, color="grey", linewidth=0.8)
-    for ax in axes:
-        ax.set_xlabel("axes d")
-        ax.set_xticks(sorted({r["d"] for r in rows}))
-    handles = axes[0].get_legend_handles_labels()
-    fig.legend(*handles, loc="lower center", ncol=6, fontsize=8, frameon=False)
-    fig.suptitle(f"{title}   (solid: separable, dashed: mixed axes, dotted: coupled outcome)")
-    fig.tight_layout(rect=(0, 0.08, 1, 1))
+            style = "--" if method in ("oracle", "pi2cma") else "-"
+            for row, (key, _, _) in enumerate(metrics):
+                grid[row, column].plot(
+                    [r["d"] for r in mine],
+                    [r[key] for r in mine],
+                    style,
+                    marker="o",
+                    color=f"C{method_index}",
+                    label=method if row == 0 and column == 0 else None,
+                )
+        grid[0, column].set_title(family)
+        for row, (_, label, scale) in enumerate(metrics):
+            ax = grid[row, column]
+            ax.set_yscale(scale)
+            if scale == "log":
+                ax.yaxis.set_major_formatter(ScalarFormatter())
+                ax.yaxis.set_minor_formatter(NullFormatter())
+            if column == 0:
+                ax.set_ylabel(label)
+        grid[1, column].set_ylim(-0.02, 1.02)
+        grid[2, column].axhline(20.0, color="grey", linewidth=0.8)
+        grid[2, column].set_xlabel("axes d")
+        grid[2, column].set_xticks(sorted({r["d"] for r in rows}))
+    fig.legend(*grid[0, 0].get_legend_handles_labels(), loc="lower center", ncol=6, fontsize=9)
+    fig.suptitle(title, fontsize=10)
+    fig.tight_layout(rect=(0, 0.04, 1, 0.97))
     return fig
 
 
