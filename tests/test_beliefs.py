@@ -221,3 +221,27 @@ def test_a_measured_amount_is_one_more_term_of_the_likelihood(ball_model):
     # A phrase without amounts adds nothing.
     u = np.array([[0.0, 0.2], [0.0, 0.3]])
     assert not np.any(amount_log_likelihood(u, tau, Observation((0, 0))))
+
+
+def test_the_vectorised_likelihood_is_the_level_models_own(ball_model):
+    rng = np.random.default_rng(210)
+    tau, deltas = rng.random(2), rng.uniform(-1, 1, (300, 2))
+    full = ball_model.log_proba(tau[None, :], deltas)
+    for levels in ([0, 0], [1, -3], [-2, 2], [3, 0]):
+        heard = full[:, [0, 1], np.array(levels) + 3]
+        fast = ball_model.axis_log_proba(tau, deltas @ ball_model.directions_.T, levels)
+        assert np.allclose(fast, heard, atol=1e-12)
+
+
+def test_the_ordinal_models_gradient_is_exact():
+    from scipy.optimize import approx_fprime
+
+    from adverbs.skills.searchers.ordinal import ordinal_loss
+
+    rng = np.random.default_rng(211)
+    x, tau, sizes = rng.normal(-2, 1, 80), rng.random((80, 3)), rng.integers(0, 4, 80)
+    for _ in range(4):
+        params = np.concatenate([[2 + rng.random()], rng.normal(0, 1, 12)])
+        loss, gradient = ordinal_loss(params, x, tau, sizes, 0.3)
+        numeric = approx_fprime(params, lambda p: ordinal_loss(p, x, tau, sizes, 0.3)[0], 1e-7)
+        assert np.allclose(gradient, numeric, rtol=1e-3, atol=1e-3)

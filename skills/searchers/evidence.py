@@ -30,6 +30,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -70,7 +71,7 @@ class Observation:
 class LevelTerm:
     """The level model's likelihood of the heard levels, floored by ``floor`` (``η``)."""
 
-    model: object
+    model: Any
     floor: float = 1e-3
 
     def __call__(self, u: np.ndarray, execution: np.ndarray, obs: Observation) -> np.ndarray:

@@ -44,6 +44,7 @@ from adverbs.skills.searchers.ordinal import (
     log_magnitude,
     ordinal_cumulative,
     ordinal_level_proba,
+    ordinal_shift,
 )
 
 __all__ = [
@@ -57,6 +58,7 @@ __all__ = [
 ]
 
 MAGNITUDES = ("ordinal", "multinomial")
+THRESHOLD_COORDINATES = ("own", "all")
 LEVELS = np.arange(-TOP, TOP + 1)
 """The signed levels, in the order of the last axis of :meth:`PhraseLevelModel.log_proba`."""
 
@@ -117,6 +119,13 @@ class PhraseLevelModel(BaseEstimator):
         disagree the belief should keep the region their signs allow.
     min_flip_rate : float
         The smallest rate of signs against the axis's direction.
+    threshold_coordinates : {"own", "all"}
+        The coordinates of ``τ`` the ordinal thresholds move with: those the axis's direction
+        involves (a person judges a height by the height seen), or every one.
+    asymmetric : bool
+        Whether the ordinal thresholds may differ for displacements of either sign (a skill
+        whose outcome bends: the same level of "higher" and "lower" takes different steps
+        of ``τ``), with features ``[τ_c, sign(u), sign(u) τ_c]``.
 
     Attributes
     ----------
@@ -132,11 +141,15 @@ class PhraseLevelModel(BaseEstimator):
         penalty: float = 0.3,
         magnitude_floor: float = 0.1,
         min_flip_rate: float = 1e-3,
+        threshold_coordinates: str = "all",
+        asymmetric: bool = False,
     ) -> None:
         self.magnitude = magnitude
         self.penalty = penalty
         self.magnitude_floor = magnitude_floor
         self.min_flip_rate = min_flip_rate
+        self.threshold_coordinates = threshold_coordinates
+        self.asymmetric = asymmetric
 
     def fit(self, taus: np.ndarray, deltas: np.ndarray, levels: np.ndarray) -> PhraseLevelModel:
         """Fit on unit-box ``taus``, range-scaled ``deltas`` (both ``(m, n)``) and signed
@@ -144,6 +157,11 @@ class PhraseLevelModel(BaseEstimator):
         if self.magnitude not in MAGNITUDES:
             raise ValueError(
                 f"unknown magnitude model {self.magnitude!r}; known: {', '.join(MAGNITUDES)}"
+            )
+        if self.threshold_coordinates not in THRESHOLD_COORDINATES:
+            raise ValueError(
+                f"unknown threshold_coordinates {self.threshold_coordinates!r}; known: "
+                f"{', '.join(THRESHOLD_COORDINATES)}"
             )
         taus, deltas = np.atleast_2d(taus).astype(float), np.atleast_2d(deltas).astype(float)
         levels = np.atleast_2d(np.asarray(levels, dtype=int))
@@ -165,6 +183,7 @@ class PhraseLevelModel(BaseEstimator):
         self.directions_ = np.zeros((self.n_axes_, self.n_tau_))
         self.flip_rate_ = np.zeros(self.n_axes_)
         self.magnitude_models_ = []
+        self.threshold_coordinates_ = []
         for axis in range(self.n_axes_):
             s = levels[:, axis]
             said = s != 0
@@ -172,12 +191,31 @@ class PhraseLevelModel(BaseEstimator):
             u = deltas @ self.directions_[axis]
             flips = int(np.sum(said & (np.sign(u) != np.sign(s))))
             self.flip_rate_[axis] = max(flips / (said.sum() + 1.0), float(self.min_flip_rate))
-            x = log_magnitude(u)
-            self.magnitude_models_.append(self._fit_magnitude(x, taus, np.abs(s)))
+            own = np.flatnonzero(np.abs(self.directions_[axis]) > 1e-12)
+            if self.threshold_coordinates == "all" or not len(own):
+                own = np.arange(self.n_tau_)
+            self.threshold_coordinates_.append(own)
+            features = self._features(axis, taus, np.sign(u))
+            self.magnitude_models_.append(
+                self._fit_magnitude(log_magnitude(u), taus, features, np.abs(s))
+            )
 
-    def _fit_magnitude(self, x, taus, magnitude):
+    def _features(self, axis: int, taus: np.ndarray, signs: np.ndarray) -> np.ndarray:
+        """What the ordinal thresholds of ``axis`` move with, one row per ``τ``."""
+        base = taus[:, self.threshold_coordinates_[axis]]
+        if not self.asymmetric:
+            return base
+        signs = np.broadcast_to(np.asarray(signs, dtype=float), (len(base),))
+        return np.column_stack([base, signs, signs[:, None] * base])
+
+    def _shift(self, axis: int, tau: np.ndarray) -> np.ndarray:
+        """The ordinal thresholds of ``axis`` at one execution, for ``u < 0, = 0, > 0``."""
+        features = self._features(axis, np.tile(tau, (3, 1)), np.array([-1.0, 0.0, 1.0]))
+        return ordinal_shift(self.magnitude_models_[axis][1], features)
+
+    def _fit_magnitude(self, x, taus, features, magnitude):
         if self.magnitude == "ordinal":
-            return ("ordinal", fit_ordinal(x, taus, magnitude, float(self.penalty)))
+            return ("ordinal", fit_ordinal(x, features, magnitude, float(self.penalty)))
         present = np.unique(magnitude)
         if len(present) == 1:
             return ("constant", int(present[0]))
@@ -192,9 +230,11 @@ class PhraseLevelModel(BaseEstimator):
         """``P(|s_a| = j)`` for ``j = 0..TOP``: shape ``(m, TOP + 1)``."""
         taus, deltas = np.broadcast_arrays(np.atleast_2d(taus), np.atleast_2d(deltas))
         kind, model = self.magnitude_models_[axis]
-        x = log_magnitude(deltas @ self.directions_[axis])
+        u = deltas @ self.directions_[axis]
+        x = log_magnitude(u)
         if kind == "ordinal":
-            out = class_probabilities(ordinal_cumulative(model, x, taus))
+            features = self._features(axis, taus, np.sign(u))
+            out = class_probabilities(ordinal_cumulative(model, x, features))
         else:
             out = np.zeros((len(x), TOP + 1))
             if kind == "constant":
@@ -219,8 +259,9 @@ class PhraseLevelModel(BaseEstimator):
         out = np.empty(u.shape)
         ordinal = [a for a, (kind, _) in enumerate(self.magnitude_models_) if kind == "ordinal"]
         if ordinal:
-            params = np.array([self.magnitude_models_[a][1] for a in ordinal])
-            out[:, ordinal] = ordinal_level_proba(params, u[:, ordinal], tau, size[ordinal])
+            alpha = np.array([self.magnitude_models_[a][1][0] for a in ordinal])
+            shift = np.array([self._shift(a, tau) for a in ordinal])
+            out[:, ordinal] = ordinal_level_proba(alpha, shift, u[:, ordinal], size[ordinal])
         for axis, (kind, model) in enumerate(self.magnitude_models_):
             if kind != "ordinal":
                 x = log_magnitude(u[:, axis])
@@ -273,10 +314,13 @@ def _sign_fit(projections: np.ndarray, positive: np.ndarray) -> tuple[np.ndarray
 def _direction(deltas: np.ndarray, signs: np.ndarray) -> np.ndarray:
     """The unit direction ``w`` along which ``sign(w · δ)`` best explains ``signs``.
 
-    Candidates are each coordinate alone and the logistic regression on all of them; the
-    Bayesian information criterion picks one, so an axis that follows one coordinate (both
-    shipped tasks) gets that coordinate exactly rather than a direction tilted by the chance
-    of thirty samples, and an axis that mixes coordinates gets the mix.
+    The Bayesian information criterion picks the coordinates ``w`` involves: the best single
+    coordinate first, then, one at a time, the coordinate whose logistic regression (without
+    intercept) on the chosen ones improves it most, while it improves; the regression on all
+    coordinates is a candidate too. An axis that follows one coordinate (both shipped tasks)
+    thus gets that coordinate exactly rather than a direction tilted by the chance of thirty
+    samples, an axis that leans on a neighbour gets the two, and one that mixes every
+    coordinate gets the mix.
     """
     n = deltas.shape[1]
     if len(signs) == 0:
@@ -286,15 +330,26 @@ def _direction(deltas: np.ndarray, signs: np.ndarray) -> np.ndarray:
         w = np.where(positive[0], 1.0, -1.0) * deltas.mean(axis=0)
         norm = np.linalg.norm(w)
         return w / norm if norm > 0 else w
+    cost = np.log(len(signs))
+
+    def fitted(columns):
+        coefficients, nll = _sign_fit(deltas[:, columns], positive)
+        w = np.zeros(n)
+        w[columns] = coefficients
+        return w, 2 * nll + len(columns) * cost
+
     best, best_score = None, np.inf
-    for coordinate in range(n):
-        coefficient, nll = _sign_fit(deltas[:, [coordinate]], positive)
-        score = 2 * nll + np.log(len(signs))
-        if score < best_score:
-            best = np.eye(n)[coordinate] * np.sign(coefficient[0] or 1.0)
-            best_score = score
-    if n > 1:
-        coefficients, nll = _sign_fit(deltas, positive)
-        if 2 * nll + n * np.log(len(signs)) < best_score and np.linalg.norm(coefficients) > 0:
-            best = coefficients / np.linalg.norm(coefficients)
-    return best
+    chosen: list[int] = []
+    while len(chosen) < n:
+        trials = [fitted(chosen + [c]) + (c,) for c in range(n) if c not in chosen]
+        w, score, c = min(trials, key=lambda trial: trial[1])
+        if score >= best_score or np.linalg.norm(w) == 0:
+            break
+        best, best_score = w, score
+        chosen.append(c)
+    if n > 1 and len(chosen) < n:
+        w, score = fitted(list(range(n)))
+        if score < best_score and np.linalg.norm(w) > 0:
+            best = w
+    assert best is not None
+    return best / np.linalg.norm(best)

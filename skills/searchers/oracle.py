@@ -100,6 +100,9 @@ class OracleSearch(PhraseSearch):
     particles : int
         Particles of a particle belief (:data:`SLOW_PARTICLES` for a labeller without
         ``sample_levels``).
+    inverse_steps : int
+        Executions of ``outcome_of`` per phrase, at most, that refine the next execution of a
+        factored or particle belief (see :meth:`_aim`); the grid takes the miss once.
     """
 
     def __init__(
@@ -115,10 +118,12 @@ class OracleSearch(PhraseSearch):
         belief: str = "auto",
         noiseless: Callable[[np.random.Generator], Any] | None = None,
         particles: int = 2000,
+        inverse_steps: int = 3,
     ) -> None:
         if int(copies) != copies or copies < 1:
             raise ValueError(f"copies must be a positive integer, got {copies!r}")
         self.copies = int(copies)
+        self.inverse_steps = int(inverse_steps)
         self.rng = rng if rng is not None else np.random.default_rng(0)
         first = make_labeller(self.rng)
         self._vectorised = hasattr(first, "sample_levels")
@@ -176,7 +181,7 @@ class OracleSearch(PhraseSearch):
             self.belief.observe(
                 PersonEvidence(self.person, result, heard, self.copies, self.rng, self.smallest)
             )
-            self._tau = self.space.clip(self.belief.mean - (result - tau))
+            self._tau = self._aim(self.belief.mean, tau, result)
             return
         alive = np.flatnonzero(self.belief.log_weights > ALIVE)
         hits = np.zeros(len(alive))
@@ -196,6 +201,21 @@ class OracleSearch(PhraseSearch):
         # The skill may miss what it is asked for: its miss at the execution just seen is taken
         # as its miss at the next (no error for an exact skill such as Ball-Throw's).
         self._tau = self.space.clip(self.belief.mean - (result - tau))
+
+    def _aim(self, goal: np.ndarray, tau: np.ndarray, result: np.ndarray) -> np.ndarray:
+        """The execution whose outcome is ``goal``: the skill's miss at ``tau`` taken off, then
+        up to :attr:`inverse_steps` fixed-point steps ``τ ← τ − (outcome(τ) − goal)`` through
+        ``outcome_of``, each kept only while it brings the outcome closer (a skill whose
+        outcome couples the coordinates misses by different amounts at different τ)."""
+        aim = self.space.clip(goal - (result - tau))
+        best = np.inf
+        for _ in range(self.inverse_steps):
+            miss = np.asarray(self.outcome_of(aim), dtype=float) - goal
+            size = float(np.max(np.abs(miss) / self.space.span))
+            if size >= best or size < 1e-3:
+                break
+            best, aim = size, self.space.clip(aim - miss)
+        return aim
 
     def _between_grid_points(self, last_alive: np.ndarray, draws: int = 4000) -> None:
         """When no grid point is consistent with every phrase, the consistent targets lie

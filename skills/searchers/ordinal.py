@@ -3,7 +3,8 @@
 For one axis with displacement ``u`` along it at execution ``τ`` (unit box), ``x = log(|u| +
 10⁻⁴)`` and ``P(|s| ≥ j) = σ(η_j)``, ``η_j = α x − c_j − v_j · τ``, ``j = 1..3``, with
 ``c_1 < c_2 < c_3`` kept ordered by ``c_j = c_1 + Σ_{i ≤ j} exp(g_i)``. The parameters are
-``[α, c_1, g_2, g_3, v_1, v_2, v_3]`` (each ``v_j`` of length ``n``);
+``[α, c_1, g_2, g_3, v_1, v_2, v_3]``; the features ``f`` that stand for ``τ`` here are the
+level model's choice (:mod:`adverbs.skills.searchers.levels`), each ``v_j`` of their length;
 :mod:`adverbs.skills.searchers.levels` fits one such model per axis.
 """
 
@@ -21,6 +22,7 @@ __all__ = [
     "log_magnitude",
     "ordinal_cumulative",
     "ordinal_level_proba",
+    "ordinal_shift",
     "class_probabilities",
     "ordinal_loss",
     "fit_ordinal",
@@ -45,16 +47,17 @@ def ordinal_cumulative(params: np.ndarray, x: np.ndarray, tau: np.ndarray) -> np
 
 
 def ordinal_level_proba(
-    params: np.ndarray, u: np.ndarray, tau: np.ndarray, size: np.ndarray
+    alpha: np.ndarray, shift: np.ndarray, u: np.ndarray, size: np.ndarray
 ) -> np.ndarray:
-    """``P(|s_a| = size_a)`` of the cumulative-logit model for every axis at once: ``params``
-    one row per axis, ``u`` of shape ``(m, axes)``, one execution ``tau``."""
-    n = len(tau)
-    alpha = params[:, 0]
-    offsets = np.cumsum(np.concatenate([params[:, 1:2], np.exp(params[:, 2 : TOP + 1])], 1), 1)
-    slopes = params[:, TOP + 1 :].reshape(len(params), TOP, n)
-    shift = offsets + slopes @ tau
-    eta = alpha[None, :, None] * log_magnitude(u)[:, :, None] - shift[None, :, :]
+    """``P(|s_a| = size_a)`` of the cumulative-logit model for every axis at once.
+
+    ``alpha`` has one slope per axis, ``shift`` the thresholds ``c_j + v_j · f`` of one
+    execution per axis and sign of ``u`` (shape ``(axes, 3, TOP)``: for ``u < 0``, ``u = 0``,
+    ``u > 0``), ``u`` the displacements (shape ``(m, axes)``).
+    """
+    side = (np.sign(u) + 1).astype(int)
+    chosen_shift = shift[np.arange(u.shape[1])[None, :], side]
+    eta = alpha[None, :, None] * log_magnitude(u)[:, :, None] - chosen_shift
     cumulative = np.minimum.accumulate(expit(eta), axis=2)
     ones = np.ones(cumulative.shape[:2] + (1,))
     upper = np.concatenate([ones, cumulative], axis=2)
@@ -62,6 +65,13 @@ def ordinal_level_proba(
     pick = size[None, :, None]
     chosen = np.take_along_axis(upper, pick, 2) - np.take_along_axis(lower, pick, 2)
     return np.clip(chosen[:, :, 0], TINY, 1.0)
+
+
+def ordinal_shift(params: np.ndarray, features: np.ndarray) -> np.ndarray:
+    """The thresholds ``c_j + v_j · f`` for feature rows ``f`` (shape ``(k, p)``): ``(k, TOP)``."""
+    offsets = np.cumsum(np.concatenate([params[1:2], np.exp(params[2 : TOP + 1])]))
+    slopes = params[TOP + 1 :].reshape(TOP, features.shape[1])
+    return offsets[None, :] + features @ slopes.T
 
 
 def class_probabilities(cumulative: np.ndarray) -> np.ndarray:

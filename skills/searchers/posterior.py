@@ -134,7 +134,7 @@ class PosteriorSearch(PhraseSearch):
         self._tau = self._next()
 
     def _next(self) -> np.ndarray:
-        mean = self.space.clip(self.belief.mean)
+        mean = np.clip(self.belief.mean, self.space.lower, self.space.upper)
         if self.choose == "mean":
             return mean
         if isinstance(self.belief, GridBelief):
