@@ -30,14 +30,22 @@ import warnings
 
 import numpy as np
 from numpy.typing import ArrayLike
-from scipy.optimize import minimize
-from scipy.special import expit
 from sklearn.base import BaseEstimator
 from sklearn.exceptions import ConvergenceWarning
 from sklearn.linear_model import LogisticRegression
 from threadpoolctl import threadpool_limits
 
 from adverbs.language.semantics import SCALE_OF_MAXIMUM
+from adverbs.skills.searchers.ordinal import (
+    TINY,
+    TOP,
+    class_probabilities,
+    fit_ordinal,
+    log_magnitude,
+    ordinal_cumulative,
+    ordinal_level_proba,
+    ordinal_shift,
+)
 
 __all__ = [
     "PhraseLevelModel",
@@ -50,10 +58,9 @@ __all__ = [
 ]
 
 MAGNITUDES = ("ordinal", "multinomial")
-TOP = int(SCALE_OF_MAXIMUM)
+THRESHOLD_COORDINATES = ("own", "all")
 LEVELS = np.arange(-TOP, TOP + 1)
 """The signed levels, in the order of the last axis of :meth:`PhraseLevelModel.log_proba`."""
-_TINY = 1e-6
 
 
 def phrase_levels(vector: ArrayLike) -> np.ndarray:
@@ -96,51 +103,6 @@ def fit_level_model(grounding, space, **params) -> PhraseLevelModel:
     return PhraseLevelModel(**params).fit(*grounding_arrays(grounding, space))
 
 
-def _log_magnitude(u: np.ndarray) -> np.ndarray:
-    return np.log(np.abs(u) + 1e-4)
-
-
-def _ordinal_cumulative(params: np.ndarray, x: np.ndarray, tau: np.ndarray) -> np.ndarray:
-    """``P(|s| ≥ j)`` for ``j = 1..TOP`` (shape ``(m, TOP)``), non-increasing in ``j``."""
-    n = tau.shape[1]
-    alpha = params[0]
-    offsets = np.cumsum(np.concatenate([params[1:2], np.exp(params[2 : TOP + 1])]))
-    slopes = params[TOP + 1 :].reshape(TOP, n)
-    eta = alpha * x[:, None] - offsets[None, :] - tau @ slopes.T
-    return np.minimum.accumulate(expit(eta), axis=1)
-
-
-def _class_probabilities(cumulative: np.ndarray) -> np.ndarray:
-    upper = np.hstack([np.ones((len(cumulative), 1)), cumulative])
-    lower = np.hstack([cumulative, np.zeros((len(cumulative), 1))])
-    return np.clip(upper - lower, _TINY, 1.0)
-
-
-def fit_ordinal(
-    x: np.ndarray, tau: np.ndarray, magnitude: np.ndarray, penalty: float
-) -> np.ndarray:
-    """Maximum penalised likelihood of the cumulative-logit model (see the module docstring).
-
-    ``penalty`` is an L2 weight on ``α`` and the τ slopes (and, lightly, the first offset), so
-    that separable labels from a noiseless person give sharp but finite thresholds.
-    """
-    n = tau.shape[1]
-    spread = np.quantile(x, [0.25, 0.5, 0.75])
-    start = np.concatenate(
-        [[2.0, 2.0 * spread[0]], np.log(np.maximum(np.diff(2.0 * spread), 0.1)), np.zeros(TOP * n)]
-    )
-
-    def loss(params):
-        probabilities = _class_probabilities(_ordinal_cumulative(params, x, tau))
-        nll = -np.log(probabilities[np.arange(len(x)), magnitude]).sum()
-        return nll + penalty * (
-            params[0] ** 2 / 100.0 + 1e-2 * params[1] ** 2 + np.sum(params[TOP + 1 :] ** 2)
-        )
-
-    result = minimize(loss, start, method="L-BFGS-B")
-    return result.x
-
-
 class PhraseLevelModel(BaseEstimator):
     """``P(s_a | τ, δ)`` for every axis ``a`` and signed level ``s_a`` (see the module docstring).
 
@@ -157,6 +119,13 @@ class PhraseLevelModel(BaseEstimator):
         disagree the belief should keep the region their signs allow.
     min_flip_rate : float
         The smallest rate of signs against the axis's direction.
+    threshold_coordinates : {"own", "all"}
+        The coordinates of ``τ`` the ordinal thresholds move with: those the axis's direction
+        involves (a person judges a height by the height seen), or every one.
+    asymmetric : bool
+        Whether the ordinal thresholds may differ for displacements of either sign (a skill
+        whose outcome bends: the same level of "higher" and "lower" takes different steps
+        of ``τ``), with features ``[τ_c, sign(u), sign(u) τ_c]``.
 
     Attributes
     ----------
@@ -172,11 +141,15 @@ class PhraseLevelModel(BaseEstimator):
         penalty: float = 0.3,
         magnitude_floor: float = 0.1,
         min_flip_rate: float = 1e-3,
+        threshold_coordinates: str = "all",
+        asymmetric: bool = False,
     ) -> None:
         self.magnitude = magnitude
         self.penalty = penalty
         self.magnitude_floor = magnitude_floor
         self.min_flip_rate = min_flip_rate
+        self.threshold_coordinates = threshold_coordinates
+        self.asymmetric = asymmetric
 
     def fit(self, taus: np.ndarray, deltas: np.ndarray, levels: np.ndarray) -> PhraseLevelModel:
         """Fit on unit-box ``taus``, range-scaled ``deltas`` (both ``(m, n)``) and signed
@@ -184,6 +157,11 @@ class PhraseLevelModel(BaseEstimator):
         if self.magnitude not in MAGNITUDES:
             raise ValueError(
                 f"unknown magnitude model {self.magnitude!r}; known: {', '.join(MAGNITUDES)}"
+            )
+        if self.threshold_coordinates not in THRESHOLD_COORDINATES:
+            raise ValueError(
+                f"unknown threshold_coordinates {self.threshold_coordinates!r}; known: "
+                f"{', '.join(THRESHOLD_COORDINATES)}"
             )
         taus, deltas = np.atleast_2d(taus).astype(float), np.atleast_2d(deltas).astype(float)
         levels = np.atleast_2d(np.asarray(levels, dtype=int))
@@ -205,6 +183,7 @@ class PhraseLevelModel(BaseEstimator):
         self.directions_ = np.zeros((self.n_axes_, self.n_tau_))
         self.flip_rate_ = np.zeros(self.n_axes_)
         self.magnitude_models_ = []
+        self.threshold_coordinates_ = []
         for axis in range(self.n_axes_):
             s = levels[:, axis]
             said = s != 0
@@ -212,12 +191,31 @@ class PhraseLevelModel(BaseEstimator):
             u = deltas @ self.directions_[axis]
             flips = int(np.sum(said & (np.sign(u) != np.sign(s))))
             self.flip_rate_[axis] = max(flips / (said.sum() + 1.0), float(self.min_flip_rate))
-            x = _log_magnitude(u)
-            self.magnitude_models_.append(self._fit_magnitude(x, taus, np.abs(s)))
+            own = np.flatnonzero(np.abs(self.directions_[axis]) > 1e-12)
+            if self.threshold_coordinates == "all" or not len(own):
+                own = np.arange(self.n_tau_)
+            self.threshold_coordinates_.append(own)
+            features = self._features(axis, taus, np.sign(u))
+            self.magnitude_models_.append(
+                self._fit_magnitude(log_magnitude(u), taus, features, np.abs(s))
+            )
 
-    def _fit_magnitude(self, x, taus, magnitude):
+    def _features(self, axis: int, taus: np.ndarray, signs: np.ndarray) -> np.ndarray:
+        """What the ordinal thresholds of ``axis`` move with, one row per ``τ``."""
+        base = taus[:, self.threshold_coordinates_[axis]]
+        if not self.asymmetric:
+            return base
+        signs = np.broadcast_to(np.asarray(signs, dtype=float), (len(base),))
+        return np.column_stack([base, signs, signs[:, None] * base])
+
+    def _shift(self, axis: int, tau: np.ndarray) -> np.ndarray:
+        """The ordinal thresholds of ``axis`` at one execution, for ``u < 0, = 0, > 0``."""
+        features = self._features(axis, np.tile(tau, (3, 1)), np.array([-1.0, 0.0, 1.0]))
+        return ordinal_shift(self.magnitude_models_[axis][1], features)
+
+    def _fit_magnitude(self, x, taus, features, magnitude):
         if self.magnitude == "ordinal":
-            return ("ordinal", fit_ordinal(x, taus, magnitude, float(self.penalty)))
+            return ("ordinal", fit_ordinal(x, features, magnitude, float(self.penalty)))
         present = np.unique(magnitude)
         if len(present) == 1:
             return ("constant", int(present[0]))
@@ -232,9 +230,11 @@ class PhraseLevelModel(BaseEstimator):
         """``P(|s_a| = j)`` for ``j = 0..TOP``: shape ``(m, TOP + 1)``."""
         taus, deltas = np.broadcast_arrays(np.atleast_2d(taus), np.atleast_2d(deltas))
         kind, model = self.magnitude_models_[axis]
-        x = _log_magnitude(deltas @ self.directions_[axis])
+        u = deltas @ self.directions_[axis]
+        x = log_magnitude(u)
         if kind == "ordinal":
-            out = _class_probabilities(_ordinal_cumulative(model, x, taus))
+            features = self._features(axis, taus, np.sign(u))
+            out = class_probabilities(ordinal_cumulative(model, x, features))
         else:
             out = np.zeros((len(x), TOP + 1))
             if kind == "constant":
@@ -243,6 +243,42 @@ class PhraseLevelModel(BaseEstimator):
                 out[:, model.classes_] = model.predict_proba(np.column_stack([x, taus]))
         floor = float(self.magnitude_floor)
         return (1.0 - floor) * out + floor / (TOP + 1)
+
+    def axis_log_proba(self, tau: np.ndarray, u: np.ndarray, levels: np.ndarray) -> np.ndarray:
+        """``log P(s_a = levels_a | τ, u_a)`` for one execution ``τ`` (unit box, shape ``(n,)``)
+        and many displacements ``u`` along the axes (shape ``(m, axes)``, ``u_a = w_a · δ``):
+        shape ``(m, axes)``.
+
+        The same probabilities as :meth:`log_proba` at the one level heard on each axis, for
+        all axes at once: the kernel every belief evaluates a phrase with.
+        """
+        tau = np.asarray(tau, dtype=float).reshape(-1)
+        u = np.atleast_2d(np.asarray(u, dtype=float))
+        levels = np.asarray(levels, dtype=int).reshape(-1)
+        size = np.abs(levels)
+        out = np.empty(u.shape)
+        ordinal = [a for a, (kind, _) in enumerate(self.magnitude_models_) if kind == "ordinal"]
+        if ordinal:
+            alpha = np.array([self.magnitude_models_[a][1][0] for a in ordinal])
+            shift = np.array([self._shift(a, tau) for a in ordinal])
+            out[:, ordinal] = ordinal_level_proba(alpha, shift, u[:, ordinal], size[ordinal])
+        for axis, (kind, model) in enumerate(self.magnitude_models_):
+            if kind != "ordinal":
+                x = log_magnitude(u[:, axis])
+                if kind == "constant":
+                    out[:, axis] = float(size[axis] == model)
+                else:
+                    features = np.column_stack([x, np.broadcast_to(tau, (len(x), len(tau)))])
+                    p = np.zeros((len(x), TOP + 1))
+                    p[:, model.classes_] = model.predict_proba(features)
+                    out[:, axis] = p[:, size[axis]]
+        floor = float(self.magnitude_floor)
+        out = (1.0 - floor) * out + floor / (TOP + 1)
+        agree = np.where(u > 0, 1.0, np.where(u < 0, 0.0, 0.5))
+        eps = self.flip_rate_[None, :]
+        positive = agree * (1 - eps) + (1 - agree) * eps
+        sign = np.where(levels > 0, positive, np.where(levels < 0, 1 - positive, 1.0))
+        return np.log(np.clip(out * sign, TINY, 1.0))
 
     def log_proba(self, taus: np.ndarray, deltas: np.ndarray) -> np.ndarray:
         """``log P(s_a = level | τ, δ)``: shape ``(m, axes, 2 TOP + 1)``, levels as :data:`LEVELS`.
@@ -260,7 +296,7 @@ class PhraseLevelModel(BaseEstimator):
             out[:, axis, TOP] = size[:, 0]
             out[:, axis, TOP + 1 :] = size[:, 1:] * positive
             out[:, axis, :TOP] = (size[:, 1:] * (1 - positive))[:, ::-1]
-        return np.log(np.clip(out, _TINY, 1.0))
+        return np.log(np.clip(out, TINY, 1.0))
 
 
 def _sign_fit(projections: np.ndarray, positive: np.ndarray) -> tuple[np.ndarray, float]:
@@ -278,10 +314,13 @@ def _sign_fit(projections: np.ndarray, positive: np.ndarray) -> tuple[np.ndarray
 def _direction(deltas: np.ndarray, signs: np.ndarray) -> np.ndarray:
     """The unit direction ``w`` along which ``sign(w · δ)`` best explains ``signs``.
 
-    Candidates are each coordinate alone and the logistic regression on all of them; the
-    Bayesian information criterion picks one, so an axis that follows one coordinate (both
-    shipped tasks) gets that coordinate exactly rather than a direction tilted by the chance
-    of thirty samples, and an axis that mixes coordinates gets the mix.
+    The Bayesian information criterion picks the coordinates ``w`` involves: the best single
+    coordinate first, then, one at a time, the coordinate whose logistic regression (without
+    intercept) on the chosen ones improves it most, while it improves; the regression on all
+    coordinates is a candidate too. An axis that follows one coordinate (both shipped tasks)
+    thus gets that coordinate exactly rather than a direction tilted by the chance of thirty
+    samples, an axis that leans on a neighbour gets the two, and one that mixes every
+    coordinate gets the mix.
     """
     n = deltas.shape[1]
     if len(signs) == 0:
@@ -291,15 +330,26 @@ def _direction(deltas: np.ndarray, signs: np.ndarray) -> np.ndarray:
         w = np.where(positive[0], 1.0, -1.0) * deltas.mean(axis=0)
         norm = np.linalg.norm(w)
         return w / norm if norm > 0 else w
-    best, best_score = np.zeros(n), np.inf
-    for coordinate in range(n):
-        coefficient, nll = _sign_fit(deltas[:, [coordinate]], positive)
-        score = 2 * nll + np.log(len(signs))
-        if score < best_score:
-            best = np.eye(n)[coordinate] * np.sign(coefficient[0] or 1.0)
-            best_score = score
-    if n > 1:
-        coefficients, nll = _sign_fit(deltas, positive)
-        if 2 * nll + n * np.log(len(signs)) < best_score and np.linalg.norm(coefficients) > 0:
-            best = coefficients / np.linalg.norm(coefficients)
-    return best
+    cost = np.log(len(signs))
+
+    def fitted(columns):
+        coefficients, nll = _sign_fit(deltas[:, columns], positive)
+        w = np.zeros(n)
+        w[columns] = coefficients
+        return w, 2 * nll + len(columns) * cost
+
+    best, best_score = None, np.inf
+    chosen: list[int] = []
+    while len(chosen) < n:
+        trials = [fitted(chosen + [c]) + (c,) for c in range(n) if c not in chosen]
+        w, score, c = min(trials, key=lambda trial: trial[1])
+        if score >= best_score or np.linalg.norm(w) == 0:
+            break
+        best, best_score = w, score
+        chosen.append(c)
+    if n > 1 and len(chosen) < n:
+        w, score = fitted(list(range(n)))
+        if score < best_score and np.linalg.norm(w) > 0:
+            best = w
+    assert best is not None
+    return best / np.linalg.norm(best)

@@ -23,6 +23,14 @@ A labeller without ``sample_levels`` is asked one candidate and one copy at a ti
 :data:`SLOW_CALLS` calls per phrase, with at most :data:`SLOW_COPIES` copies and a grid
 coarsened to fit, so the floor stays a few seconds per trial at the price of a coarser
 estimate. A task that wants the exact floor gives its labeller a vectorised ``sample_levels``.
+
+Beyond two coordinates the belief is chosen from the person
+(:mod:`adverbs.skills.searchers.beliefs`): a noiseless copy is asked about random pairs while
+one coordinate of the target at a time sweeps its range
+(:func:`adverbs.skills.searchers.person.axis_dependence`). A person whose every axis speaks of
+one coordinate (or of two) gets a factored belief, one fine grid per block, asked at one probe
+per grid cell whatever ``d``; a person whose axes mix more coordinates gets particles. The
+skill's miss is then taken again at the next execution, now from the belief's mean.
 """
 
 from __future__ import annotations
@@ -34,8 +42,10 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from adverbs.skills.core.protocols import TaskSpace
+from adverbs.skills.searchers.beliefs import choose_belief, make_belief
 from adverbs.skills.searchers.grid import GridBelief, default_points_per_axis
 from adverbs.skills.searchers.levels import phrase_levels
+from adverbs.skills.searchers.person import PersonEvidence, PersonLevels, axis_dependence
 from adverbs.skills.searchers.told_phrases import PhraseSearch
 
 __all__ = ["OracleSearch"]
@@ -48,6 +58,16 @@ SLOW_CALLS = 20_000
 
 SLOW_COPIES = 8
 """Copies of a noisy person the oracle draws at most when the labeller is not vectorised."""
+
+SLOW_PARTICLES = 200
+"""Particles of the oracle's particle belief when the labeller is not vectorised."""
+
+NOISY_PARTICLES = 1000
+"""Particles of the oracle's particle belief for a noisy person."""
+
+PARTICLE_COPIES = 16
+"""Copies of a noisy person per particle at most: every move asks them at every particle
+again, for every phrase heard, and their share at 16 copies is estimate enough."""
 
 
 class OracleSearch(PhraseSearch):
@@ -72,6 +92,18 @@ class OracleSearch(PhraseSearch):
     points_per_axis : int, optional
         The grid's resolution (default: at most 25,000 cells, or :data:`SLOW_CALLS` labeller
         calls per phrase for a labeller without ``sample_levels``).
+    belief : {"auto", "grid", "factored", "particles"}
+        The belief over targets (see the module docstring; ``"auto"`` keeps the grid at two
+        coordinates or fewer).
+    noiseless : callable (rng) -> Labeller, optional
+        A noiseless copy of the person, asked which coordinates each axis speaks of; without
+        it a noisy person's axes are taken as coupled.
+    particles : int
+        Particles of a particle belief (:data:`SLOW_PARTICLES` for a labeller without
+        ``sample_levels``).
+    inverse_steps : int
+        Executions of ``outcome_of`` per phrase, at most, that refine the next execution of a
+        factored or particle belief (see :meth:`_aim`); the grid takes the miss once.
     """
 
     def __init__(
@@ -84,10 +116,15 @@ class OracleSearch(PhraseSearch):
         copies: int = 1,
         rng: np.random.Generator | None = None,
         points_per_axis: int | None = None,
+        belief: str = "auto",
+        noiseless: Callable[[np.random.Generator], Any] | None = None,
+        particles: int = 2000,
+        inverse_steps: int = 3,
     ) -> None:
         if int(copies) != copies or copies < 1:
             raise ValueError(f"copies must be a positive integer, got {copies!r}")
         self.copies = int(copies)
+        self.inverse_steps = int(inverse_steps)
         self.rng = rng if rng is not None else np.random.default_rng(0)
         first = make_labeller(self.rng)
         self._vectorised = hasattr(first, "sample_levels")
@@ -101,7 +138,18 @@ class OracleSearch(PhraseSearch):
         self.grammar = grammar
         self.space = space
         self.outcome_of = outcome_of
-        self.belief = GridBelief(space, points_per_axis)
+        self.person = PersonLevels(self.labellers, grammar)
+        self.belief_kind = self._choose(belief, noiseless)
+        if self.belief_kind == "grid":
+            self.belief = GridBelief(space, points_per_axis)
+        else:
+            count = particles if self._vectorised else min(particles, SLOW_PARTICLES)
+            if self.belief_kind == "particles" and self.copies > 1:
+                self.copies = min(self.copies, PARTICLE_COPIES)
+                count = min(count, NOISY_PARTICLES)
+            self.belief = make_belief(
+                self.belief_kind, space, self.dependence, self.rng, particles=count
+            )
         self._tau = space.check(start)
         self._readings: dict[str, tuple[int, ...]] = {}
         # A noiseless person rules a target out (a millionth of its weight is kept, so the
@@ -111,10 +159,31 @@ class OracleSearch(PhraseSearch):
         self.history: list[tuple[np.ndarray, str | None]] = []
         self._heard: list[tuple[np.ndarray, np.ndarray]] = []
 
+    def _choose(self, belief: str, noiseless) -> str:
+        """The belief's kind, from the person's dependence on the coordinates (asked of a
+        noiseless copy) unless two coordinates or a forced grid make asking needless."""
+        self.dependence = None
+        if belief == "grid" or (belief == "auto" and self.space.dim <= 2):
+            return choose_belief(self.space.dim, None, belief)
+        probe = noiseless(self.rng) if noiseless is not None else None
+        if probe is None and self.copies == 1:
+            probe = self.labellers[0]
+        if probe is not None:
+            self.dependence = axis_dependence(
+                PersonLevels([probe], self.grammar), self.space, self.rng
+            )
+        return choose_belief(self.space.dim, self.dependence, belief)
+
     def tell(self, taus: np.ndarray, feedback: Sequence[Any]) -> None:
         tau, phrase = self._told(taus, feedback)
         heard = np.array(self._read(phrase))
         result = np.asarray(self.outcome_of(tau), dtype=float)
+        if self.belief_kind != "grid":
+            self.belief.observe(
+                PersonEvidence(self.person, result, heard, self.copies, self.rng, self.smallest)
+            )
+            self._tau = self._aim(self.belief.mean, tau, result)
+            return
         alive = np.flatnonzero(self.belief.log_weights > ALIVE)
         hits = np.zeros(len(alive))
         for chunk in np.array_split(
@@ -133,6 +202,21 @@ class OracleSearch(PhraseSearch):
         # The skill may miss what it is asked for: its miss at the execution just seen is taken
         # as its miss at the next (no error for an exact skill such as Ball-Throw's).
         self._tau = self.space.clip(self.belief.mean - (result - tau))
+
+    def _aim(self, goal: np.ndarray, tau: np.ndarray, result: np.ndarray) -> np.ndarray:
+        """The execution whose outcome is ``goal``: the skill's miss at ``tau`` taken off, then
+        up to :attr:`inverse_steps` fixed-point steps ``τ ← τ − (outcome(τ) − goal)`` through
+        ``outcome_of``, each kept only while it brings the outcome closer (a skill whose
+        outcome couples the coordinates misses by different amounts at different τ)."""
+        aim = self.space.clip(goal - (result - tau))
+        best = np.inf
+        for _ in range(self.inverse_steps):
+            miss = np.asarray(self.outcome_of(aim), dtype=float) - goal
+            size = float(np.max(np.abs(miss) / self.space.span))
+            if size >= best or size < 1e-3:
+                break
+            best, aim = size, self.space.clip(aim - miss)
+        return aim
 
     def _between_grid_points(self, last_alive: np.ndarray, draws: int = 4000) -> None:
         """When no grid point is consistent with every phrase, the consistent targets lie
