@@ -17,19 +17,26 @@ The names below are stable.
     ``name``, ``axes``, ``poles``, ``verbs``, ``lexicon`` (entries with ``words``, ``category``,
     ``meaning``, ``source`` = (path, line), ``kind`` in adverb/degree/verb/conj/contrast/frame; a
     word list may have entries of several categories), ``fillers``,
-    ``start_categories``, ``coordinable``, ``sources``; ``parse(text)`` -> :class:`Reading`,
-    ``parse_all(text)`` -> list of readings, ``embed(text)`` -> numpy vector,
+    ``start_categories``, ``coordinable``, ``sources``, ``measures`` (each axis's unit and
+    largest quantity); ``parse(text, previous=None)`` -> :class:`Reading` (``previous``: the
+    correction said before, a Reading or a phrase, for "once more", "half way back", "a bit
+    less"), ``parse_all(text)`` -> list of readings, ``embed(text)`` -> numpy vector,
     ``realise(raw)`` -> phrase, ``tokenize(text)`` -> tokens (``text``, ``column``,
     ``category``, ``entry``, ``kind``), ``derive(text)`` -> :class:`Derivation`.
 :class:`Reading`
-    ``raw``, ``normalized`` (tuples of Fraction), ``vector`` (numpy), ``meaning`` (str),
+    ``raw``, ``normalized`` (tuples of Fraction), ``vector`` (numpy), ``amounts`` (per axis the
+    measured change in its unit, or None), ``meaning`` (str), ``previous`` and ``used_context``,
     ``shift`` (the exact :class:`~adverbs.language.semantics.Shift`), ``derivation`` (``to_text()``,
     ``to_json()``), ``to_json()``.
+:class:`Utterance`
+    A phrase (a ``str``) said after another: ``Utterance(text, previous)``; ``parse`` reads it in
+    the context of its ``previous``.
 Errors: :class:`AdverbError` > :class:`PhraseError` (``phrase``, ``column``, ``message``) >
     EmptyPhraseError, UnknownWordError (``suggestions``), UnexpectedWordError (``expected``),
     IncompletePhraseError (``expected``), ForeignWordError, WrongSkillError,
     CancelledPhraseError, ContradictionError, AmbiguousPhraseError (``readings``),
-    PhraseTooLongError; :class:`GrammarFileError` (``path``, ``line``, ``column``, ``expected``).
+    PhraseTooLongError, MissingContextError, QuantityError, PreviousPhraseError;
+    :class:`GrammarFileError` (``path``, ``line``, ``column``, ``expected``).
 ``AdverbGrounding`` (imported on first use, as it brings scikit-learn)
     The adverb-skill grounding, a scikit-learn regressor; see :mod:`adverbs.grounding.estimator`.
 ``__version__``
@@ -53,8 +60,11 @@ from adverbs.errors import (
     ForeignWordError,
     GrammarFileError,
     IncompletePhraseError,
+    MissingContextError,
     PhraseError,
     PhraseTooLongError,
+    PreviousPhraseError,
+    QuantityError,
     UnexpectedWordError,
     UnknownWordError,
     WrongSkillError,
@@ -63,13 +73,14 @@ from adverbs.grammar.includes import resolve, shipped_names
 from adverbs.grammar.lexicon import Entry, assemble
 from adverbs.language.categories import Atom, Category, Functor
 from adverbs.language.derivation import Derivation
-from adverbs.parsing.parser import Grammar, Reading, RealiseError, Token
+from adverbs.parsing.parser import Grammar, Reading, RealiseError, Token, Utterance
 
 __all__ = [
     "load_grammar",
     "list_grammars",
     "Grammar",
     "Reading",
+    "Utterance",
     "Derivation",
     "Entry",
     "Token",
@@ -88,6 +99,9 @@ __all__ = [
     "ContradictionError",
     "AmbiguousPhraseError",
     "PhraseTooLongError",
+    "MissingContextError",
+    "QuantityError",
+    "PreviousPhraseError",
     "GrammarFileError",
     "RealiseError",
     "AdverbGrounding",

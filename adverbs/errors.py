@@ -77,6 +77,20 @@ class ContradictionError(PhraseError):
     """The phrase's parts contradict each other ("higher, not to the left"; "too fast, faster")."""
 
 
+class MissingContextError(PhraseError):
+    """The phrase refers to the last correction ("once more", "a bit less", "reverse that") and
+    none was given."""
+
+
+class QuantityError(PhraseError):
+    """A quantity that does not fit its axis: a unit of another kind ("4 cm sooner"), zero, more
+    than the axis's range, or a unit the grammar does not declare."""
+
+
+class PreviousPhraseError(PhraseError):
+    """The correction given as the context does not parse; ``phrase`` and ``column`` are its."""
+
+
 class PhraseTooLongError(PhraseError):
     """The phrase is longer than any correction a person would give."""
 

@@ -1,9 +1,12 @@
 """The testbed: phrases with their expected raw vectors, and phrases that must be rejected.
 
 Each ``tests/testbed/*.txt`` names its grammar (``grammar: NAME``) and holds one case a line:
-``PHRASE => RAW...`` or ``PHRASE !! ErrorType [@ COLUMN]`` (see ``fetch-slide.txt``). An error
-type that has subclasses (``PhraseError``) accepts any of them; a column, when given, is where
-the error must point, and it always lies inside the phrase.
+``PHRASE => RAW... [; AMOUNT...]`` or ``PHRASE !! ErrorType [@ COLUMN]`` (see
+``fetch-slide.txt``). After ``;`` come the amounts a quantity gives, one per axis in its unit,
+``_`` where none (without ``;`` every amount must be none). A phrase said after another
+correction starts with that correction in braces: ``{much higher} a bit less => 0 9/4``. An
+error type that has subclasses (``PhraseError``) accepts any of them; a column, when given, is
+where the error must point, and it always lies inside the phrase.
 """
 
 from __future__ import annotations
@@ -30,6 +33,8 @@ class Case:
     error: str | None
     column: int | None
     where: str
+    amounts: tuple[Fraction | None, ...] | None = None
+    previous: str | None = None
 
 
 def _phrase(text: str) -> str:
@@ -51,6 +56,10 @@ def read_testbed(path: Path) -> list[Case]:
             grammar = stripped.split(":", 1)[1].strip()
             continue
         assert grammar is not None, f"{where}: a case before any 'grammar:' line"
+        previous = None
+        if stripped.startswith("{"):
+            previous, _, stripped = stripped[1:].partition("}")
+            stripped = stripped.strip()
         if "!!" in stripped and (
             not stripped.startswith('"') or stripped.rindex('"') < stripped.index("!!")
         ):
@@ -64,12 +73,26 @@ def read_testbed(path: Path) -> list[Case]:
                     error.strip(),
                     int(column) if column.strip() else None,
                     where,
+                    previous=previous,
                 )
             )
         else:
             phrase, expectation = stripped.rsplit("=>", 1)
-            raw = tuple(Fraction(value) for value in expectation.split())
-            cases.append(Case(grammar, _phrase(phrase), raw, None, None, where))
+            values, _, amounts = expectation.partition(";")
+            raw = tuple(Fraction(value) for value in values.split())
+            measured = tuple(None if a == "_" else Fraction(a) for a in amounts.split())
+            cases.append(
+                Case(
+                    grammar,
+                    _phrase(phrase),
+                    raw,
+                    None,
+                    None,
+                    where,
+                    measured if amounts.strip() else (None,) * len(raw),
+                    previous,
+                )
+            )
     return cases
 
 
@@ -101,15 +124,17 @@ def test_the_realistic_testbed_is_large_enough(name):
 )
 def test_accepted_phrase_has_its_raw_vector(case):
     grammar = grammar_of(case)
-    reading = grammar.parse(case.phrase)
+    reading = grammar.parse(case.phrase, previous=case.previous)
     assert reading.raw == case.raw
+    assert reading.amounts == case.amounts
     assert all(isinstance(value, Fraction) for value in reading.raw)
     assert reading.normalized == normalize(case.raw)
     np.testing.assert_allclose(
         reading.vector, [float(v) for v in normalize(case.raw)], rtol=0, atol=1e-15
     )
-    np.testing.assert_array_equal(grammar.embed(case.phrase), reading.vector)
-    assert [r.raw for r in grammar.parse_all(case.phrase)] == [case.raw]
+    np.testing.assert_array_equal(grammar.embed(case.phrase, case.previous), reading.vector)
+    assert [r.raw for r in grammar.parse_all(case.phrase, case.previous)] == [case.raw]
+    assert reading.derivation.root.meaning is not None
 
 
 @pytest.mark.parametrize(
@@ -120,7 +145,7 @@ def test_rejected_phrase_has_its_error(case):
     error_type = getattr(adverbs, case.error)
     for attempt in (grammar.parse, grammar.parse_all, grammar.embed):
         with pytest.raises(error_type) as caught:
-            attempt(case.phrase)
+            attempt(case.phrase, case.previous)
         error = caught.value
         if error_type.__subclasses__():
             assert isinstance(error, error_type)

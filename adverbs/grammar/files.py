@@ -12,12 +12,25 @@ The format, one statement a line, ``#`` starts a comment::
     filler please, "can you"                # words that add nothing and are dropped
     higher, "further up" := S\S {vertical +2}   # lexicon entry: words := category {meaning}
     override "too far" := (S\S)[d] {vertical -2}  # replace the entries for these words
+    unit m: m, metre, metres                 # a unit and the words that name it
+    unit cm = 1/100 m: cm, centimetres       # a unit that converts to another
+    measure vertical in m up to 0.52         # an axis's unit and its largest quantity
 
 A word list holds bare words or quoted phrases (``"to the left"``, ``","``). A meaning is one of
 ``{AXIS ±N, ...}`` (a displacement on the paper's scale), ``{scale Q}`` (a degree word; Q an
 integer or a fraction such as ``1/2``, negative for a word that flips the direction such as
 "too" or "less"), ``{verb}`` (a skill verb), ``{conj}`` (a coordinator), ``{contrast}`` ("not"
-in "higher, not lower") and ``{frame}`` ("it was" before a description). The same words may
+in "higher, not lower"), ``{frame}`` ("it was" before a description), ``{repair}`` (a repair
+marker such as "no" in "up, no, down"), ``{restate}`` (a coordinator after which a conjunct
+that names an axis again says the last word on it: the comma), ``{comparative}`` ("more": a
+degree word of scale 1 that compares), and ``{previous Q}``, ``{previous more}`` or
+``{previous less}`` (a reference to the last step, see :mod:`adverbs.language.meanings`),
+optionally followed by ``| AXIS ±N, ...``: what the entry means when there is no last step.
+
+Quantities: ``unit NAME: words`` declares a base unit (a kind of quantity: ``m``, ``s``),
+``unit NAME = FACTOR OTHER: words`` a unit worth ``FACTOR`` of another (``FACTOR`` an
+integer, a decimal or a fraction), and ``measure AXIS in UNIT up to MAXIMUM`` the unit an
+axis's amounts are given in and the largest quantity it takes (the task's range). The same words may
 have entries of several categories; the parser picks one by context (see
 :mod:`adverbs.parsing.table`). An entry of words that an earlier file (the core, say) already has
 adds a category to them; ``override`` replaces the earlier entries instead. The file is read by a
@@ -50,17 +63,20 @@ statement: "grammar" NAME                                   -> grammar
          | "filler" phrase ("," phrase)*                    -> filler
          | phrase ("," phrase)* _DEFINES CATEGORY meaning   -> entry
          | "override" phrase ("," phrase)* _DEFINES CATEGORY meaning -> override
+         | "unit" NAME ["=" NUMBER NAME] ":" phrase ("," phrase)*  -> unit
+         | "measure" NAME ("," NAME)* "in" NAME "up" "to" NUMBER -> measure
 
 phrase: STRING | WORD
-meaning: "{" term ("," term)* "}"
-term: NAME [NUMBER]
+meaning: "{" terms ["|" terms] "}"
+terms: term ("," term)*
+term: NAME [NUMBER | NAME]
 
 _DEFINES: ":="
 NAME: /[A-Za-z_][A-Za-z0-9_.\-]*/
 WORD: /[^\W\d_][\w']*/
 STRING: /"[^"\n]+"/
 CATEGORY: /[A-Za-z(][A-Za-z0-9_()\[\]\/\\]*/
-NUMBER: /[+-]?[0-9]+(\/[0-9]+)?/
+NUMBER: /[+-]?[0-9]+(\.[0-9]+)?(\/[0-9]+)?/
 COMMENT: /#[^\n]*/
 _NL: /(\r?\n)+/
 
@@ -73,7 +89,7 @@ _TERMINAL_NAMES = {
     "WORD": "a word",
     "STRING": 'a quoted phrase such as "to the left"',
     "CATEGORY": r"a category such as S\S",
-    "NUMBER": "a number such as +2 or 1/2",
+    "NUMBER": "a number such as +2, 1/2 or 0.0254",
     "_NL": "the end of the line",
     "$END": "the end of the file",
     "COLON": "':'",
@@ -82,6 +98,8 @@ _TERMINAL_NAMES = {
     "LBRACE": "'{'",
     "RBRACE": "'}'",
     "_DEFINES": "':='",
+    "EQUAL": "'='",
+    "VBAR": "'|'",
 }
 
 _META_PARSER = Lark(META_GRAMMAR, parser="lalr", propagate_positions=False, maybe_placeholders=True)
@@ -197,6 +215,19 @@ def _number(token: Token, path: str) -> Fraction:
         ) from None
 
 
+def _terms(node: Tree, path: str) -> tuple:
+    """``(name, number or word or None, line, column)`` for each term of a meaning."""
+    terms = []
+    for term in node.children:
+        name, value = term.children
+        if value is not None and value.type == "NUMBER":
+            value = _number(value, path)
+        elif value is not None:
+            value = str(value)
+        terms.append((str(name), value, name.line, name.column))
+    return tuple(terms)
+
+
 def _first_position(node) -> tuple[int, int]:
     for item in node.iter_subtrees_topdown() if isinstance(node, Tree) else ():
         for child in item.children:
@@ -221,21 +252,32 @@ def _statement(node: Tree, path: str) -> Statement:
         values = tuple(_phrase(child)[0] for child in children)
     elif kind == "refuse":
         values = (tuple(_phrase(child)[0] for child in children[:-1]), str(children[-1])[1:-1])
+    elif kind == "unit":
+        name, factor, other = children[0], children[1], children[2]
+        words = tuple(_phrase(child) for child in children[3:])
+        values = (
+            str(name),
+            None if factor is None else (_number(factor, path), factor.line, factor.column),
+            None if other is None else (str(other), other.line, other.column),
+            words,
+        )
+        line, column = name.line, name.column
+    elif kind == "measure":
+        axes = tuple((str(token), token.line, token.column) for token in children[:-2])
+        unit, maximum = children[-2], children[-1]
+        values = (
+            axes,
+            (str(unit), unit.line, unit.column),
+            (_number(maximum, path), maximum.line, maximum.column),
+        )
+        line, column = children[0].line, children[0].column
     else:
         phrases = tuple(_phrase(child) for child in children[:-2])
         category = _category(children[-2], path)
-        terms = []
-        for term in children[-1].children:
-            name, number = term.children
-            terms.append(
-                (
-                    str(name),
-                    None if number is None else _number(number, path),
-                    name.line,
-                    name.column,
-                )
-            )
-        values = (tuple(text for text, _, _ in phrases), category, tuple(terms))
+        meaning = children[-1].children
+        terms = _terms(meaning[0], path)
+        fallback = None if len(meaning) < 2 or meaning[1] is None else _terms(meaning[1], path)
+        values = (tuple(text for text, _, _ in phrases), category, (terms, fallback))
         line, column = phrases[0][1], phrases[0][2]
         if kind == "override":
             kind, values = "entry", values + (True,)

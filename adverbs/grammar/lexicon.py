@@ -13,11 +13,12 @@ other entries that combine (:mod:`adverbs.grammar.overlaps`).
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from fractions import Fraction
 from pathlib import Path
 
 from adverbs.errors import GrammarFileError
+from adverbs.grammar.entry_meanings import entry_meaning, is_adverb_category, is_scale_category
 from adverbs.grammar.files import Statement
+from adverbs.grammar.foreign import foreign_words
 from adverbs.grammar.includes import (
     CORE_NAME,
     GRAMMAR_SUFFIX,
@@ -27,22 +28,13 @@ from adverbs.grammar.includes import (
     shipped_names,
 )
 from adverbs.grammar.overlaps import refuse_hidden_readings
-from adverbs.language.categories import (
-    ADVERB,
-    CONJ,
-    CONTRAST,
-    DESCRIPTION,
-    FRAME,
-    POSITIVE,
-    Atom,
-    Category,
-    Functor,
-    S,
-    is_adverb,
-)
-from adverbs.language.semantics import Scale, Shift, Skill, Word
+from adverbs.grammar.units import UnitTable, unit_table
+from adverbs.language.categories import ADVERB, Atom, Category, S
+from adverbs.language.semantics import Skill
 
 __all__ = [
+    "is_adverb_category",
+    "is_scale_category",
     "Entry",
     "Lexicon",
     "assemble",
@@ -56,7 +48,6 @@ __all__ = [
 ]
 
 MAX_ENTRY_WORDS = 16
-LEXICAL_ADVERB_FEATURES = frozenset({None, POSITIVE, DESCRIPTION})
 
 
 @dataclass(frozen=True)
@@ -93,6 +84,7 @@ class Lexicon:
     foreign: dict[tuple[str, ...], tuple[str, str]] = field(default_factory=dict)
     refused: dict[tuple[str, ...], str] = field(default_factory=dict)
     fillers: frozenset = frozenset()
+    units: UnitTable = field(default_factory=UnitTable)
 
     @property
     def verbs(self) -> tuple[str, ...]:
@@ -101,86 +93,6 @@ class Lexicon:
 
 def _fault(statement: Statement, message: str, expected=()) -> GrammarFileError:
     return GrammarFileError(message, statement.path, statement.line, statement.column, expected)
-
-
-def is_adverb_category(category: Category) -> bool:
-    r"""Whether ``category`` is ``S\S`` without features (a plain skill modifier)."""
-    return category == ADVERB
-
-
-def is_scale_category(category: Category) -> bool:
-    r"""Whether ``category`` is a functor between adverb categories (``(S\S)/(S\S)``,
-    ``(S\S)[d]/(S\S)[p]``, ...) or between such functors (``((S\S)/(S\S))/((S\S)/(S\S))``)."""
-    if not isinstance(category, Functor) or category.feature is not None:
-        return False
-    if is_adverb(category.result) and is_adverb(category.argument):
-        return True
-    return is_scale_category(category.result) and is_scale_category(category.argument)
-
-
-_WORD_KINDS = {
-    "verb": ((S,), Skill),
-    "conj": ((CONJ,), Word),
-    "contrast": ((CONTRAST, CONTRAST / CONTRAST), Word),
-    "frame": ((FRAME,), Word),
-}
-
-
-def _meaning(statement: Statement, category: Category, terms, axes: dict[str, int]):
-    """The kind and meaning an entry's terms denote, checked against its category."""
-    path = statement.path
-    heads = [name for name, _, _, _ in terms]
-    if len(heads) == 1 and heads[0] in _WORD_KINDS and terms[0][1] is None:
-        kind = heads[0]
-        wanted, make = _WORD_KINDS[kind]
-        meaning, fits, want = (
-            make(statement.values[0][0]),
-            category in wanted,
-            " or ".join(map(str, wanted)),
-        )
-    elif heads == ["scale"]:
-        value = terms[0][1]
-        if value is None or value == 0:
-            raise GrammarFileError(
-                "a scale needs a non-zero number such as 1/2 (or -1 for a word "
-                "that flips the direction)",
-                path,
-                terms[0][2],
-                terms[0][3],
-                ("a non-zero number",),
-            )
-        kind, meaning = "degree", Scale(value.numerator, value.denominator)
-        fits = is_scale_category(category)
-        want = r"(S\S)/(S\S), (S\S)[m]\(S\S) or (S\S)[d]/(S\S)[p]"
-    else:
-        values = [Fraction(0)] * len(axes)
-        known = tuple(axes) + ("scale", "verb", "conj", "contrast", "frame")
-        for name, number, line, column in terms:
-            if name not in axes:
-                raise GrammarFileError(
-                    f"unknown axis or meaning {name!r} (known: {', '.join(known)})",
-                    path,
-                    line,
-                    column,
-                    known,
-                )
-            if number is None:
-                raise GrammarFileError(
-                    f"axis {name!r} needs a signed amount such as +2",
-                    path,
-                    line,
-                    column + len(name),
-                    ("a number such as +2",),
-                )
-            values[axes[name]] += number
-        kind, meaning = "adverb", Shift.from_fractions(values)
-        fits = is_adverb(category) and category.feature in LEXICAL_ADVERB_FEATURES
-        want = r"S\S, (S\S)[p] or (S\S)[d]"
-    if not fits:
-        raise _fault(
-            statement, f"a {kind} entry needs a category like {want}, not {category}", (want,)
-        )
-    return kind, meaning
 
 
 def _settings(statements, paths):
@@ -256,7 +168,7 @@ def _entries(statements, axes, fillers) -> tuple[list[Entry], dict]:
         if statement.kind != "entry":
             continue
         phrases, category, terms, override = statement.values
-        kind, meaning = _meaning(statement, category, terms, axes)
+        kind, meaning = entry_meaning(statement, category, terms, axes)
         for phrase in phrases:
             words = _checked_words(statement, phrase)
             here = Skill(" ".join(words)) if kind == "verb" else meaning
@@ -328,7 +240,10 @@ def assemble(paths, foreign_paths=()) -> Lexicon:
         if words in fillers:
             raise _fault(statement, f"{' '.join(words)!r} is both refused and a filler")
     refuse_hidden_readings(by_words, tuple(coordinable))
-    foreign = _foreign_words(foreign_paths, set(by_words) | set(fillers))
+    units = unit_table(statements, axes, set(by_words) | set(fillers))
+    for words in units.words:
+        refused.pop(words, None)
+    foreign = foreign_words(foreign_paths, set(by_words) | set(fillers) | set(units.words))
     return Lexicon(
         name=name,
         axes=tuple(axes),
@@ -341,47 +256,10 @@ def assemble(paths, foreign_paths=()) -> Lexicon:
         foreign=foreign,
         refused={words: reason for words, (reason, _) in refused.items()},
         fillers=frozenset(fillers),
+        units=units,
     )
 
 
 def words_of(phrase: str) -> tuple[str, ...]:
     """The canonical words of a phrase: lower case, commas split off."""
     return tuple(phrase.lower().replace(",", " , ").split())
-
-
-def _foreign_words(paths, own) -> dict[tuple[str, ...], tuple[str, str]]:
-    """Adverbs and verbs of other skills: words -> (kind, skill name)."""
-    foreign: dict[tuple[str, ...], tuple[str, str]] = {}
-    for path in paths:
-        try:
-            statements, _ = read_statements([path])
-        except GrammarFileError:
-            continue
-        skill = next(
-            (s.values[0] for s in statements if s.kind == "grammar" and s.values[0] != CORE_NAME),
-            Path(path).stem,
-        )
-        for statement in statements:
-            if statement.kind != "entry" or statement.path != str(path):
-                continue
-            heads = {t[0] for t in statement.values[2]}
-            if heads & {"scale", "conj", "contrast", "frame"}:
-                continue
-            kind = "verb" if heads == {"verb"} else "adverb"
-            for phrase in statement.values[0]:
-                words = words_of(phrase)
-                if words and not _covered(words, own):
-                    foreign.setdefault(words, (kind, skill))
-    return foreign
-
-
-def _covered(words, own) -> bool:
-    """Whether ``words`` can be cut into word lists of this grammar's own (then they are read
-    as those, never refused as another skill's)."""
-    reachable = {0}
-    for start in range(len(words)):
-        if start in reachable:
-            reachable.update(
-                stop for stop in range(start + 1, len(words) + 1) if words[start:stop] in own
-            )
-    return len(words) in reachable

@@ -12,12 +12,16 @@ from __future__ import annotations
 
 from adverbs.errors import GrammarFileError
 from adverbs.language.combinators import COMBINATORS
+from adverbs.language.meanings import Previous
 from adverbs.language.semantics import MeaningError, Scale, Shift
 
 
 def _key(sign):
-    """A sign with its meaning in lowest terms, so equal displacements compare equal."""
+    """A sign with its meaning in lowest terms, so equal displacements compare equal; a
+    reference to the last step compares as what it means without one."""
     category, meaning = sign
+    if isinstance(meaning, Previous):
+        meaning = meaning.fallback
     if isinstance(meaning, Shift):
         return category, meaning.raw
     if isinstance(meaning, Scale):
@@ -26,6 +30,9 @@ def _key(sign):
 
 
 def _combined(combinator, parts, coordinable):
+    if any(isinstance(sign[1], Previous) for sign, _ in parts):
+        # A reference to the last step means nothing before a phrase is said after one.
+        return None
     category = combinator.categories(tuple(sign[0] for sign, _ in parts), coordinable)
     if category is None:
         return None

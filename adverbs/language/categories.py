@@ -22,9 +22,13 @@ they are part of the language, fixed here, and the grammar files use them:
 ``m``       a command with a post-posed degree word ("higher a bit") or a contrast
             ("higher, not lower"): no degree word in front may take it, so
             "a bit higher a bit" has one derivation
-``conj``    a coordination of commands
+``conj``    a coordination of commands, or a repaired command ("up, no, down")
 ``dconj``   a coordination of descriptions
 ``dmix``    descriptions followed by commands ("too fast, slow down")
+``n``       a negated command ("not lower"): only the first part of a contrast
+            ("not lower but higher")
+``c``       a contrast that begins with the negated command ("not lower but higher"):
+            a phrase of its own or the first of a coordination, never after a verb
 ==========  =========================================================================
 
 Combinators on categories, plain functions returning the result category or ``None``:
@@ -44,6 +48,12 @@ Combinators on categories, plain functions returning the result category or ``No
     ``X  not  Y  =>  X[m]`` (``<¬>``): "higher, not lower".
 ``frame(right)``
     ``frame  X[d]  =>  S[d]`` (``<F>``): "it was too fast".
+``repair(left, right)``
+    ``X  repair  Y  =>  X[conj]`` (``<R>``): "up, no, down"; ``Y`` is a command, a description
+    or a degree word after the direction ("much higher, no, a little").
+``negation(left, right)`` and ``negated_contrast(left, right)``
+    ``not  X  =>  X[n]`` (``<N>``) and ``X[n]  conj  Y  =>  Y[m]`` (``<¬>``): "not lower but
+    higher", "not much higher, just a little".
 """
 
 from __future__ import annotations
@@ -54,7 +64,7 @@ from adverbs.errors import CategorySyntaxError
 
 FORWARD, BACKWARD = "/", "\\"
 CONJ_FEATURE = "conj"
-POSITIVE, DESCRIPTION, MODIFIED = "p", "d", "m"
+POSITIVE, DESCRIPTION, MODIFIED, NEGATED, CONTRASTED = "p", "d", "m", "n", "c"
 DESCRIPTION_CONJ, MIXED = "dconj", "dmix"
 
 PASSED = frozenset({None, DESCRIPTION})
@@ -65,8 +75,14 @@ TO_SKILL = frozenset({None, MODIFIED, CONJ_FEATURE})
 """Adverb features an adverb applied to a skill may have."""
 DESCRIBED = frozenset({DESCRIPTION, DESCRIPTION_CONJ, MIXED})
 """What a frame ("it was") may introduce: phrases that begin with a description."""
-ROOT = frozenset({None, MODIFIED, DESCRIPTION, CONJ_FEATURE, DESCRIPTION_CONJ, MIXED})
+ROOT = frozenset(
+    {None, MODIFIED, DESCRIPTION, CONJ_FEATURE, DESCRIPTION_CONJ, MIXED, CONTRASTED}
+)
 """Adverb features a complete phrase may have."""
+REPAIRED = ROOT
+"""What a repair marker may follow: any complete adverb phrase."""
+REPAIRING = frozenset({None, MODIFIED, DESCRIPTION})
+"""What may follow a repair marker: a single command or description."""
 
 MAX_DEPTH = 12
 """Categories nest at most this deep and hold at most this many slashes."""
@@ -145,8 +161,11 @@ S = Atom("S")
 CONJ = Atom("conj")
 CONTRAST = Atom("contrast")
 FRAME = Atom("frame")
+REPAIR = Atom("repair")
 ADVERB = Functor(S, BACKWARD, S)
 DESCRIBED_SKILL = Atom("S", DESCRIPTION)
+POST_DEGREE = Functor(ADVERB.with_feature(MODIFIED), BACKWARD, ADVERB)
+r"""``(S\S)[m]\(S\S)``: a degree word after the direction ("higher a bit")."""
 
 
 def is_adverb(category: Category) -> bool:
@@ -183,6 +202,13 @@ def _takes(functor: Functor, argument: Category) -> Category | None:
         and argument.plain == functor.argument
     ):
         return argument
+    if functor == POST_DEGREE and argument == ADVERB.with_feature(DESCRIPTION):
+        # "too fast by a lot", "it overshot by 10 cm": still a description, and one that no
+        # degree word in front may take (as "[m]" for a command).
+        return ADVERB.with_feature(DESCRIPTION_CONJ)
+    if functor == POST_DEGREE and argument == ADVERB.with_feature(NEGATED):
+        # "not much higher, a little": the degree contrasted.
+        return ADVERB.with_feature(CONTRASTED)
     return None
 
 
@@ -213,6 +239,9 @@ def coordinate(left: Category, right: Category, coordinable) -> Category | None:
     if plain not in coordinable or left.plain != plain:
         return None
     if right.feature in COMMANDS:
+        if left.feature == CONTRASTED:
+            # A phrase that begins "not X but Y" stays one (a verb never takes it).
+            return left
         if left.feature in COMMANDS or left.feature == CONJ_FEATURE:
             return plain.with_feature(CONJ_FEATURE)
         if left.feature in DESCRIBED:
@@ -227,6 +256,54 @@ def contrast(left: Category, right: Category, coordinable) -> Category | None:
     plain = left.plain
     if plain in coordinable and right == plain and left.feature in COMMANDS:
         return plain.with_feature(MODIFIED)
+    return None
+
+
+def contrast_degree(left: Category, right: Category, coordinable) -> Category | None:
+    """Contrast with a degree word after the direction: ``X  not  D  =>  X[m]`` ("a bit
+    higher, not a lot")."""
+    plain = left.plain
+    if plain in coordinable and right == POST_DEGREE and left.feature in COMMANDS:
+        return plain.with_feature(MODIFIED)
+    return None
+
+
+def repair(left: Category, right: Category, coordinable) -> Category | None:
+    """``X  repair  Y``: an adverb phrase repaired by a command, a description or a degree word
+    after the direction; descriptions repaired by a description stay descriptions, anything
+    else becomes a coordination of commands (so after a verb, "throw it harder, no, softer",
+    the verb takes the repaired phrase)."""
+    plain = left.plain
+    if plain not in coordinable or left.feature not in REPAIRED:
+        return None
+    degree = right == POST_DEGREE
+    if not degree and not (right.plain == plain and right.feature in REPAIRING):
+        return None
+    if left.feature == CONTRASTED:
+        return left
+    if left.feature not in DESCRIBED:
+        return plain.with_feature(CONJ_FEATURE)
+    if degree or right.feature == DESCRIPTION:
+        return plain.with_feature(DESCRIPTION_CONJ)
+    return plain.with_feature(MIXED)
+
+
+def negation(right: Category, coordinable) -> Category | None:
+    """``not  X  =>  X[n]`` for a single command ``X`` (without a degree word after it, which
+    would contrast with the negated command instead: "not much higher, a little")."""
+    plain = right.plain
+    if plain in coordinable and right.feature is None:
+        return plain.with_feature(NEGATED)
+    return None
+
+
+def negated_contrast(left: Category, right: Category, coordinable) -> Category | None:
+    """``X[n]  conj  Y  =>  Y[c]``: "not lower but higher", "not much higher, just a little"."""
+    plain = left.plain
+    if plain not in coordinable or left.feature != NEGATED:
+        return None
+    if right == POST_DEGREE or (right.plain == plain and right.feature in COMMANDS):
+        return plain.with_feature(CONTRASTED)
     return None
 
 

@@ -3,12 +3,15 @@ r"""The combinators of the language, each with its symbol, name, category functi
 This list is the one place a rule is defined; the parse table (:mod:`adverbs.parsing.table`), the
 reference chart parser (:mod:`adverbs.parsing.reference`) and the derivation printers read it::
 
-    symbol  name                    categories                      meaning
-    >       forward application     X/Y  Y  =>  X                   fn(arg)
-    <       backward application    Y  X\Y  =>  X                   fn(arg)
-    <Φ>     coordination            X  conj  X  =>  X[conj]         the sum (or a restatement)
-    <¬>     contrast                X  contrast  Y  =>  X[m]        X, when Y is its opposite
-    <F>     framing                 frame  X[d]  =>  S[d]           X
+    symbol  name                  categories                      meaning
+    >       forward application   X/Y  Y  =>  X                   fn(arg)
+    <       backward application  Y  X\Y  =>  X                   fn(arg)
+    <Φ>     coordination          X  conj  X  =>  X[conj]         the sum (or a restatement)
+    <¬>     contrast              X  contrast  Y  =>  X[m]        X, when Y is its opposite
+    <F>     framing               frame  X[d]  =>  S[d]           X
+    <R>     repair                X  repair  Y  =>  X[conj]       X with Y on the axes Y names
+    <N>     negation              contrast  X  =>  X[n]           not X (no displacement)
+    <¬Φ>    negated contrast      X[n]  conj  Y  =>  Y[m]         Y, when X is its opposite
 
 A combinator's ``categories`` function takes the children's categories (and the grammar's
 coordinable categories) and returns the result category or ``None``; its ``meaning`` function
@@ -21,8 +24,8 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass
 
-from adverbs.language import categories, semantics
-from adverbs.language.categories import CONJ, MIXED
+from adverbs.language import categories, meanings, semantics
+from adverbs.language.categories import CONJ, MIXED, REPAIR
 from adverbs.language.categories import CONTRAST as CONTRAST_WORD
 from adverbs.language.categories import FRAME as FRAME_WORD
 
@@ -34,7 +37,7 @@ class Combinator:
     Attributes
     ----------
     symbol : str
-        How derivations print it (``>``, ``<``, ``<Φ>``, ``<¬>``, ``<F>``).
+        How derivations print it (``>``, ``<``, ``<Φ>``, ``<¬>``, ``<F>``, ``<R>``, ...).
     name : str
     arity : int
         The number of children.
@@ -58,7 +61,21 @@ def _coordination_category(children, coordinable):
 
 def _contrast_category(children, coordinable):
     left, middle, right = children
-    return categories.contrast(left, right, coordinable) if middle == CONTRAST_WORD else None
+    if middle != CONTRAST_WORD:
+        return None
+    return categories.contrast(left, right, coordinable) or categories.contrast_degree(
+        left, right, coordinable
+    )
+
+
+def _repair_category(children, coordinable):
+    left, middle, right = children
+    return categories.repair(left, right, coordinable) if middle == REPAIR else None
+
+
+def _negated_contrast_category(children, coordinable):
+    left, middle, right = children
+    return categories.negated_contrast(left, right, coordinable) if middle == CONJ else None
 
 
 FORWARD = Combinator(
@@ -66,22 +83,25 @@ FORWARD = Combinator(
     "forward application",
     2,
     lambda children, coordinable: categories.forward(*children),
-    lambda meanings, result: semantics.forward_application(*meanings),
+    lambda meanings_, result: semantics.forward_application(*meanings_),
 )
 BACKWARD = Combinator(
     "<",
     "backward application",
     2,
     lambda children, coordinable: categories.backward(*children),
-    lambda meanings, result: semantics.backward_application(*meanings),
+    lambda meanings_, result: semantics.backward_application(*meanings_),
 )
 COORDINATION = Combinator(
     "<Φ>",
     "coordination",
     3,
     _coordination_category,
-    lambda meanings, result: semantics.coordination(
-        meanings[0], meanings[2], result.feature == MIXED
+    lambda meanings_, result: semantics.coordination(
+        meanings_[0],
+        meanings_[2],
+        result.feature == MIXED,
+        getattr(meanings_[1], "restates", False),
     ),
 )
 CONTRAST = Combinator(
@@ -89,7 +109,7 @@ CONTRAST = Combinator(
     "contrast",
     3,
     _contrast_category,
-    lambda meanings, result: semantics.contrast(meanings[0], meanings[2]),
+    lambda meanings_, result: semantics.contrast(meanings_[0], meanings_[2]),
 )
 FRAMING = Combinator(
     "<F>",
@@ -98,10 +118,42 @@ FRAMING = Combinator(
     lambda children, coordinable: (
         categories.frame(children[1]) if children[0] == FRAME_WORD else None
     ),
-    lambda meanings, result: semantics.framing(*meanings),
+    lambda meanings_, result: semantics.framing(*meanings_),
+)
+REPAIRING = Combinator(
+    "<R>",
+    "repair",
+    3,
+    _repair_category,
+    lambda meanings_, result: meanings.repair(*meanings_),
+)
+NEGATION = Combinator(
+    "<N>",
+    "negation",
+    2,
+    lambda children, coordinable: (
+        categories.negation(children[1], coordinable) if children[0] == CONTRAST_WORD else None
+    ),
+    lambda meanings_, result: meanings.negation(*meanings_),
+)
+NEGATED_CONTRAST = Combinator(
+    "<¬Φ>",
+    "negated contrast",
+    3,
+    _negated_contrast_category,
+    lambda meanings_, result: meanings.negated_contrast(*meanings_),
 )
 
-COMBINATORS: tuple[Combinator, ...] = (FORWARD, BACKWARD, COORDINATION, CONTRAST, FRAMING)
+COMBINATORS: tuple[Combinator, ...] = (
+    FORWARD,
+    BACKWARD,
+    COORDINATION,
+    CONTRAST,
+    FRAMING,
+    REPAIRING,
+    NEGATION,
+    NEGATED_CONTRAST,
+)
 """Every rule of the language, in the order the parse table lists their productions."""
 
 BY_SYMBOL = {combinator.symbol: combinator for combinator in COMBINATORS}

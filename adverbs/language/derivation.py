@@ -20,29 +20,52 @@ from dataclasses import dataclass
 
 from adverbs.language.categories import Category
 from adverbs.language.combinators import COMBINATORS
+from adverbs.language.meanings import Measure, Negated, Previous, Step
 from adverbs.language.semantics import Restatement, Scale, Shift, Skill
 
 RULE_NAMES = {combinator.symbol: combinator.name for combinator in COMBINATORS}
 
 
-def describe_meaning(meaning, axes, poles) -> str:
-    """A meaning in words: ``1·higher + 3·left`` for a displacement, ``×1/2`` for a degree."""
+def _amount(value, measure) -> str:
+    number = f"{float(abs(value)):.6g}"
+    return f"{number} {measure.unit}" if measure is not None else number
+
+
+def describe_meaning(meaning, axes, poles, measures=None) -> str:
+    """A meaning in words: ``1·higher + 3·left`` for a displacement (``2·right (0.04 m)`` with
+    an amount), ``×1/2`` for a degree, ``4 cm`` for a quantity, ``not 2·lower`` for a negated
+    command."""
+    measures = measures or (None,) * len(axes)
     if isinstance(meaning, Skill):
-        shift = "" if meaning.shift is None else describe_meaning(meaning.shift, axes, poles)
+        shift = (
+            "" if meaning.shift is None else describe_meaning(meaning.shift, axes, poles, measures)
+        )
         if not meaning.verb:
             return shift
         return f"{meaning.verb}({shift})" if shift else meaning.verb
     if isinstance(meaning, Shift):
         parts = []
-        for axis, value in zip(axes, meaning.raw):
+        for index, (axis, value) in enumerate(zip(axes, meaning.raw)):
             if value:
                 positive, negative = poles[axis]
-                parts.append(f"{abs(value)}·{positive if value > 0 else negative}")
+                part = f"{abs(value)}·{positive if value > 0 else negative}"
+                amount = meaning.amount(index)
+                if amount is not None:
+                    part += f" ({_amount(amount, measures[index])})"
+                parts.append(part)
         return " + ".join(parts) if parts else "0"
+    if isinstance(meaning, Step):
+        return describe_meaning(meaning.shift, axes, poles, measures) + " (after the last step)"
     if isinstance(meaning, Scale):
         return f"×{meaning.value}"
+    if isinstance(meaning, Measure):
+        return meaning.text
+    if isinstance(meaning, Negated):
+        return "not " + describe_meaning(meaning.shift, axes, poles, measures)
+    if isinstance(meaning, Previous):
+        return "the last step"
     if isinstance(meaning, Restatement):
-        return describe_meaning(meaning.shift, axes, poles)
+        return describe_meaning(meaning.shift, axes, poles, measures)
     return "and" if getattr(meaning, "word", "and") == "and" else "—"
 
 
@@ -69,10 +92,11 @@ class Step:
 class Derivation:
     """The derivation of one reading; ``axes`` and ``poles`` name the meanings it prints."""
 
-    def __init__(self, root, axes, poles):
+    def __init__(self, root, axes, poles, measures=None):
         self.root = root
         self.axes = tuple(axes)
         self.poles = dict(poles)
+        self.measures = tuple(measures) if measures is not None else (None,) * len(self.axes)
 
     def leaves(self) -> list[Leaf]:
         found, stack = [], [self.root]
@@ -105,9 +129,8 @@ class Derivation:
     def _label(self, node) -> str:
         if isinstance(node, Leaf):
             return f'{node.category}  "{node.text}"'
-        return (
-            f"{node.category}  {node.rule}  {describe_meaning(node.meaning, self.axes, self.poles)}"
-        )
+        meaning = describe_meaning(node.meaning, self.axes, self.poles, self.measures)
+        return f"{node.category}  {node.rule}  {meaning}"
 
     def to_text(self) -> str:
         """The tree, one constituent a line, with category, rule symbol and meaning."""
@@ -123,6 +146,10 @@ class Derivation:
                 stack.append((children[index], extension, "└── " if is_last else "├── ", is_last))
         return "\n".join(lines)
 
+    @property
+    def _names(self):
+        return self.axes, self.poles, self.measures
+
     def to_json(self) -> dict:
         """The tree as nested dicts: ``category``, ``rule`` and ``children``, or ``word`` at a
         leaf.
@@ -134,12 +161,12 @@ class Derivation:
                     "category": str(node.category),
                     "word": node.text,
                     "column": node.column,
-                    "meaning": describe_meaning(node.meaning, self.axes, self.poles),
+                    "meaning": describe_meaning(node.meaning, *self._names),
                 }
             return {
                 "category": str(node.category),
                 "rule": node.rule,
-                "meaning": describe_meaning(node.meaning, self.axes, self.poles),
+                "meaning": describe_meaning(node.meaning, *self._names),
                 "children": [convert(child) for child in node.children],
             }
 

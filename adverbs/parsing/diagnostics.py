@@ -20,20 +20,38 @@ from adverbs.errors import (
     ForeignWordError,
     IncompletePhraseError,
     PhraseError,
+    QuantityError,
     UnexpectedWordError,
     UnknownWordError,
     WrongSkillError,
 )
 from adverbs.grammar.lexicon import is_scale_category
-from adverbs.language.categories import BACKWARD, DESCRIPTION, FRAME, POSITIVE, Functor, is_adverb
+from adverbs.language.categories import (
+    BACKWARD,
+    CONTRAST,
+    DESCRIPTION,
+    FRAME,
+    POSITIVE,
+    Functor,
+    is_adverb,
+)
 from adverbs.parsing.suggestions import agree, edit_distance, flips, kind_name
 from adverbs.parsing.tagging import looks_right
+from adverbs.parsing.quantities import QUANTITY
 from adverbs.parsing.tokens import FOREIGN, NUMBER, REFUSED, UNKNOWN
 
 NUMBER_REASON = (
-    "quantities are not part of this language: the paper's scale has no units; say "
-    "'a little', 'much' or nothing ('a little to the left')"
+    "quantities are not part of this grammar: it declares no units; say 'a little', 'much' or "
+    "nothing ('a little to the left')"
 )
+
+
+def _zero_quantity(token) -> int | None:
+    """The column of a quantity token's number when the quantity is zero, else ``None``."""
+    for entry in token.entries or ():
+        if entry.kind == QUANTITY and entry.meaning.value == 0:
+            return entry.meaning.columns[0] or token.column
+    return None
 
 
 class Diagnosis:
@@ -47,6 +65,8 @@ class Diagnosis:
         self.classes = tokenizer.classes
         self.entry_words = tokenizer.entry_words
         self.refused = tokenizer.refused
+        quantities = tokenizer.quantities
+        self.unit_words = quantities.unit_words if quantities else frozenset()
         table = grammar._table
         self.examples: dict[int, list[str]] = {}
         poles = {word for pair in grammar.poles.values() for word in pair}
@@ -67,6 +87,18 @@ class Diagnosis:
         left": "cm").
         """
         for index, token in enumerate(tokens):
+            zero = _zero_quantity(token)
+            if zero is not None:
+                return QuantityError(
+                    f"{token.text!r}: a quantity of zero asks for no change", text, zero
+                )
+            if token.kind == UNKNOWN and token.text.lower() in self.unit_words:
+                return UnknownWordError(
+                    f"{token.text!r} is a unit: say how many before it ('4 {token.text} "
+                    f"...'), or 'a little', 'much'",
+                    text,
+                    token.column,
+                )
             if token.kind == UNKNOWN and token.text.lower() in self.entry_words:
                 run = index
                 while (
@@ -97,11 +129,20 @@ class Diagnosis:
                 after = tokens[index + 1] if index + 1 < len(tokens) else None
                 if after is not None and after.kind != "entry":
                     token = after
-                return UnknownWordError(f"{token.text!r}: {NUMBER_REASON}", text, token.column)
+                return UnknownWordError(
+                    f"{token.text!r}: {self._number_reason(token is not tokens[index])}",
+                    text,
+                    token.column,
+                )
             return self.unknown(text, tokens, index)
         if token.kind == REFUSED:
+            units = self.grammar.units
+            after_number = index > 0 and NUMBER.fullmatch(tokens[index - 1].text)
+            suffix = f" (units here: {units.describe()})" if units and after_number else ""
             return UnknownWordError(
-                f"{token.text!r} is not part of this language: {token.detail}", text, token.column
+                f"{token.text!r} is not part of this language: {token.detail}{suffix}",
+                text,
+                token.column,
             )
         kind, skill = token.detail
         if kind == "verb":
@@ -118,6 +159,17 @@ class Diagnosis:
             f"{directions}",
             text,
             token.column,
+        )
+
+    def _number_reason(self, unit_named: bool) -> str:
+        units = self.grammar.units
+        if not units:
+            return NUMBER_REASON
+        if unit_named:
+            return f"this is no unit of {self.grammar.name} (units here: {units.describe()})"
+        return (
+            f"a number needs a unit after it (units here: {units.describe()}): say "
+            f"'4 {next(iter(units.units))} ...', or 'a little', 'much'"
         )
 
     def unknown(self, text: str, tokens, index: int) -> UnknownWordError:
@@ -246,13 +298,20 @@ class Diagnosis:
     def syntax(self, text: str, tokens) -> PhraseError:
         """The error for tokens that do not parse."""
         best = None
-        for prefer_right in (False, True):
+        for prefer_right in (False, True, "degrees"):
             terminals = self.grammar._terminals(tokens, prefer_right=prefer_right)
             position, accepted = self.table.expected(terminals)
             if best is None or position > best[0]:
                 best = (position, accepted)
         position, accepted = best
         expected = self.describe(accepted)
+        first = tokens[0]
+        negation = self.refused.get(first.entries[0].words) if first.entries else None
+        if position >= len(tokens) and negation and CONTRAST in first.categories:
+            # "not higher": a negated command with nothing it contrasts with.
+            return UnknownWordError(
+                f"{first.text!r} is not part of this language: {negation}", text, first.column
+            )
         if position >= len(tokens):
             last = tokens[-1]
             column = min(last.column + len(last.text), max(len(text), 1))

@@ -11,7 +11,13 @@ Every adverb constituent the categories allow is a scaled lexical adverb, and ev
 
 and forms the sum once, at the root (:func:`total`). This is the arithmetic of
 :mod:`adverbs.language.semantics` done with small integers; the tests compare the two on every
-reading. The loop mirrors lark's ``ParserState.feed_token`` over the same table (see
+reading.
+
+The rules of a conversation (repairs, negation, a comma after which a conjunct names an axis
+again) and the tokens whose meaning depends on more than the lexicon (quantities, references to
+the last step) are not done here: the loop still checks their syntax, carrying a value of the
+right shape, and answers :data:`RICH`, and the parser computes their meaning through the
+derivation and :mod:`adverbs.language.semantics` (:meth:`adverbs.parsing.parser.Grammar.parse`). The loop mirrors lark's ``ParserState.feed_token`` over the same table (see
 :mod:`adverbs.parsing.table`), on integer ids instead of names and without building a tree.
 """
 
@@ -20,7 +26,8 @@ from __future__ import annotations
 from fractions import Fraction
 from math import gcd
 
-from adverbs.language.semantics import Restatement, Scale, Shift
+from adverbs.language.meanings import Previous
+from adverbs.language.semantics import Restatement, Scale, Shift, Word
 
 # What a reduction does to the values of its children (chosen per production by the table).
 OP_KEEP = 0  # a unit rule: the token's value is the category's value
@@ -33,10 +40,18 @@ OP_SCALE_SCALE_LEFT = 6  # degree word, post-modifier     =>  the degree word sc
 OP_RESTATE = 7  # description(s), conj, command  =>  a restatement
 OP_CONTRAST = 8  # command, "not", its opposite   =>  the command
 OP_SECOND = 9  # frame, description             =>  the description
+OP_RICH_FIRST = 10  # a rule of the conversation: the first child's value, and RICH at the end
+OP_RICH_LAST = 11  # the same with the last child's value
 OP_SELECT = 16  # OP_SELECT + k: the k-th of a token's values (one per category)
 
 FAILED = -1
 """The position :func:`drive` gives for meanings that do not go together ("higher, not left")."""
+RICH = -2
+"""The value :func:`drive` gives for a phrase whose meaning takes the derivation (see above)."""
+RESTATE = "restate"
+"""The value of a coordinator after which a conjunct may say the last word on an axis."""
+PLACEHOLDER = (1, 1, ())
+"""The value a reference to the last step carries through the loop (its meaning comes later)."""
 
 
 class Restated:
@@ -60,7 +75,19 @@ def working_meaning(meaning):
         )
     if isinstance(meaning, Scale):
         return (meaning.numerator, meaning.denominator)
+    if isinstance(meaning, Previous):
+        return PLACEHOLDER
+    if getattr(meaning, "is_measure", False):
+        return (1, 1)
+    if isinstance(meaning, Word) and meaning.restates:
+        return RESTATE
     return None
+
+
+def restating(left, right) -> bool:
+    """Whether term ``right`` names an axis again in the direction term(s) ``left`` give it."""
+    signs = _signs(left)
+    return any(signs.get(axis) == sign for axis, sign in _signs(right).items())
 
 
 def total(value, axis_count: int) -> Shift | None:
@@ -137,6 +164,7 @@ def drive(table, tokens):
     state = table.start_state
     states = [state]
     values = []
+    rich = False
     count = len(tokens)
     position = 0
     terminal = tokens[0][0] if count else end
@@ -162,7 +190,8 @@ def drive(table, tokens):
             values[-1] = (scale[0] * num, scale[1] * den, amounts)
         elif op == OP_SUM:
             right = values.pop()
-            values.pop()
+            if values.pop() is RESTATE and not rich and restating(values[-1], right):
+                rich = True
             left = values[-1]
             if left.__class__ is list:
                 left.append(right)
@@ -206,8 +235,17 @@ def drive(table, tokens):
         elif op == OP_CONTRAST:
             right = values.pop()
             values.pop()
-            if not _opposite(values[-1], right):
+            # "X, not D" (a degree word after the direction) is X.
+            if len(right) == 3 and not _opposite(values[-1], right):
                 return False, FAILED
+        elif op == OP_RICH_FIRST:
+            rich = True
+            del values[len(values) - sizes[rule] + 1 :]
+        elif op == OP_RICH_LAST:
+            rich = True
+            last = values.pop()
+            del values[len(values) - sizes[rule] + 2 :]
+            values[-1] = last
         # ... pop its children's states (the first child's slot is reused for the result) ...
         size = sizes[rule]
         if size > 1:
@@ -215,6 +253,6 @@ def drive(table, tokens):
         # ... and accept at the start rule, or go to the state the table gives for its origin.
         origin = origins[rule]
         if origin == start_origin:
-            return True, values[-1]
+            return True, RICH if rich else values[-1]
         state = goto_rows[states[-2]][origin]
         states[-1] = state

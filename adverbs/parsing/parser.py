@@ -3,41 +3,55 @@ r"""From text to readings: typed tokens, an LALR(1) table over category terminal
 The pipeline of :meth:`Grammar.parse`:
 
 1. **Tokens** (:mod:`adverbs.parsing.tokens`). The longest match of the text's pieces against the
-   lexicon's words, ignoring case and spacing; nothing is ever skipped. Fillers are dropped,
-   and each word's categories are narrowed by the word after it (:mod:`adverbs.parsing.tagging`).
+   lexicon's words, ignoring case and spacing; nothing is ever skipped. A quantity ("4 cm") is
+   one token (:mod:`adverbs.parsing.quantities`). Fillers are dropped, and each word's
+   categories are narrowed by the word after it (:mod:`adverbs.parsing.tagging`).
 2. **Derivation** (:mod:`adverbs.parsing.table`, :mod:`adverbs.parsing.driver`). The lexicon's
-categories are
-   closed under the combinators, which gives a context-free grammar whose nonterminals *are*
-   categories; lark builds its LALR(1) table with ``strict=True``, so a lexicon whose categories
-   would make the grammar ambiguous is refused at load time. The driver runs that table and
-   applies each rule's meaning on reduction: no tree is built on the hot path; the derivation of
-   a reading is rebuilt on demand through lark.
+   categories are closed under the combinators, which gives a context-free grammar whose
+   nonterminals *are* categories; lark builds its LALR(1) table with ``strict=True``, so a
+   lexicon whose categories would make the grammar ambiguous is refused at load time. The
+   driver runs that table and applies each rule's meaning on reduction: no tree is built on the
+   hot path. A phrase with a quantity, a reference to the last step or a repair is checked by
+   the same loop and given its meaning through its derivation (lark's tree, the semantic
+   functions of :mod:`adverbs.language`), the same derivation :meth:`Grammar.derive` prints.
 3. **Meaning.** The root's displacement, exact; normalised only there.
+
+**Context.** ``parse(text, previous=...)`` reads ``text`` after the correction ``previous``:
+a :class:`~adverbs.parsing.reading.Reading` (of this grammar's axes), or a phrase, which is
+parsed first. A phrase that refers to the last step ("once more", "reverse that", "half way
+back", "a bit less", "too far" after a step) resolves against it; any other phrase means what
+it means alone. ``text`` may be an :class:`~adverbs.parsing.reading.Utterance`, which carries
+its own ``previous``. A phrase that needs a last step and has none is refused with
+:class:`~adverbs.errors.MissingContextError`, at the words that need it.
 
 Plain ASCII text takes a shortcut for step 1 (lower case, split at spaces and commas); anything
 it does not accept goes through the typed tokens, which also produce every error, so both give
 the same answer.
-
-The language of a grammar is that of its categories: a degree word ``(S\S)/(S\S)`` takes a plain
-``S\S``, and coordination yields ``(S\S)[conj]``, so a degree word binds tighter than "and";
-the verb ``S`` takes either (``S  S\S => S``); coordination is left-branching
-(``X[conj] conj X``). These categories give every phrase one derivation, and the LALR(1) table
-proves it for any lexicon a grammar file defines, or the file is refused.
 """
 
 from __future__ import annotations
 
-from fractions import Fraction
-
 import numpy as np
 
-from adverbs.errors import AdverbError, CancelledPhraseError, ContradictionError, PhraseError
+from adverbs.errors import (
+    CancelledPhraseError,
+    ContradictionError,
+    MissingContextError,
+    PhraseError,
+    PreviousPhraseError,
+    QuantityError,
+)
 from adverbs.grammar.lexicon import Lexicon
-from adverbs.language.categories import ADVERB, CONJ, CONTRAST, S
-from adverbs.language.derivation import Derivation, describe_meaning
-from adverbs.language.semantics import SCALE_OF_MAXIMUM, MeaningError, Shift, normalize
+from adverbs.language.categories import CONJ, CONTRAST, REPAIR, S, Category
+from adverbs.language.derivation import Derivation
+from adverbs.language.meanings import Measure, Previous
+from adverbs.language.semantics import CONTEXT, QUANTITY, MeaningError, Shift, root_shift
 from adverbs.parsing.diagnostics import Diagnosis
-from adverbs.parsing.driver import FAILED, drive, total, working_meaning
+from adverbs.parsing.driver import FAILED, RICH, drive, total, working_meaning
+from adverbs.parsing.ellipsis import StepTokens, wants_after
+from adverbs.parsing.quantities import QuantityReader
+from adverbs.parsing.reading import Reading, Utterance, vector_of
+from adverbs.parsing.realise import RealiseError, realise
 from adverbs.parsing.table import ParseTable
 from adverbs.parsing.tagging import looks_right
 from adverbs.parsing.tokens import (
@@ -47,73 +61,20 @@ from adverbs.parsing.tokens import (
     ENTRY,
     MAX_CHARACTERS,
     MAX_TOKENS,
+    NEGATING,
     OTHER,
+    PIECES,
+    REPAIRING,
+    RICH as RICH_KIND,
     VERB,
     Token,
     Tokenizer,
     tag,
 )
 
-__all__ = ["Grammar", "Reading", "RealiseError", "Token", "PhraseTypeError"]
+__all__ = ["Grammar", "Reading", "RealiseError", "Token", "PhraseTypeError", "Utterance"]
 
-
-class Reading:
-    """One reading of a phrase: exact raw vector, normalised vector, meaning, derivation."""
-
-    __slots__ = ("grammar", "phrase", "shift", "_raw", "_derivation")
-
-    def __init__(self, grammar: Grammar, phrase: str, shift: Shift):
-        self.grammar = grammar
-        self.phrase = phrase
-        self.shift = shift
-        self._raw = None
-        self._derivation = None
-
-    @property
-    def raw(self) -> tuple[Fraction, ...]:
-        if self._raw is None:
-            self._raw = self.shift.raw
-        return self._raw
-
-    @property
-    def normalized(self) -> tuple[Fraction, ...]:
-        return normalize(self.raw)
-
-    @property
-    def vector(self) -> np.ndarray:
-        return _vector(self.shift)
-
-    @property
-    def meaning(self) -> str:
-        return describe_meaning(self.shift, self.grammar.axes, self.grammar.poles)
-
-    @property
-    def derivation(self) -> Derivation:
-        if self._derivation is None:
-            self._derivation = self.grammar.derive(self.phrase)
-        return self._derivation
-
-    def to_json(self) -> dict:
-        return {
-            "phrase": self.phrase,
-            "axes": list(self.grammar.axes),
-            "raw": [str(value) for value in self.raw],
-            "normalized": [str(value) for value in self.normalized],
-            "vector": [float(value) for value in self.vector],
-            "meaning": self.meaning,
-            "derivation": self.derivation.to_json(),
-        }
-
-    def __repr__(self) -> str:
-        return f"Reading({self.phrase!r}, meaning={self.meaning!r})"
-
-
-def _vector(shift: Shift) -> np.ndarray:
-    scale = SCALE_OF_MAXIMUM * shift.denominator
-    return np.array(
-        [-1.0 if n <= -scale else 1.0 if n >= scale else n / scale for n in shift.numerators],
-        dtype=np.float64,
-    )
+ADVERB_AND_POSITIVE = (Category.parse(r"(S\S)[p]"), Category.parse(r"S\S"))
 
 
 class Grammar:
@@ -126,6 +87,12 @@ class Grammar:
         The order of every vector.
     poles : dict
         Axis -> (positive pole word, negative pole word).
+    measures : tuple
+        Per axis, how its quantities are measured
+        (:class:`~adverbs.language.meanings.AxisMeasure`: unit, base unit, largest quantity), or
+        ``None`` for an axis that takes no quantity.
+    units : UnitTable
+        The units the grammar declares (:mod:`adverbs.grammar.units`).
     verbs : tuple of str
         The skill verbs (with their objects) the grammar accepts.
     lexicon : tuple of Entry
@@ -145,6 +112,8 @@ class Grammar:
         self.name = lexicon.name
         self.axes = lexicon.axes
         self.poles = dict(lexicon.poles)
+        self.units = lexicon.units
+        self.measures = lexicon.units.measures or (None,) * len(lexicon.axes)
         self.verbs = lexicon.verbs
         self.lexicon = tuple(lexicon.entries)
         self.fillers = tuple(sorted(" ".join(words) for words in lexicon.fillers))
@@ -158,9 +127,19 @@ class Grammar:
         self._end = table.end_terminal
         classes = table.tagger.classes
         self._payloads = {words: self._payload(entries) for words, entries in classes.items()}
-        self._tokens = Tokenizer(
-            lexicon, classes, lambda entries: self._payloads[entries[0].words], self._end
+        quantities = QuantityReader(
+            lexicon.units, lambda word: [p.lower() for p in PIECES.findall(word)], self._payload
         )
+        self._tokens = Tokenizer(
+            lexicon,
+            classes,
+            lambda entries: self._payloads[entries[0].words],
+            self._end,
+            quantities if quantities else None,
+        )
+        choose = table.tagger.choose
+        step = ADVERB_AND_POSITIVE if ADVERB_AND_POSITIVE in choose else ADVERB_AND_POSITIVE[1:]
+        self._step = StepTokens(step, self._payload) if step in choose else None
         self._diagnosis = Diagnosis(self)
 
     def _payload(self, entries) -> tuple:
@@ -180,6 +159,9 @@ class Grammar:
         outputs = sorted(set(choose))
         values = {terminal: value(terminal) for terminal in outputs}
         words = entries[0].words
+        repairs = REPAIR in categories
+        rich = repairs or any(isinstance(e.meaning, (Previous, Measure)) for e in entries)
+        kind = RICH_KIND if rich else ENTRY
         role = (
             COMMA
             if len(words) == 1 and not words[0].isalnum() and CONJ in categories
@@ -187,13 +169,15 @@ class Grammar:
             if CONJ in categories
             else CONTRASTING
             if CONTRAST in categories
+            else (NEGATING if words in self._lexicon.refused else REPAIRING)
+            if repairs
             else VERB
             if S in categories
             else OTHER
         )
         if len(outputs) == 1:
-            return (outputs[0], values[outputs[0]], ENTRY, entries, None, None, role)
-        return (-1, None, ENTRY, entries, choose, values, role)
+            return (outputs[0], values[outputs[0]], kind, entries, None, None, role)
+        return (-1, None, kind, entries, choose, values, role)
 
     # ------------------------------------------------------------------ tokens
     def tokenize(self, text: str) -> list[Token]:
@@ -203,7 +187,7 @@ class Grammar:
         tokens = self._tokens.tokenize(text)
         try:
             leaves = self.derive(text).leaves()
-        except AdverbError:
+        except PhraseError:
             return tokens
         by_column = {leaf.column: leaf for leaf in leaves}
         for token in tokens:
@@ -214,14 +198,23 @@ class Grammar:
                 )
         return tokens
 
-    def _terminals(self, tokens, prefer_right: bool = False) -> list[int]:
+    def _terminals(self, tokens, prefer_right=False) -> list[int]:
         """The terminal ids of entry tokens; ``prefer_right`` takes every token's right-looking
-        category where it has one (to find the best place to report an error)."""
+        category where it has one, or (``"degrees"``) only a degree word's (to find the best
+        place to report an error)."""
         terminals = [payload[0] for payload in tag([t.payload for t in tokens], self._end)]
         if prefer_right:
             tagger = self._table.tagger
             for index, token in enumerate(tokens):
-                right = [c for c in token.categories if looks_right(c)]
+                right = [
+                    c
+                    for c in token.categories
+                    if looks_right(c)
+                    and (
+                        prefer_right is True
+                        or (wants_after(token) and all(c.is_functor for c in token.categories))
+                    )
+                ]
                 if right:
                     terminals[index] = tagger.terminal_id[(right[0],)]
         return terminals
@@ -233,19 +226,19 @@ class Grammar:
         return (True, len(payloads)) if ok else (False, value)
 
     # ------------------------------------------------------------------ parsing
-    def _shift(self, text) -> Shift:
-        """The displacement of a phrase, or the phrase's error raised (the hot path)."""
+    def _shift(self, text, context) -> tuple[Shift, bool]:
+        """The displacement of a phrase and whether it used the context (the hot path)."""
         tokens = self._tokens
         if text.__class__ is str and len(text) <= MAX_CHARACTERS:
             body = text.rstrip(tokens.strip)
             tagged = tokens.fast_tokens(body) if body.isascii() else None
             if tagged and len(tagged) <= MAX_TOKENS:
                 ok, value = drive(self._table, tagged)
-                if ok:
+                if ok and value is not RICH:
                     shift = total(value, self._axis_count)
                     if shift is not None and any(shift.numerators):
-                        return shift
-        return self._shift_checked(_as_text(text))
+                        return shift, False
+        return self._shift_checked(_as_text(text), context)
 
     def _checked_tokens(self, text: str) -> list[Token]:
         tokens = self._tokens.significant_tokens(text)
@@ -254,15 +247,43 @@ class Grammar:
             raise fault
         return tokens
 
-    def _shift_checked(self, text: str) -> Shift:
-        """The displacement of a phrase through typed tokens, with every check and error."""
+    def _analysed(self, text: str, context):
+        """The tokens to derive ``text`` from (the elided step put in where one is needed), and
+        whether the driver's own value is the meaning (``(tokens, value)``, ``value`` ``None``
+        when the meaning takes the derivation)."""
         tokens = self._checked_tokens(text)
         ok, value = drive(self._table, tag([token.payload for token in tokens], self._end))
-        if not ok:
-            if value == FAILED:
-                self._derive(text, tokens)
-            raise self._diagnosis.syntax(text, tokens)
-        shift = total(value, self._axis_count)
+        if ok:
+            if value is RICH or any(t.payload[2] is RICH_KIND for t in tokens):
+                return tokens, None
+            return tokens, value
+        if value == FAILED:
+            return tokens, None
+        elided = self._step.inserted(tokens, text) if self._step is not None else None
+        if elided is not None:
+            with_step, (column, words) = elided
+            ok, value = drive(self._table, tag([token.payload for token in with_step], self._end))
+            if ok or value == FAILED:
+                if context is None:
+                    raise MissingContextError(
+                        f"{words!r} has no direction to go with: it compares with the last "
+                        "correction, and none was given; say which way ('a bit more to the "
+                        "left'), or parse it after the last correction",
+                        text,
+                        column,
+                    )
+                return with_step, None
+        raise self._diagnosis.syntax(text, tokens)
+
+    def _shift_checked(self, text: str, context) -> tuple[Shift, bool]:
+        """The displacement of a phrase through typed tokens, with every check and error."""
+        tokens, value = self._analysed(text, context)
+        used = False
+        if value is not None:
+            shift = total(value, self._axis_count)
+        else:
+            root, used = self._derive(text, tokens, context)
+            shift = root_shift(root.meaning)
         if shift is None or shift.is_zero:
             raise CancelledPhraseError(
                 "the phrase asks for no change: its displacement is zero on every axis"
@@ -271,80 +292,87 @@ class Grammar:
                 text,
                 1,
             )
-        return shift
+        return shift, used
 
-    def parse(self, text: str) -> Reading:
-        """The reading of ``text``; raises a :class:`~adverbs.errors.PhraseError` subclass."""
-        return Reading(self, text, self._shift(text))
-
-    def parse_all(self, text: str) -> list[Reading]:
-        """Every reading with a distinct meaning (the grammar is LALR(1), so there is one)."""
-        return [self.parse(text)]
-
-    def embed(self, text: str) -> np.ndarray:
-        """The normalised vector of ``text`` (what groundings consume)."""
-        return _vector(self._shift(text))
-
-    def derive(self, text: str) -> Derivation:
-        """The derivation tree of ``text``."""
-        text = _as_text(text)
-        tokens = self._checked_tokens(text)
-        ok, value = drive(self._table, tag([token.payload for token in tokens], self._end))
-        if not ok and value != FAILED:
-            raise self._diagnosis.syntax(text, tokens)
-        return Derivation(self._derive(text, tokens), self.axes, self.poles)
-
-    def _derive(self, text: str, tokens):
+    def context_of(self, text, previous=None) -> Reading | None:
+        """The reading of the correction ``text`` is said after (see the module docstring)."""
+        if previous is None:
+            previous = getattr(text, "previous", None)
+        if previous is None or isinstance(previous, Reading):
+            if previous is not None and tuple(previous.grammar.axes) != tuple(self.axes):
+                raise PreviousPhraseError(
+                    f"the previous correction was read over the axes "
+                    f"{', '.join(previous.grammar.axes)}; this grammar has {', '.join(self.axes)}",
+                    previous.phrase,
+                    1,
+                )
+            return previous
+        if not isinstance(previous, str):
+            raise PhraseTypeError(
+                f"the previous correction must be a Reading or a phrase, not "
+                f"{type(previous).__name__}",
+                "",
+                1,
+            )
+        cached = getattr(previous, "_reading", None)
+        if cached is not None and cached.grammar is self:
+            return cached
         try:
-            tree = self._table.derive(tokens, self._terminals(tokens), text)
-        except MeaningError as error:
-            raise ContradictionError(error.message, text, getattr(error, "column", 1)) from None
-        if tree is None:
-            raise self._diagnosis.syntax(text, tokens)
-        return tree
+            reading = self.parse(previous)
+        except PhraseError as error:
+            raise PreviousPhraseError(
+                f"the previous correction does not parse: {error.message}",
+                error.phrase,
+                error.column,
+            ) from None
+        if isinstance(previous, Utterance):
+            previous._reading = reading
+        return reading
 
-    # ------------------------------------------------------------------ realising
+    def parse(self, text: str, previous=None) -> Reading:
+        """The reading of ``text``, after the correction ``previous`` when one is given (a
+        Reading or a phrase; see the module docstring); raises a
+        :class:`~adverbs.errors.PhraseError` subclass."""
+        context = self.context_of(text, previous)
+        shift, used = self._shift(text, None if context is None else context.shift)
+        return Reading(self, text, shift, context, used)
+
+    def parse_all(self, text: str, previous=None) -> list[Reading]:
+        """Every reading with a distinct meaning (the grammar is LALR(1), so there is one)."""
+        return [self.parse(text, previous)]
+
+    def embed(self, text: str, previous=None) -> np.ndarray:
+        """The normalised vector of ``text`` (what groundings consume)."""
+        context = self.context_of(text, previous)
+        return vector_of(self._shift(text, None if context is None else context.shift)[0])
+
+    def derive(self, text: str, previous=None) -> Derivation:
+        """The derivation tree of ``text`` (after ``previous``, as :meth:`parse`)."""
+        context = self.context_of(text, previous)
+        shift = None if context is None else context.shift
+        text = _as_text(text)
+        tokens, _ = self._analysed(text, shift)
+        root, _ = self._derive(text, tokens, shift)
+        return Derivation(root, self.axes, self.poles, self.measures)
+
+    def _derive(self, text: str, tokens, context):
+        try:
+            found = self._table.derive(tokens, self._terminals(tokens), text, context)
+        except MeaningError as error:
+            kind = {CONTEXT: MissingContextError, QUANTITY: QuantityError}.get(
+                error.kind, ContradictionError
+            )
+            raise kind(error.message, text, getattr(error, "column", 1)) from None
+        if found is None:
+            raise self._diagnosis.syntax(text, tokens)
+        return found
+
     def realise(self, raw) -> str:
         """A canonical phrase whose raw vector is ``raw`` (ints in -3..3 per axis, not all 0)."""
-        values = list(raw)
-        if len(values) != len(self.axes):
-            raise RealiseError(
-                f"expected {len(self.axes)} values (axes {', '.join(self.axes)}), got {len(values)}"
-            )
-        if any(isinstance(v, bool) or int(v) != v or not -3 <= v <= 3 for v in values) or not any(
-            values
-        ):
-            raise RealiseError(
-                f"each value must be an integer in -3..3 and not all zero, got {values}"
-            )
-        small = self._degree_word(Fraction(1, 2))
-        large = self._degree_word(Fraction(3, 2))
-        parts = []
-        for axis, value in zip(self.axes, values):
-            if not value:
-                continue
-            positive, negative = self.poles[axis]
-            word = positive if value > 0 else negative
-            degree = {1: small, 2: None, 3: large}[abs(int(value))]
-            parts.append(f"{degree} {word}" if degree else word)
-        return " and ".join(parts)
-
-    def _degree_word(self, value: Fraction) -> str:
-        for entry in self.lexicon:
-            if (
-                entry.kind == "degree"
-                and entry.meaning.value == value
-                and entry.category == ADVERB / ADVERB
-            ):
-                return entry.text
-        raise RealiseError(f"the grammar has no degree word of scale {value}")
+        return realise(self, raw)
 
     def __repr__(self) -> str:
         return f"Grammar({self.name!r}, axes={self.axes})"
-
-
-class RealiseError(AdverbError, ValueError):
-    """A raw vector that no canonical phrase realises."""
 
 
 def _as_text(text) -> str:

@@ -30,7 +30,15 @@ from lark.lexer import Lexer
 
 from adverbs.errors import GrammarFileError
 from adverbs.grammar.lexicon import is_scale_category
-from adverbs.language.categories import DESCRIBED_SKILL, ROOT, Atom, Category, S, is_adverb
+from adverbs.language.categories import (
+    DESCRIBED_SKILL,
+    NEGATED,
+    ROOT,
+    Atom,
+    Category,
+    S,
+    is_adverb,
+)
 from adverbs.language.combinators import (
     BACKWARD,
     COMBINATORS,
@@ -38,10 +46,14 @@ from adverbs.language.combinators import (
     COORDINATION,
     FORWARD,
     FRAMING,
+    NEGATED_CONTRAST,
+    NEGATION,
+    REPAIRING,
     Combinator,
 )
 from adverbs.language.derivation import Leaf, Step
-from adverbs.language.semantics import MeaningError
+from adverbs.language.meanings import Previous, resolve
+from adverbs.language.semantics import CONTEXT, MeaningError
 from adverbs.parsing import driver
 from adverbs.parsing.tagging import Tagger
 
@@ -135,6 +147,8 @@ def _driver_op(production: Production, children: tuple) -> int:
     if combinator is BACKWARD:
         if children[0] == S:
             return driver.OP_ADD_TO_SKILL
+        if children[0].feature == NEGATED:
+            return driver.OP_RICH_FIRST
         return (
             driver.OP_SCALE_SCALE_LEFT if is_scale_category(children[0]) else driver.OP_SCALE_LEFT
         )
@@ -144,6 +158,10 @@ def _driver_op(production: Production, children: tuple) -> int:
         return driver.OP_CONTRAST
     if combinator is FRAMING:
         return driver.OP_SECOND
+    if combinator in (REPAIRING, NEGATED_CONTRAST):
+        return driver.OP_RICH_FIRST
+    if combinator is NEGATION:
+        return driver.OP_RICH_LAST
     raise ValueError(f"no driver operation for {combinator.name}")
 
 
@@ -292,16 +310,18 @@ class ParseTable:
             for index, t in enumerate(terminals)
         ]
 
-    def derive(self, tokens, terminals, phrase: str):
-        """The derivation tree of typed tokens with their terminal ids; a meaning that does not
-        hold raises :class:`~adverbs.language.semantics.MeaningError` with ``column`` set; ``None``
+    def derive(self, tokens, terminals, phrase: str, context=None):
+        """The derivation tree of typed tokens with their terminal ids, and whether it used the
+        ``context`` (the last step's displacement, or ``None``); a meaning that does not hold
+        raises :class:`~adverbs.language.semantics.MeaningError` with ``column`` set; ``None``
         when the terminals do not parse (a driver that stopped at a meaning that does not hold has
         not yet seen the rest of the phrase, which may not parse either)."""
         try:
             tree = self.lark.parse(self._lark_tokens(terminals))
         except UnexpectedInput:
             return None
-        return _Derivation(self, tokens).transform(tree)
+        builder = _Derivation(self, tokens, context)
+        return builder.transform(tree), builder.used
 
     def expected(self, terminals) -> tuple[int, list[int]]:
         """Where a terminal sequence stops parsing (its length for the end) and the terminal
@@ -351,9 +371,10 @@ class ParseTable:
 class _Derivation(Transformer):
     """Builds a derivation from lark's tree: a leaf per token, a step per combinator."""
 
-    def __init__(self, table: ParseTable, tokens):
+    def __init__(self, table: ParseTable, tokens, context=None):
         super().__init__(visit_tokens=True)
-        self.table, self.tokens = table, tokens
+        self.table, self.tokens, self.context = table, tokens, context
+        self.used = False
 
     def __default_token__(self, token):
         return token.start_pos
@@ -366,13 +387,27 @@ class _Derivation(Transformer):
         if combinator is None:
             token = self.tokens[children[0]]
             entry = next(e for e in token.entries if e.category == production.category)
-            return Leaf(token.text, token.column, entry.category, entry.meaning)
+            meaning = entry.meaning
+            if isinstance(meaning, Previous):
+                meaning = resolve(meaning, self.context)
+                if meaning is None:
+                    error = MeaningError(
+                        f"{token.text!r} refers to the last correction, and none was given; "
+                        "parse it after the last correction, or say which way to go",
+                        0,
+                        CONTEXT,
+                    )
+                    error.column = token.column
+                    raise error
+                self.used = self.used or self.context is not None
+            return Leaf(token.text, token.column, entry.category, meaning)
         try:
             meaning = combinator.meaning(
                 tuple(child.meaning for child in children), production.category
             )
         except MeaningError as error:
-            error.column = _first_column(children[error.child])
+            if not hasattr(error, "column"):
+                error.column = _first_column(children[max(error.child, 0)])
             raise
         return Step(combinator.symbol, production.category, meaning, tuple(children))
 

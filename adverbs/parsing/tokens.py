@@ -23,13 +23,17 @@ import re
 
 from adverbs.errors import EmptyPhraseError, PhraseTooLongError, UnexpectedWordError
 
-PIECES = re.compile(r"\w+|[^\w\s]")
+PIECES = re.compile(r"\d+|[^\W\d_]+|_+|[^\w\s]")
+"""Runs of letters, runs of digits ("10cm" is "10" and "cm") and single other signs."""
 MAX_CHARACTERS = 10_000
 MAX_TOKENS = 200
 
 # Token kinds that are not lexicon entries.
 FILLER, FOREIGN, REFUSED, TRAILING, UNKNOWN = "filler", "foreign", "refused", "trailing", "unknown"
 ENTRY = "entry"
+RICH = "rich"
+"""The payload kind of an entry whose meaning the parser computes through the derivation (a
+quantity, a reference to the last step, a repair marker); its token's kind is ``ENTRY``."""
 # What a token is to the filler rules.
 COMMA, COORDINATOR, CONTRASTING, VERB, OTHER = (
     "comma",
@@ -38,6 +42,10 @@ COMMA, COORDINATOR, CONTRASTING, VERB, OTHER = (
     "verb",
     "other",
 )
+REPAIRING, NEGATING = "repairing", "negating"
+"""Repair markers; a ``NEGATING`` one ("no") is also a refused word, kept at the start so that
+the parse refuses it there ("no higher" is negation)."""
+MARKERS = (REPAIRING, NEGATING)
 NUMBER = re.compile(r"\d+")
 
 # A payload: (terminal id, value, kind, info, choose, values by terminal, role). An entry whose
@@ -146,8 +154,14 @@ def significant(roles: list[str]) -> list[int]:
     """The indices of the tokens left when fillers go (see the module docstring)."""
     start, stop = 0, len(roles)
     dropped = False
-    while start < stop and roles[start] == FILLER:
-        while start < stop and roles[start] == FILLER:
+    while start < stop and (
+        roles[start] in (FILLER, REPAIRING)
+        or (roles[start] == NEGATING and start + 1 < stop and roles[start + 1] == COMMA)
+    ):
+        while start < stop and (
+            roles[start] in (FILLER, REPAIRING)
+            or (roles[start] == NEGATING and start + 1 < stop and roles[start + 1] == COMMA)
+        ):
             start, dropped = start + 1, True
         while start < stop and roles[start] in (COMMA, TRAILING):
             start += 1
@@ -163,9 +177,14 @@ def significant(roles: list[str]) -> list[int]:
         role = roles[index]
         if role == FILLER:
             continue
-        if kept and roles[kept[-1]] == COMMA and role in (COMMA, COORDINATOR, CONTRASTING):
-            # Two commas, or a comma before "and" or "not": the comma adds nothing.
+        if kept and roles[kept[-1]] == COMMA and role in (COMMA, COORDINATOR, CONTRASTING, *MARKERS):
+            # Two commas, or a comma before "and", "not" or "no": the comma adds nothing.
             kept[-1] = index
+            continue
+        if kept and roles[kept[-1]] in MARKERS and role in (COMMA, *MARKERS):
+            # "wait, no, down": one repair, the last marker; a comma after it adds nothing.
+            if role != COMMA:
+                kept[-1] = index
             continue
         if kept and role == VERB and roles[kept[-1]] in (COMMA, COORDINATOR):
             # "higher and throw it harder": the skill named again after a coordinator.
@@ -200,8 +219,9 @@ class Tokenizer:
         The terminal id of the end of the phrase.
     """
 
-    def __init__(self, lexicon, classes: dict, payload_of, end: int):
+    def __init__(self, lexicon, classes: dict, payload_of, end: int, quantities=None):
         self.name, self.axes, self.verbs = lexicon.name, lexicon.axes, lexicon.verbs
+        self.quantities = quantities
         self.end = end
         self.trie: dict = {}
         self.refused = dict(lexicon.refused)
@@ -275,10 +295,40 @@ class Tokenizer:
         payloads = [payloads[i] for i in significant([p[6] for p in payloads])]
         return tag(payloads, self.end) if payloads else None
 
+    def _longest(self, lowered, index: int) -> int:
+        """The end of the longest entry, filler or other known word at piece ``index``."""
+        ends: list[int] = []
+        found = segment(self.trie, lowered[index : index + 16], ends)
+        return index + ends[0] if found and found[0] is not None else index
+
     def tokenize(self, text: str) -> list[Token]:
-        """Typed tokens by longest match, with 1-based columns (fillers included)."""
+        """Typed tokens by longest match, with 1-based columns (fillers included); a quantity
+        ("4 cm") is one token (:mod:`adverbs.parsing.quantities`)."""
         pieces = [(match.group(), match.start(), match.end()) for match in PIECES.finditer(text)]
         lowered = [piece.lower() for piece, _, _ in pieces]
+        spans = (
+            self.quantities.spans(lowered, lambda i: self._longest(lowered, i))
+            if self.quantities and any(p in self.quantities.unit_words for p in lowered)
+            else []
+        )
+        tokens: list[Token] = []
+        position = 0
+        for quantity in [*spans, None]:
+            stop = quantity.start if quantity is not None else len(pieces)
+            tokens.extend(self._tokens(text, pieces[position:stop], lowered[position:stop]))
+            if quantity is not None:
+                payload = self.quantities.payload(quantity, text, pieces)
+                start, end = pieces[quantity.start][1], pieces[quantity.end - 1][2]
+                if payload is None:
+                    tokens.append(Token(text[start:end], start + 1, UNKNOWN))
+                else:
+                    tokens.append(Token(text[start:end], start + 1, ENTRY, payload[3], payload=payload))
+                position = quantity.end
+        return tokens
+
+    def _tokens(self, text: str, pieces, lowered) -> list[Token]:
+        if not pieces:
+            return []
         ends: list[int] = []
         payloads = segment(self.trie, lowered, ends)
         if None in payloads:
@@ -290,7 +340,7 @@ class Tokenizer:
             if found is None:
                 kind = TRAILING if pieces[position][0].lower() in self.trailing_marks else UNKNOWN
                 tokens.append(Token(piece_text, start_offset + 1, kind))
-            elif found[2] == ENTRY:
+            elif found[2] == ENTRY or found[2] == RICH:
                 tokens.append(Token(piece_text, start_offset + 1, ENTRY, found[3], payload=found))
             else:
                 tokens.append(
