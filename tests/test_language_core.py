@@ -148,6 +148,7 @@ def test_shipped_grammars(fetch, ball):
         r"(S\S)[d]",
         r"(S\S)[dconj]",
         r"(S\S)[dmix]",
+        r"(S\S)[c]",
     }
 
 

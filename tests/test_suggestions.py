@@ -84,10 +84,10 @@ def test_a_refusal_says_what_kind_of_word_fits(grammar, text, hint):
         (FETCH, "not higher", 1, "negation names no displacement"),
         (FETCH, "higher and not lower", 12, "negation names no displacement"),
         (FETCH, "closer", 1, "'closer to the robot'"),
-        (FETCH, "3 cm to the left", 3, "no units"),
-        (BALL, "twice as fast", 1, "no units"),
-        (FETCH, "again", 1, "add nothing"),
-        (FETCH, "the opposite way", 1, "names no direction"),
+        (FETCH, "3 degrees to the left", 3, "no unit of fetch-slide (units here: m, cm"),
+        (BALL, "twice as fast", 1, "a multiple names no direction"),
+        (FETCH, "again", 1, "compares with that one, and none was given"),
+        (FETCH, "the opposite way", 1, "refers to the last correction"),
     ],
 )
 def test_refused_words_give_their_reason_at_their_column(grammar, text, column, reason):

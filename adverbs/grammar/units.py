@@ -68,8 +68,6 @@ def unit_table(statements, axes: dict[str, int], taken) -> UnitTable:
     ``axes`` maps axis names to their index; ``taken`` holds the word tuples of lexicon
     entries and fillers, which a unit word may not be.
     """
-    from adverbs.grammar.lexicon import words_of
-
     table = UnitTable()
     measures: list = [None] * len(axes)
     for statement in statements:
@@ -99,7 +97,7 @@ def unit_table(statements, axes: dict[str, int], taken) -> UnitTable:
                 unit = Unit(name, base.base, value * base.factor)
             table.units[name] = unit
             for word, line, column in words:
-                key = words_of(word)
+                key = tuple(word.lower().replace(",", " , ").split())
                 if key in table.words:
                     raise _fault(
                         statement,

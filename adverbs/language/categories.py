@@ -75,9 +75,7 @@ TO_SKILL = frozenset({None, MODIFIED, CONJ_FEATURE})
 """Adverb features an adverb applied to a skill may have."""
 DESCRIBED = frozenset({DESCRIPTION, DESCRIPTION_CONJ, MIXED})
 """What a frame ("it was") may introduce: phrases that begin with a description."""
-ROOT = frozenset(
-    {None, MODIFIED, DESCRIPTION, CONJ_FEATURE, DESCRIPTION_CONJ, MIXED, CONTRASTED}
-)
+ROOT = frozenset({None, MODIFIED, DESCRIPTION, CONJ_FEATURE, DESCRIPTION_CONJ, MIXED, CONTRASTED})
 """Adverb features a complete phrase may have."""
 REPAIRED = ROOT
 """What a repair marker may follow: any complete adverb phrase."""

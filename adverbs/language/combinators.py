@@ -121,11 +121,7 @@ FRAMING = Combinator(
     lambda meanings_, result: semantics.framing(*meanings_),
 )
 REPAIRING = Combinator(
-    "<R>",
-    "repair",
-    3,
-    _repair_category,
-    lambda meanings_, result: meanings.repair(*meanings_),
+    "<R>", "repair", 3, _repair_category, lambda meanings_, result: meanings.repair(*meanings_)
 )
 NEGATION = Combinator(
     "<N>",

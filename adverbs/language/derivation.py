@@ -20,7 +20,7 @@ from dataclasses import dataclass
 
 from adverbs.language.categories import Category
 from adverbs.language.combinators import COMBINATORS
-from adverbs.language.meanings import Measure, Negated, Previous, Step
+from adverbs.language.meanings import LastStep, Measure, Negated, Previous
 from adverbs.language.semantics import Restatement, Scale, Shift, Skill
 
 RULE_NAMES = {combinator.symbol: combinator.name for combinator in COMBINATORS}
@@ -54,7 +54,7 @@ def describe_meaning(meaning, axes, poles, measures=None) -> str:
                     part += f" ({_amount(amount, measures[index])})"
                 parts.append(part)
         return " + ".join(parts) if parts else "0"
-    if isinstance(meaning, Step):
+    if isinstance(meaning, LastStep):
         return describe_meaning(meaning.shift, axes, poles, measures) + " (after the last step)"
     if isinstance(meaning, Scale):
         return f"×{meaning.value}"

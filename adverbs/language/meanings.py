@@ -16,12 +16,12 @@ one axis, a unit of that axis's kind, and at most the axis's range.
 ``{previous Q}``              ``Q·P``: "once more" (1), "reverse that" (-1), "half way
                               back" (-1/2), "too far" after a step (-1/2); degree words
                               multiply as usual ("back a bit" = -1/2·P)
-``{previous more}``, ``less``  a :class:`Step`: "further that way" = 3/2·P
+``{previous more}``, ``less``  a :class:`LastStep`: "further that way" = 3/2·P
 (elided)                      a degree word with nothing to modify takes the last step:
-                              "a bit more", "less", "again" (see :class:`Step`)
+                              "a bit more", "less", "again" (see :class:`LastStep`)
 ============================  ==========================================================
 
-A step compares with the last one: ``Step(P, sign, size)`` is ``P·(1 + sign·size/2)``. A
+A step compares with the last one: ``LastStep(P, sign, size)`` is ``P·(1 + sign·size/2)``. A
 comparative sets the sign (+1 "more", -1 "less" and the other flips) and degree words the
 size: "more" = 3/2·P, "a bit more" = 5/4·P, "much more" = 7/4·P, "less" = 1/2·P, "a bit
 less" = 3/4·P, "much less" = 1/4·P; a degree word alone is a comparative ("a little" = "a
@@ -56,7 +56,7 @@ __all__ = [
     "AxisMeasure",
     "Measure",
     "Previous",
-    "Step",
+    "LastStep",
     "Negated",
     "repair",
     "negation",
@@ -151,7 +151,7 @@ def _number(value: Fraction) -> str:
 
 
 @dataclass(frozen=True)
-class Step:
+class LastStep:
     """The last step compared with: ``previous · (1 + sign · size / 2)`` (see the module
     docstring); ``sign`` 0 is the step itself, not yet compared."""
 
@@ -164,17 +164,17 @@ class Step:
         factor = 1 + self.sign * self.size / 2
         return self.previous.scaled(factor.numerator, factor.denominator)
 
-    def scale_by(self, scale: Scale) -> Step:
+    def scale_by(self, scale: Scale) -> LastStep:
         value = scale.value
         if self.sign == 0:
             if value < 0:
-                return Step(self.previous, -1, -value)
+                return LastStep(self.previous, -1, -value)
             if scale.comparative or value != 1:
-                return Step(self.previous, 1, value)
+                return LastStep(self.previous, 1, value)
             return self
         if value < 0:
-            return Step(self.previous, -self.sign, self.size * -value)
-        return Step(self.previous, self.sign, self.size * value)
+            return LastStep(self.previous, -self.sign, self.size * -value)
+        return LastStep(self.previous, self.sign, self.size * value)
 
     def apply(self, skill: Skill) -> Skill:
         return self.shift.apply(skill)
@@ -194,11 +194,11 @@ class Previous:
         if previous is None:
             return self.fallback
         if self.comparative:
-            return Step(previous, self.comparative, Fraction(1))
+            return LastStep(previous, self.comparative, Fraction(1))
         factor = Fraction(self.factor)
         if factor == 1:
             # The last step itself, which a comparative compares with ("further that way").
-            return Step(previous)
+            return LastStep(previous)
         return previous.scaled(factor.numerator, factor.denominator)
 
     def scale_by(self, scale: Scale):
@@ -213,7 +213,7 @@ def resolve(meaning, previous: Shift | None):
     """A lexicon meaning with any reference to the last step resolved against ``previous``;
     ``None`` when it needs a last step and there is none."""
     if meaning is ELIDED:
-        return None if previous is None else Step(previous)
+        return None if previous is None else LastStep(previous)
     if isinstance(meaning, Previous):
         return meaning.resolve(previous)
     return meaning

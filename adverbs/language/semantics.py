@@ -138,9 +138,7 @@ class Shift:
     def scaled(self, numerator: int, denominator: int) -> Shift:
         if denominator < 0:
             numerator, denominator = -numerator, -denominator
-        shift = Shift(
-            tuple(n * numerator for n in self.numerators), self.denominator * denominator
-        )
+        shift = Shift(tuple(n * numerator for n in self.numerators), self.denominator * denominator)
         if self.amounts is None:
             return shift
         factor = Fraction(numerator, denominator)

@@ -35,9 +35,9 @@ from adverbs.language.categories import (
     Functor,
     is_adverb,
 )
+from adverbs.parsing.quantities import QUANTITY
 from adverbs.parsing.suggestions import agree, edit_distance, flips, kind_name
 from adverbs.parsing.tagging import looks_right
-from adverbs.parsing.quantities import QUANTITY
 from adverbs.parsing.tokens import FOREIGN, NUMBER, REFUSED, UNKNOWN
 
 NUMBER_REASON = (
@@ -317,7 +317,7 @@ class Diagnosis:
             column = min(last.column + len(last.text), max(len(text), 1))
             message = f"the phrase stops after {last.text!r}; expected " + " or ".join(expected)
             return IncompletePhraseError(
-                message + self._hint(tokens, len(tokens) - 1), text, column, expected
+                message + self.hint(tokens, len(tokens) - 1), text, column, expected
             )
         token = tokens[position]
         reason = (
@@ -331,10 +331,10 @@ class Diagnosis:
         if expected:
             message += "; expected " + " or ".join(expected)
         return UnexpectedWordError(
-            message + self._hint(tokens, position), text, token.column, expected
+            message + self.hint(tokens, position), text, token.column, expected
         )
 
-    def _hint(self, tokens, position: int) -> str:
+    def hint(self, tokens, position: int) -> str:
         """A word on the usual slip behind an error at ``tokens[position]``."""
         token = tokens[position]
         categories = token.categories

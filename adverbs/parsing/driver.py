@@ -17,7 +17,8 @@ The rules of a conversation (repairs, negation, a comma after which a conjunct n
 again) and the tokens whose meaning depends on more than the lexicon (quantities, references to
 the last step) are not done here: the loop still checks their syntax, carrying a value of the
 right shape, and answers :data:`RICH`, and the parser computes their meaning through the
-derivation and :mod:`adverbs.language.semantics` (:meth:`adverbs.parsing.parser.Grammar.parse`). The loop mirrors lark's ``ParserState.feed_token`` over the same table (see
+derivation and :mod:`adverbs.language.semantics` (:meth:`adverbs.parsing.parser.Grammar.parse`).
+The loop mirrors lark's ``ParserState.feed_token`` over the same table (see
 :mod:`adverbs.parsing.table`), on integer ids instead of names and without building a tree.
 """
 

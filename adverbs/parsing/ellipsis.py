@@ -10,8 +10,8 @@ the previous correction, put where the direction is missing:
 - before a degree word that follows no direction ("again", "once more, but higher").
 
 The meaning of the elided step compares with the last one
-(:class:`~adverbs.language.meanings.Step`). The rule is tried only when the phrase does not parse
-as it is, so it never changes a phrase that has a reading; without a last step the phrase is
+(:class:`~adverbs.language.meanings.LastStep`). The rule is tried only when the phrase does not
+parse as it is, so it never changes a phrase that has a reading; without a last step the phrase is
 refused (:class:`~adverbs.errors.MissingContextError`) at the degree word that needed one.
 """
 
@@ -65,10 +65,10 @@ class StepTokens:
     def token(self, column: int) -> Token:
         return Token(ELIDED_TEXT, column, ENTRY, self.entries, payload=self.payload)
 
-    def inserted(self, tokens, text: str) -> tuple[list[Token], tuple[int, str]] | None:
+    def inserted(self, tokens, text: str) -> tuple[list[Token], tuple[int, str, int]] | None:
         """``tokens`` with the elided step put in wherever a direction is missing (see the
-        module docstring), and the column and words of the first degree words that needed
-        it; ``None`` when none does."""
+        module docstring), and the column, words and token index of the first degree words
+        that needed it; ``None`` when none does."""
         out: list[Token] = []
         needing = None
         count = len(tokens)
@@ -76,7 +76,7 @@ class StepTokens:
             before = out[-1].role if out else None
             if wants_before(token) and (before is None or before in JOINERS or before == VERB):
                 out.append(self.token(token.column))
-                needing = needing or (token.column, token.text)
+                needing = needing or (token.column, token.text, index)
             out.append(token)
             following = tokens[index + 1].role if index + 1 < count else None
             if wants_after(token) and (following is None or following in JOINERS):
@@ -86,5 +86,6 @@ class StepTokens:
                 while first > 0 and wants_after(tokens[first - 1]):
                     first -= 1
                 start = tokens[first].column
-                needing = needing or (start, text[start - 1 : token.column - 1 + len(token.text)])
+                words = text[start - 1 : token.column - 1 + len(token.text)]
+                needing = needing or (start, words, index)
         return (out, needing) if needing is not None else None

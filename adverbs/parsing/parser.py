@@ -42,7 +42,7 @@ from adverbs.errors import (
     QuantityError,
 )
 from adverbs.grammar.lexicon import Lexicon
-from adverbs.language.categories import CONJ, CONTRAST, REPAIR, S, Category
+from adverbs.language.categories import CONJ, CONTRAST, REPAIR, Category, S, is_adverb
 from adverbs.language.derivation import Derivation
 from adverbs.language.meanings import Measure, Previous
 from adverbs.language.semantics import CONTEXT, QUANTITY, MeaningError, Shift, root_shift
@@ -65,12 +65,12 @@ from adverbs.parsing.tokens import (
     OTHER,
     PIECES,
     REPAIRING,
-    RICH as RICH_KIND,
     VERB,
     Token,
     Tokenizer,
     tag,
 )
+from adverbs.parsing.tokens import RICH as RICH_KIND
 
 __all__ = ["Grammar", "Reading", "RealiseError", "Token", "PhraseTypeError", "Utterance"]
 
@@ -261,14 +261,15 @@ class Grammar:
             return tokens, None
         elided = self._step.inserted(tokens, text) if self._step is not None else None
         if elided is not None:
-            with_step, (column, words) = elided
+            with_step, (column, words, index) = elided
             ok, value = drive(self._table, tag([token.payload for token in with_step], self._end))
-            if ok or value == FAILED:
+            directed = any(is_adverb(c) for token in tokens for c in token.categories)
+            if (ok or value == FAILED) and (context is not None or not directed):
                 if context is None:
+                    hint = self._diagnosis.hint(tokens, index)
                     raise MissingContextError(
-                        f"{words!r} has no direction to go with: it compares with the last "
-                        "correction, and none was given; say which way ('a bit more to the "
-                        "left'), or parse it after the last correction",
+                        f"{words!r} has no direction to go with{hint}: said after a "
+                        "correction, it compares with that one, and none was given",
                         text,
                         column,
                     )

@@ -23,22 +23,14 @@ import re
 from dataclasses import dataclass
 from itertools import product
 
-from lark import Lark, Transformer
+from lark import Lark
 from lark import Token as LarkToken
 from lark.exceptions import GrammarError, UnexpectedInput, UnexpectedToken
 from lark.lexer import Lexer
 
 from adverbs.errors import GrammarFileError
 from adverbs.grammar.lexicon import is_scale_category
-from adverbs.language.categories import (
-    DESCRIBED_SKILL,
-    NEGATED,
-    ROOT,
-    Atom,
-    Category,
-    S,
-    is_adverb,
-)
+from adverbs.language.categories import DESCRIBED_SKILL, NEGATED, ROOT, Atom, Category, S, is_adverb
 from adverbs.language.combinators import (
     BACKWARD,
     COMBINATORS,
@@ -51,10 +43,8 @@ from adverbs.language.combinators import (
     REPAIRING,
     Combinator,
 )
-from adverbs.language.derivation import Leaf, Step
-from adverbs.language.meanings import Previous, resolve
-from adverbs.language.semantics import CONTEXT, MeaningError
 from adverbs.parsing import driver
+from adverbs.parsing.derivations import DerivationBuilder
 from adverbs.parsing.tagging import Tagger
 
 END = "$END"
@@ -320,7 +310,7 @@ class ParseTable:
             tree = self.lark.parse(self._lark_tokens(terminals))
         except UnexpectedInput:
             return None
-        builder = _Derivation(self, tokens, context)
+        builder = DerivationBuilder(self.productions, tokens, context)
         return builder.transform(tree), builder.used
 
     def expected(self, terminals) -> tuple[int, list[int]]:
@@ -366,56 +356,6 @@ class ParseTable:
             line,
             entries[-1].column if entries else 0,
         )
-
-
-class _Derivation(Transformer):
-    """Builds a derivation from lark's tree: a leaf per token, a step per combinator."""
-
-    def __init__(self, table: ParseTable, tokens, context=None):
-        super().__init__(visit_tokens=True)
-        self.table, self.tokens, self.context = table, tokens, context
-        self.used = False
-
-    def __default_token__(self, token):
-        return token.start_pos
-
-    def __default__(self, data, children, meta):
-        if data == "start":
-            return children[0]
-        production = self.table.productions[int(data[1:])]
-        combinator = production.combinator
-        if combinator is None:
-            token = self.tokens[children[0]]
-            entry = next(e for e in token.entries if e.category == production.category)
-            meaning = entry.meaning
-            if isinstance(meaning, Previous):
-                meaning = resolve(meaning, self.context)
-                if meaning is None:
-                    error = MeaningError(
-                        f"{token.text!r} refers to the last correction, and none was given; "
-                        "parse it after the last correction, or say which way to go",
-                        0,
-                        CONTEXT,
-                    )
-                    error.column = token.column
-                    raise error
-                self.used = self.used or self.context is not None
-            return Leaf(token.text, token.column, entry.category, meaning)
-        try:
-            meaning = combinator.meaning(
-                tuple(child.meaning for child in children), production.category
-            )
-        except MeaningError as error:
-            if not hasattr(error, "column"):
-                error.column = _first_column(children[max(error.child, 0)])
-            raise
-        return Step(combinator.symbol, production.category, meaning, tuple(children))
-
-
-def _first_column(node) -> int:
-    while not isinstance(node, Leaf):
-        node = node.children[0]
-    return node.column
 
 
 __all__ = ["ParseTable", "closure", "combinations", "symbol_name", "END"]

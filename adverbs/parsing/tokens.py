@@ -177,7 +177,11 @@ def significant(roles: list[str]) -> list[int]:
         role = roles[index]
         if role == FILLER:
             continue
-        if kept and roles[kept[-1]] == COMMA and role in (COMMA, COORDINATOR, CONTRASTING, *MARKERS):
+        if (
+            kept
+            and roles[kept[-1]] == COMMA
+            and role in (COMMA, COORDINATOR, CONTRASTING, *MARKERS)
+        ):
             # Two commas, or a comma before "and", "not" or "no": the comma adds nothing.
             kept[-1] = index
             continue
@@ -322,7 +326,9 @@ class Tokenizer:
                 if payload is None:
                     tokens.append(Token(text[start:end], start + 1, UNKNOWN))
                 else:
-                    tokens.append(Token(text[start:end], start + 1, ENTRY, payload[3], payload=payload))
+                    tokens.append(
+                        Token(text[start:end], start + 1, ENTRY, payload[3], payload=payload)
+                    )
                 position = quantity.end
         return tokens
 
