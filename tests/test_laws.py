@@ -144,7 +144,7 @@ def test_stacked_degree_words_multiply(case):
 
 
 @few
-@given(grammar_and_phrase(max_conjuncts=3, verbs=False, endings=False), st.data())
+@given(grammar_and_phrase(max_conjuncts=3, verbs=False, endings=False, restating=False), st.data())
 def test_a_degree_word_binds_tighter_than_and(pair, data):
     grammar, phrase = pair
     assume(len(phrase.conjuncts) >= 2)
@@ -214,9 +214,9 @@ def test_antonyms_negate(pair):
     grammar_names.flatmap(
         lambda n: st.tuples(
             st.just(GRAMMARS[n]),
-            phrases(GRAMMARS[n], endings=False),
-            phrases(GRAMMARS[n], verbs=False, endings=False),
-            st.sampled_from(Vocabulary.from_grammar(GRAMMARS[n]).coordinators),
+            phrases(GRAMMARS[n], endings=False, restating=False),
+            phrases(GRAMMARS[n], verbs=False, endings=False, restating=False),
+            st.sampled_from(_adding(GRAMMARS[n])),
         )
     )
 )
@@ -232,8 +232,14 @@ def test_coordination_adds(case):
     assert raw_of(grammar, joined) == total
 
 
+def _adding(grammar) -> list[str]:
+    """The coordinators that add (all but the comma and its kin, which restate)."""
+    vocabulary = Vocabulary.from_grammar(grammar)
+    return [c for c in vocabulary.coordinators if c not in vocabulary.restating]
+
+
 @some
-@given(grammar_and_phrase(), st.randoms(use_true_random=False))
+@given(grammar_and_phrase(restating=False), st.randoms(use_true_random=False))
 def test_any_order_of_conjuncts_means_the_same(pair, random):
     grammar, phrase = pair
     order = list(range(len(phrase.conjuncts)))

@@ -67,7 +67,14 @@ def test_a_degree_word_after_the_direction_means_what_it_means_before_it(case):
     names.flatmap(
         lambda n: st.tuples(
             st.just(n),
-            phrases(GRAMMARS[n], max_conjuncts=3, verbs=False, endings=False, after=False),
+            phrases(
+                GRAMMARS[n],
+                max_conjuncts=3,
+                verbs=False,
+                endings=False,
+                after=False,
+                restating=False,
+            ),
             st.sampled_from(both_ways(VOCABULARIES[n])),
         )
     )
@@ -325,9 +332,9 @@ def test_the_shortcut_for_plain_text_gives_what_the_typed_tokens_give(case):
         " ".join([*fillers, phrase.text]).replace(" ", f"{comma} ", 1) if fillers else phrase.text
     )
     try:
-        checked = grammar._shift_checked(text)
+        checked = grammar._shift_checked(text, None)
     except adverbs.PhraseError as error:
         with pytest.raises(type(error)):
-            grammar._shift(text)
+            grammar._shift(text, None)
     else:
-        assert grammar._shift(text) == checked
+        assert grammar._shift(text, None) == checked

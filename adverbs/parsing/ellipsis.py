@@ -38,8 +38,12 @@ def _looks(category, slash: str) -> bool:
 
 
 def wants_after(token: Token) -> bool:
-    """Whether the token is a degree word (or flip) that looks for an adverb after it."""
-    return any(_looks(c, FORWARD) for c in token.categories)
+    """Whether the token is a degree word (or flip) that looks for an adverb after it (a frame,
+    which may also read as "too", is none)."""
+    categories = token.categories
+    return all(isinstance(c, Functor) for c in categories) and any(
+        _looks(c, FORWARD) for c in categories
+    )
 
 
 def wants_before(token: Token) -> bool:

@@ -1,16 +1,13 @@
 r"""A small CKY chart parser over a grammar's lexicon: the reference the main parser must match.
 
-It shares nothing with the main parser but the lexicon entries and the combinators of
-:mod:`adverbs.language.combinators` (their category and meaning functions). It does its own reading
-of the text by the rules of the language: lower case, commas as words of their own, trailing
-punctuation dropped, the longest entry or filler first ("a little bit" is one degree word, not "a
-little" and "bit"; the load-time check of :mod:`adverbs.grammar.overlaps` makes sure no entry on its
-own hides another reading), the filler rules (a filler goes, and so does punctuation between it and
-the phrase at the start or end, a coordinator right after leading fillers, a comma before a
-coordinator or a contrast, a verb after a coordinator), and the rule for words with several
-categories (a right-looking category is kept when the next word can begin its argument, and then
-alone; otherwise such categories are dropped), with argument-beginnings found by its own closure.
-Then every span, every split, every pair of signs.
+It shares nothing with the main parser but the lexicon (entries, fillers, refused words, units)
+and the combinators of :mod:`adverbs.language.combinators` (their category and meaning
+functions). It does its own reading of the text by the rules of the language
+(:mod:`adverbs.parsing.reference_text`), and the rule for words with several categories (a
+right-looking category is kept when the next word can begin its argument, and then alone;
+otherwise such categories are dropped), with argument-beginnings found by its own closure. Then
+every span, every split, every tuple of signs; references to the last step resolved against
+the context at the leaves.
 
 It is slow and meant for tests::
 
@@ -26,46 +23,39 @@ from fractions import Fraction
 from itertools import product
 
 from adverbs.language import semantics
-from adverbs.language.categories import (
-    CONJ,
-    CONTRAST,
-    DESCRIBED_SKILL,
-    FORWARD,
-    ROOT,
-    Functor,
-    S,
-    is_adverb,
-)
+from adverbs.language.categories import DESCRIBED_SKILL, FORWARD, ROOT, Functor, S, is_adverb
 from adverbs.language.combinators import COMBINATORS
 from adverbs.language.combinators import FORWARD as FORWARD_APPLICATION
+from adverbs.language.meanings import Previous, resolve
+from adverbs.parsing.reference_text import (
+    FILLER,
+    canonical_words,
+    segmentation,
+    spaced_words,
+    with_elided_step,
+    without_fillers,
+)
+
+__all__ = ["canonical_words", "chart_parse", "meanings", "readings"]
 
 Sign = tuple  # (category, meaning)
-FILLER = "filler"
-
-
-def canonical_words(text: str, trailing=()) -> tuple[str, ...]:
-    """Lower-case words, commas split off, trailing punctuation removed."""
-    spaced = text.lower().replace(",", " , ")
-    for mark in trailing:
-        if mark != ",":
-            spaced = spaced.replace(mark, f" {mark} ")
-    words = spaced.split()
-    while words and words[-1] in trailing:
-        words.pop()
-    return tuple(words)
 
 
 class _Reference:
     def __init__(self, grammar):
         entries = list(getattr(grammar.lexicon, "entries", grammar.lexicon))
-        self.items: dict[tuple[str, ...], list] = {}
+        self.grammar = grammar
+        self.trailing = tuple(_attribute(grammar, "trailing"))
+        found: dict[tuple[str, ...], list] = {}
         for entry in entries:
-            self.items.setdefault(tuple(w.lower() for w in entry.words), []).append(entry)
+            found.setdefault(spaced_words(" ".join(entry.words), self.trailing), []).append(entry)
+        self.items: dict[tuple[str, ...], object] = {w: tuple(e) for w, e in found.items()}
         for filler in getattr(grammar, "fillers", ()):
-            self.items.setdefault(tuple(filler.lower().replace(",", " , ").split()), FILLER)
+            self.items.setdefault(spaced_words(filler, self.trailing), FILLER)
+        refused = getattr(getattr(grammar, "_lexicon", None), "refused", ())
+        self.refused = frozenset(spaced_words(" ".join(w), self.trailing) for w in refused)
         self.coordinable = tuple(_attribute(grammar, "coordinable"))
         self.start = tuple(_attribute(grammar, "start_categories"))
-        self.trailing = tuple(_attribute(grammar, "trailing"))
         self.longest = max((len(words) for words in self.items), default=1)
         self._argument_beginnings(entries)
 
@@ -90,72 +80,12 @@ class _Reference:
                 break
         self.begins: dict = {}
         for children in product(sorted(found, key=str), repeat=2):
-            if (
-                children[0] in lexical
-                and FORWARD_APPLICATION.categories(children, self.coordinable) is not None
-            ):
+            if FORWARD_APPLICATION.categories(children, self.coordinable) is not None:
                 self.begins.setdefault(children[0], set()).update(first.get(children[1], ()))
 
-    def segmentation(self, words):
-        """Entries and fillers covering the words: the cut that leaves the fewest words over,
-        the longest entry first among equal cuts; ``None`` if a word is left over."""
-        n = len(words)
-        best = {n: (0, [])}
-        for start in range(n - 1, -1, -1):
-            options = [(best[start + 1][0] + 1, -(start + 1), None)]
-            for stop in range(start + 1, min(n, start + self.longest) + 1):
-                if words[start:stop] in self.items:
-                    options.append((best[stop][0], -stop, words[start:stop]))
-            left, stop, key = min(options, key=lambda option: option[:2])
-            best[start] = (left, [key] + best[-stop][1])
-        left, keys = best[0]
-        return None if left else [self.items[key] for key in keys]
-
-    @staticmethod
-    def without_fillers(items):
-        def role(item):
-            if item == FILLER:
-                return FILLER
-            if (
-                len(item[0].words) == 1
-                and not item[0].words[0].isalnum()
-                and any(e.category == CONJ for e in item)
-            ):
-                return ","
-            if any(e.category == CONTRAST for e in item):
-                return CONTRAST
-            if any(e.category == S for e in item):
-                return S
-            return CONJ if any(e.category == CONJ for e in item) else "other"
-
-        roles = [role(item) for item in items]
-        start, stop, dropped = 0, len(items), False
-        while start < stop and roles[start] == FILLER:
-            while start < stop and roles[start] == FILLER:
-                start, dropped = start + 1, True
-            while start < stop and roles[start] == ",":
-                start += 1
-        if dropped and start < stop and roles[start] == CONJ:
-            start += 1
-        while stop > start and roles[stop - 1] == FILLER:
-            while stop > start and roles[stop - 1] == FILLER:
-                stop -= 1
-            while stop > start and roles[stop - 1] == ",":
-                stop -= 1
-        kept = []
-        for index in range(start, stop):
-            if roles[index] == FILLER:
-                continue
-            if kept and roles[kept[-1]] == "," and roles[index] in (",", CONJ, CONTRAST):
-                kept[-1] = index
-                continue
-            if kept and roles[index] == S and roles[kept[-1]] in (",", CONJ):
-                continue
-            kept.append(index)
-        return [items[i] for i in kept]
-
-    def tagged(self, items):
-        """Each item's signs after the rule for words with several categories."""
+    def tagged(self, items, context):
+        """Each item's signs after the rule for words with several categories, references to
+        the last step resolved (``None`` for one that has none to refer to)."""
         signs, following = [None] * len(items), None
         for index in range(len(items) - 1, -1, -1):
             entries = items[index]
@@ -175,7 +105,15 @@ class _Reference:
             chosen = (
                 fitting if len(fitting) == 1 else [e for e in entries if e not in right] or right
             )
-            signs[index] = {(e.category, e.meaning) for e in chosen}
+            cell = set()
+            for e in chosen:
+                meaning = e.meaning
+                if isinstance(meaning, Previous):
+                    meaning = resolve(meaning, context)
+                    if meaning is None:
+                        return None
+                cell.add((e.category, meaning))
+            signs[index] = cell
             following = {category for category, _ in signs[index]}
         return signs
 
@@ -196,15 +134,30 @@ class _Reference:
                             if category is None:
                                 continue
                             try:
-                                cell.add(
-                                    (
-                                        category,
-                                        combinator.meaning(tuple(p[1] for p in parts), category),
-                                    )
-                                )
+                                meaning = combinator.meaning(tuple(p[1] for p in parts), category)
                             except semantics.MeaningError:
                                 continue
+                            cell.add((category, meaning))
         return {sign for sign in chart[(0, n)] if _is_root(sign[0], self.start)}
+
+    def parse(self, text: str, context) -> list[Sign]:
+        words = canonical_words(text, self.trailing)
+        items = segmentation(words, self.items, self.longest, self.grammar)
+        if not items:
+            return []
+        items, roles = without_fillers(items, self.refused)
+        if not items:
+            return []
+        signs = self.tagged(items, context)
+        found = self.chart(signs) if signs is not None else set()
+        if found or signs is None:
+            return list(found)
+        elided = with_elided_step(items, roles)
+        if elided is None or context is None:
+            # Without a last step, a phrase that needs one has no reading.
+            return []
+        signs = self.tagged(elided, context)
+        return list(self.chart(signs)) if signs is not None else []
 
 
 def _splits(start: int, stop: int, parts: int):
@@ -232,20 +185,35 @@ def _is_root(category, start) -> bool:
     )
 
 
-def chart_parse(grammar, text: str) -> list[Sign]:
-    """Every sign (category, meaning) that covers the whole text and has a root category."""
-    reference = _Reference(grammar)
-    words = canonical_words(text, reference.trailing)
-    items = reference.segmentation(words)
-    items = reference.without_fillers(items) if items else None
-    return list(reference.chart(reference.tagged(items))) if items else []
+def _context(grammar, previous):
+    if previous is None:
+        return None
+    if isinstance(previous, str):
+        found = readings(grammar, previous)
+        if len(found) != 1:
+            return None
+        raw, amounts = next(iter(found))
+        return semantics.Shift.from_fractions(raw, amounts)
+    return previous.shift
 
 
-def meanings(grammar, text: str) -> set[tuple[Fraction, ...]]:
-    """The distinct raw vectors of the complete, non-zero readings of ``text``."""
+def chart_parse(grammar, text: str, previous=None) -> list[Sign]:
+    """Every sign (category, meaning) that covers the whole text and has a root category;
+    ``previous`` is the correction said before (a reading or a phrase)."""
+    return _Reference(grammar).parse(text, _context(grammar, previous))
+
+
+def readings(grammar, text: str, previous=None) -> set[tuple]:
+    """The distinct ``(raw vector, amounts)`` of the complete, non-zero readings of ``text``."""
     found = set()
-    for _category, meaning in chart_parse(grammar, text):
+    for _category, meaning in chart_parse(grammar, text, previous):
         shift = semantics.root_shift(meaning)
         if shift is not None and not shift.is_zero:
-            found.add(shift.raw)
+            amounts = shift.amounts or (None,) * len(shift.numerators)
+            found.add((shift.raw, tuple(amounts)))
     return found
+
+
+def meanings(grammar, text: str, previous=None) -> set[tuple[Fraction, ...]]:
+    """The distinct raw vectors of the complete, non-zero readings of ``text``."""
+    return {raw for raw, _ in readings(grammar, text, previous)}

@@ -73,6 +73,7 @@ def phrases(
     allow_cancelled: bool = False,
     after: bool = True,
     flips: bool = True,
+    restating: bool = True,
 ):
     """Grammatical command phrases of ``grammar`` as :class:`GeneratedPhrase` values.
 
@@ -95,6 +96,9 @@ def phrases(
         Whether a degree word may follow an adverb ("higher a bit").
     flips : bool
         Whether a conjunct may be "less" (or "not as") and a positive form.
+    restating : bool
+        Whether conjuncts may be joined by a coordinator that restates (a comma: "lower, much
+        lower" is 3 lower); without, a phrase's vector is the sum of its conjuncts'.
     """
     _require_hypothesis()
     vocabulary = Vocabulary.from_grammar(grammar)
@@ -110,6 +114,7 @@ def phrases(
             endings=endings,
             after=after,
             flips=flips,
+            restating=restating,
         )
 
     strategy = draw_phrase().filter(lambda p: not vocabulary.run_together(p.pieces))

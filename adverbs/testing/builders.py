@@ -17,9 +17,11 @@ from adverbs.language.categories import (
     DESCRIPTION,
     FRAME,
     POSITIVE,
+    REPAIR,
     Category,
     S,
 )
+from adverbs.language.meanings import Previous
 
 PRE = Category.parse(r"(S\S)/(S\S)")
 POST = Category.parse(r"(S\S)[m]\(S\S)")
@@ -51,6 +53,11 @@ class Vocabulary:
     contrasts: tuple[str, ...] = ()
     frames: tuple[str, ...] = ()
     fillers: tuple[str, ...] = ()
+    restating: tuple[str, ...] = ()
+    """The coordinators after which a conjunct that names an axis again says the last word."""
+    repairs: tuple[str, ...] = ()
+    contexts: tuple[tuple[str, object], ...] = ()
+    """References to the last step: ``(text, Previous meaning)``."""
     entries: frozenset = frozenset()
     """Every entry's and filler's words, to keep neighbours from running into a longer entry."""
 
@@ -78,9 +85,20 @@ class Vocabulary:
             LESS: "less",
             VERY: "intensifiers",
         }
-        words = {CONJ: "coordinators", CONTRAST: "contrasts", FRAME: "frames", S: "verbs"}
+        words = {
+            CONJ: "coordinators",
+            CONTRAST: "contrasts",
+            FRAME: "frames",
+            S: "verbs",
+            REPAIR: "repairs",
+        }
         for entry in lexicon_entries(grammar):
             text, category = entry_text(entry), entry.category
+            if isinstance(entry.meaning, Previous):
+                found.setdefault("contexts", []).append((text, entry.meaning))
+                continue
+            if category == CONJ and getattr(entry.meaning, "restates", False):
+                found.setdefault("restating", []).append(text)
             if category in shifts:
                 found.setdefault(shifts[category], []).append((text, entry.meaning.raw))
             elif category in scales:
@@ -196,11 +214,21 @@ def render(verb, conjuncts, coordinators, ending="") -> str:
     return " ".join(parts) + ending
 
 
-def sum_raw(conjuncts: Sequence[Conjunct], axes: int) -> tuple[Fraction, ...]:
+def sum_raw(
+    conjuncts: Sequence[Conjunct], axes: int, coordinators=(), restating=()
+) -> tuple[Fraction, ...]:
+    """The raw vector of coordinated conjuncts: their sum, except that after a restating
+    coordinator (a comma) a conjunct that names an axis again in the direction the conjuncts
+    before it give it says the last word on that axis ("lower, much lower" is 3 lower)."""
     total = [Fraction(0)] * axes
-    for conjunct in conjuncts:
+    for number, conjunct in enumerate(conjuncts):
+        joined = coordinators[number - 1] if number and number - 1 < len(coordinators) else None
+        again = joined in restating
         for index, value in enumerate(conjunct.raw):
-            total[index] += value
+            if again and value and total[index] and (value > 0) == (total[index] > 0):
+                total[index] = value
+            else:
+                total[index] += value
     return tuple(total)
 
 
@@ -264,22 +292,27 @@ def build_phrase(
     endings: bool = True,
     after: bool = True,
     flips: bool = True,
+    restating: bool = True,
 ) -> GeneratedPhrase:
-    """One command phrase from choices made by ``choose(options)`` and ``integer(low, high)``."""
+    """One command phrase from choices made by ``choose(options)`` and ``integer(low, high)``;
+    ``restating`` False leaves out the coordinators that restate (the comma), so that the
+    phrase's vector is the sum of its conjuncts'."""
     conjuncts = [
         _conjunct(vocabulary, choose, integer, max_degrees, after=after, flips=flips)
         for _ in range(integer(1, max_conjuncts))
     ]
-    coordinators = tuple(choose(vocabulary.coordinators) for _ in conjuncts[1:])
+    joiners = vocabulary.coordinators
+    if not restating:
+        joiners = tuple(c for c in joiners if c not in vocabulary.restating) or joiners
+    coordinators = tuple(choose(joiners) for _ in conjuncts[1:])
     verb = None
     if verbs and vocabulary.verbs and integer(0, 1):
         verb = choose(vocabulary.verbs)
     ending = ""
     if endings and vocabulary.trailing and integer(0, 2) == 0:
         ending = choose(vocabulary.trailing)
-    return GeneratedPhrase(
-        verb, tuple(conjuncts), coordinators, ending, sum_raw(conjuncts, len(vocabulary.axes))
-    )
+    raw = sum_raw(conjuncts, len(vocabulary.axes), coordinators, vocabulary.restating)
+    return GeneratedPhrase(verb, tuple(conjuncts), coordinators, ending, raw)
 
 
 def build_description(
@@ -297,9 +330,8 @@ def build_description(
     ]
     coordinators = tuple(choose(vocabulary.coordinators) for _ in conjuncts[1:])
     frame = choose(vocabulary.frames) if vocabulary.frames and integer(0, 1) else None
-    return GeneratedPhrase(
-        None, tuple(conjuncts), coordinators, "", sum_raw(conjuncts, len(vocabulary.axes)), frame
-    )
+    raw = sum_raw(conjuncts, len(vocabulary.axes), coordinators, vocabulary.restating)
+    return GeneratedPhrase(None, tuple(conjuncts), coordinators, "", raw, frame)
 
 
 def random_phrase(vocabulary: Vocabulary, rng, **options) -> GeneratedPhrase:
