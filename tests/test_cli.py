@@ -77,7 +77,13 @@ def test_parse_json_gives_one_object_with_the_contracts_fields():
     assert answer["axes"] == ["vertical", "horizontal"]
     assert answer["raw"] == [1, -3] and all(isinstance(v, int) for v in answer["raw"])
     assert answer["normalized"] == [1 / 3, -1.0]
-    assert answer["exact"] == {"raw": ["1", "-3"], "normalized": ["1/3", "-1"]}
+    assert answer["exact"] == {
+        "raw": ["1", "-3"],
+        "normalized": ["1/3", "-1"],
+        "amounts": [None, None],
+    }
+    assert answer["amounts"] == [None, None] and answer["units"] == ["m", "m"]
+    assert "context" not in answer
     assert answer["meaning"] == "1·higher + 3·left"
     derivation = answer["derivation"]
     assert derivation["category"] == r"(S\S)[conj]" and derivation["rule"] == "<Φ>"
@@ -209,7 +215,7 @@ class _TwoReadings:
     def __getattr__(self, name):
         return getattr(self._grammar, name)
 
-    def parse_all(self, text):
+    def parse_all(self, text, previous=None):
         return list(self._readings)
 
 

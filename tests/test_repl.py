@@ -75,7 +75,10 @@ def test_axes_and_lexicon_with_file_and_line():
     lines = (CHECKOUT / "grammars" / "fetch-slide.ccg").read_text().splitlines()
     line = next(i for i, text in enumerate(lines, 1) if text.startswith("left,"))
     assert re.search(rf"to the left\s+S\\S\s+2·left\s+\S*fetch-slide\.ccg:{line}\b", out)
-    assert "to the right" in out and "higher" not in out.split("to the right")[-1]
+    assert re.search(r"^to the right\s+S\\S\s+2·right\s", out, re.M)
+    # Only entries holding "to the" are listed.
+    listed = [line.split("  ")[0] for line in out.splitlines() if "·" in line]
+    assert listed and all("to the" in words for words in listed)
 
 
 def test_the_whole_lexicon_lists_core_entries_with_their_source():
@@ -153,7 +156,8 @@ def test_a_registered_command_joins_the_table():
 def test_tab_completion_of_lexicon_words_and_commands():
     entries = lexicon_phrases(load_grammar("fetch-slide"))
     commands = list(PhraseShell.commands)
-    assert complete("much more to th", entries, commands) == [
+    completed = complete("much more to th", entries, commands)
+    assert {
         "the bottom",
         "the far end",
         "the left",
@@ -162,12 +166,14 @@ def test_tab_completion_of_lexicon_words_and_commands():
         "the robot's left",
         "the robot's right",
         "the top",
-    ]
-    assert complete("a li", entries, commands) == ["lil", "lil bit", "little", "little bit"]
+    } <= set(completed)
+    assert completed == sorted(completed) and all(c.startswith("th") for c in completed)
+    assert {"lil", "lil bit", "little", "little bit"} <= set(complete("a li", entries, commands))
     assert {"left", "right", "top", "bottom"} <= set(
         complete("much more to the ", entries, commands)
     )
-    assert complete("to the l", entries, commands) == ["left"]
+    assert "left" in complete("to the l", entries, commands)
+    assert all(c.startswith("l") for c in complete("to the l", entries, commands))
     assert "higher" in complete("Hig", entries, commands)
     assert "hit the puck" in complete("h", entries, commands)
     assert complete(":de", entries, commands) == [":derivations"]
@@ -218,7 +224,7 @@ def test_on_a_terminal_the_prompt_completes_words_and_recalls_history():
         assert b"adverbs> " in _read_until(leader, b"adverbs> ")
         os.write(leader, b"much more to th\t")
         _read_until(leader, b"e", timeout=2)
-        os.write(leader, b"l\t\n")
+        os.write(leader, b"lef\t\n")
         first = _read_until(leader, b"adverbs> ")
         assert b"phrase: much more to the left" in first and b"meaning: 3\xc2\xb7left" in first
         os.write(leader, b"\x1b[A\n")

@@ -1,10 +1,13 @@
 """The language sub-commands of ``adverbs``: ``parse``, ``grammars`` and ``repl``.
 
-``adverbs parse --grammar NAME|PATH [--json] [PHRASE]``
+``adverbs parse --grammar NAME|PATH [--json] [--after PREVIOUS] [PHRASE]``
     Parses one phrase, or every line of standard input when no phrase is given, and prints the
-    tokens with their categories, the derivation, the meaning and the raw and normalised
-    vectors. ``--json`` prints one JSON object per phrase instead (see
-    :func:`adverbs.console.printing.reading_to_json` for the format). A line of standard input that
+    tokens with their categories, the derivation, the meaning, the raw and normalised vectors
+    and, for a quantity, each axis's amount. ``--after`` gives the correction said before: a
+    phrase that refers to the last step ("once more", "half way back", "a bit less") is read
+    against it, and the answer says whether it did (``"context"`` in JSON). ``--json`` prints
+    one JSON object per phrase instead (see :func:`adverbs.console.printing.reading_to_json`
+    for the format). A line of standard input that
     is not UTF-8 gets an error naming it (with ``--json``, ``{"phrase": ..., "error": {"type":
     "UndecodableLineError", ...}}``, the bad bytes shown as ``\\xNN``) and the next line is read.
     Exit status 0 when every phrase parsed to one meaning, 1 when any was rejected, had several
@@ -24,7 +27,7 @@ import sys
 from collections.abc import Iterable
 from typing import TextIO
 
-from adverbs import load_grammar
+from adverbs import AdverbError, PhraseError, load_grammar
 from adverbs.cli.options import EXIT_OK, EXIT_REJECTED
 from adverbs.console import printing
 from adverbs.console.lines import LineReader, UndecodableLineError
@@ -41,6 +44,13 @@ def register(subparsers) -> None:
     )
     _add_grammar_argument(parse)
     parse.add_argument("--json", action="store_true", help="print one JSON object per phrase")
+    parse.add_argument(
+        "--after",
+        metavar="PREVIOUS",
+        default=None,
+        help="the correction said before the phrase: 'once more', 'reverse that', 'a bit less' "
+        "and the like refer to it",
+    )
     parse.add_argument(
         "--no-derivation",
         dest="derivation",
@@ -135,8 +145,20 @@ def _undecodable(error: UndecodableLineError, as_json: bool) -> str:
     return f"error: {error.message}; the line is skipped (UndecodableLineError)"
 
 
+class PreviousCorrectionError(AdverbError):
+    """The correction given with ``--after`` does not parse."""
+
+
 def run_parse(args: argparse.Namespace) -> int:
     grammar = load_for_command(args)
+    previous = None
+    if args.after is not None:
+        try:
+            previous = grammar.parse(args.after)
+        except PhraseError as error:
+            raise PreviousCorrectionError(
+                f"--after {args.after!r}: column {error.column}: {error.message}"
+            ) from None
     if not args.phrase and sys.stdin.isatty():
         print(
             "adverbs: reading phrases from standard input, one a line (end with Ctrl-D)",
@@ -150,7 +172,11 @@ def run_parse(args: argparse.Namespace) -> int:
             text, accepted = _undecodable(phrase, args.json), False
         else:
             text, accepted = printing.answer_phrase(
-                grammar, phrase, as_json=args.json, show_derivation=args.derivation
+                grammar,
+                phrase,
+                as_json=args.json,
+                show_derivation=args.derivation,
+                previous=previous,
             )
         if not accepted:
             status = EXIT_REJECTED

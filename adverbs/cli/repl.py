@@ -4,7 +4,10 @@ A line is either a phrase, answered as ``adverbs parse`` answers it, or a comman
 ``:`` (``:help`` lists them; a command name alone on a line, such as ``quit``, works too when it
 is not a word of the lexicon). On a terminal the prompt has line editing, history (kept in
 ``~/.adverbs_history``, or the file named by ``ADVERBS_HISTORY``; an empty value keeps none) and
-tab completion of lexicon words, multiword entries included. With piped input there is no
+tab completion of lexicon words, multiword entries included. The last phrase accepted is the
+context of the next, as in a conversation: "once more", "half way back" or "a bit less" refer
+to it (the answer then says so); ``:after PHRASE`` sets the context, ``:after off`` clears it,
+``:after`` shows it. With piped input there is no
 prompt and no banner, so a session can be scripted: every line of input gives exactly its
 answer on standard output (a line that is not UTF-8 an error naming it).
 
@@ -19,7 +22,6 @@ New commands plug in through :meth:`PhraseShell.register_command`::
 
 from __future__ import annotations
 
-import json
 import sys
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
@@ -122,6 +124,7 @@ class PhraseShell:
         self.finished = False
         self.grounding = grounding
         self.model_path = model_path
+        self.previous = None
         self._entries = lexicon_phrases(grammar)
 
     @classmethod
@@ -196,9 +199,16 @@ class PhraseShell:
                 return command.function(self, argument.strip())
             except AdverbError as error:
                 return f"error: {error}"
-        answer, _accepted = printing.answer_phrase(
-            self.grammar, line, as_json=self.as_json, show_derivation=self.show_derivation
+        reading, answer, _accepted = printing.answer_reading(
+            self.grammar,
+            line,
+            as_json=self.as_json,
+            show_derivation=self.show_derivation,
+            previous=self.previous,
+            context_when_used=True,
         )
+        if reading is not None:
+            self.previous = reading
         return answer
 
     def _write(self, text: str) -> None:
@@ -211,6 +221,7 @@ class PhraseShell:
         grammar = printing.load_with_extras(load_grammar, spec, list(extras))
         self.grammar, self.grammar_spec, self.extras = grammar, spec, list(extras)
         self._entries = lexicon_phrases(grammar)
+        self.previous = None
 
     def use_grounding(self, path: str) -> None:
         """Load the grounding saved at ``path`` for ``:apply``; it must fit the grammar's axes."""
@@ -220,164 +231,9 @@ class PhraseShell:
         self.model_path = path
 
 
-def _on_off(argument: str, current: bool, what: str) -> bool:
-    word = argument.lower()
-    if word in ("", "toggle"):
-        return not current
-    if word in ("on", "yes", "true", "1"):
-        return True
-    if word in ("off", "no", "false", "0"):
-        return False
-    raise ValueError(f"{what}: expected 'on' or 'off', got {argument!r}")
+from adverbs.cli.repl_commands import BUILT_IN  # noqa: E402  (they take a PhraseShell)
 
-
-def _help(shell: PhraseShell, argument: str) -> str:
-    if argument:
-        command = shell.commands.get(argument.lstrip(":").lower())
-        if command is None:
-            return f"unknown command ':{argument.lstrip(':')}'; :help lists the commands"
-        return f"{command.usage}\n  {command.summary}"
-    width = max(len(c.usage) for c in shell.commands.values())
-    lines = ["Type an adverb phrase to see its derivation, meaning and vectors.", "Commands:"]
-    lines += [f"  {c.usage.ljust(width)}  {c.summary}" for c in shell.commands.values()]
-    return "\n".join(lines)
-
-
-def _quit(shell: PhraseShell, argument: str) -> str:
-    shell.finished = True
-    return ""
-
-
-def _axes(shell: PhraseShell, argument: str) -> str:
-    return printing.format_axes(shell.grammar)
-
-
-def _lexicon(shell: PhraseShell, argument: str) -> str:
-    return printing.format_lexicon(shell.grammar, only=argument or None)
-
-
-def _derivations(shell: PhraseShell, argument: str) -> str:
-    try:
-        shell.show_derivation = _on_off(argument, shell.show_derivation, ":derivations")
-    except ValueError as error:
-        return str(error)
-    return f"derivations {'on' if shell.show_derivation else 'off'}"
-
-
-def _json(shell: PhraseShell, argument: str) -> str:
-    try:
-        shell.as_json = _on_off(argument, shell.as_json, ":json")
-    except ValueError as error:
-        return str(error)
-    return json.dumps({"json": shell.as_json}) if shell.as_json else "json off"
-
-
-def _load(shell: PhraseShell, argument: str) -> str:
-    if not argument:
-        return "usage: :load NAME|PATH"
-    shell.use_grammar(argument)
-    return f"loaded {printing.format_grammar_line(shell.grammar)}"
-
-
-def _extend(shell: PhraseShell, argument: str) -> str:
-    if not argument:
-        return "usage: :extend PATH"
-    shell.use_grammar(shell.grammar_spec, [*shell.extras, argument])
-    return f"loaded {printing.format_grammar_line(shell.grammar)}"
-
-
-def _grammar(shell: PhraseShell, argument: str) -> str:
-    text = printing.format_grammar_line(shell.grammar)
-    extras = "".join(f"\n  extra axis file: {path}" for path in shell.extras)
-    return f"{text}\n  loaded from: {shell.grammar_spec}{extras}"
-
-
-def _describe_grounding(shell: PhraseShell) -> str:
-    grounding = shell.grounding
-    regressor = grounding.regressor
-    name = regressor if isinstance(regressor, str) else type(regressor).__name__
-    text = f"grounding {shell.model_path}: {name} over the axes {', '.join(grounding.axes)}"
-    if grounding.low is not None and grounding.high is not None:
-        box = " × ".join(f"[{lo:g}, {hi:g}]" for lo, hi in zip(grounding.low, grounding.high))
-        text += f"; steps stay inside {box}"
-    return text
-
-
-def _model(shell: PhraseShell, argument: str) -> str:
-    if argument:
-        shell.use_grounding(argument)
-        return f"loaded {_describe_grounding(shell)}"
-    if shell.grounding is None:
-        return "no grounding loaded; usage: :model FILE (a grounding saved by 'adverbs fit')"
-    return _describe_grounding(shell)
-
-
-def _apply(shell: PhraseShell, argument: str) -> str:
-    phrase, at, where = argument.rpartition(" at ")
-    if not at or not phrase.strip() or not where.strip():
-        return "usage: :apply PHRASE at TAU, e.g. ':apply a little higher at 2.5, 3'"
-    grounding = shell.grounding
-    if grounding is None:
-        return "no grounding loaded: start with 'adverbs repl --model FILE' or use :model FILE"
-    if tuple(grounding.axes) != tuple(shell.grammar.axes):
-        return (
-            f"the grounding was fitted for the axes {', '.join(grounding.axes)}, the "
-            f"grammar has {', '.join(shell.grammar.axes)}; :load its grammar or :model "
-            f"another file"
-        )
-    try:
-        tau = [
-            float(v) for v in where.replace("[", " ").replace("]", " ").replace(",", " ").split()
-        ]
-    except ValueError:
-        return f"TAU must be numbers, got {where.strip()!r}"
-    if len(tau) != grounding.n_tau_:
-        return f"TAU needs {grounding.n_tau_} numbers, got {len(tau)}"
-    if grounding.low is not None and grounding.high is not None:
-        for index, (value, lo, hi) in enumerate(zip(tau, grounding.low, grounding.high), 1):
-            if not lo <= value <= hi:
-                return f"TAU's coordinate {index} = {value:g} lies outside [{lo:g}, {hi:g}]"
-    phrase = phrase.strip()
-    try:
-        reading = shell.grammar.parse(phrase)
-    except AdverbError as error:
-        return printing.format_error(phrase, error)
-    step = grounding.step(tau, reading.vector)
-    moved = ", ".join(f"{t + d:.4g}" for t, d in zip(tau, step))
-    return (
-        f"{reading.meaning} at τ = [{', '.join(f'{t:.4g}' for t in tau)}]: "
-        f"δτ = [{', '.join(f'{d:+.4g}' for d in step)}], τ' = [{moved}]"
-    )
-
-
-for _name, _function, _usage, _summary in [
-    ("help", _help, ":help [COMMAND]", "list the commands, or explain one"),
-    ("axes", _axes, ":axes", "list the axes with their pole words"),
-    (
-        "lexicon",
-        _lexicon,
-        ":lexicon [WORD]",
-        "list the lexicon entries (or those containing WORD) with category, meaning, file:line",
-    ),
-    ("derivations", _derivations, ":derivations [on|off]", "show or hide derivations"),
-    ("json", _json, ":json [on|off]", "answer phrases with JSON objects, as 'parse --json'"),
-    ("grammar", _grammar, ":grammar", "show the current grammar"),
-    ("load", _load, ":load NAME|PATH", "switch to another grammar (by name or file)"),
-    ("extend", _extend, ":extend PATH", "load an extra axis file over the current grammar"),
-    (
-        "model",
-        _model,
-        ":model [FILE]",
-        "load a grounding saved by 'adverbs fit' (or show the one loaded)",
-    ),
-    (
-        "apply",
-        _apply,
-        ":apply PHRASE at TAU",
-        "show the step δτ the grounding gives for PHRASE at the task parameter TAU",
-    ),
-    ("quit", _quit, ":quit", "leave (end of input does too)"),
-]:
+for _name, _function, _usage, _summary in BUILT_IN:
     PhraseShell.register_command(_name, _function, usage=_usage, summary=_summary)
-PhraseShell.register_command("exit", _quit, usage=":exit", summary="leave, as :quit does")
+PhraseShell.register_command("exit", BUILT_IN[-1][1], usage=":exit", summary="leave, as :quit does")
 del _name, _function, _usage, _summary

@@ -7,7 +7,9 @@ The JSON object of a parsed phrase (``adverbs parse --json``, one object a line)
      "axes": ["vertical", "horizontal"],
      "raw": [1, -3],                     # numbers: int when integral, else float
      "normalized": [0.3333333333333333, -1.0],   # always floats
-     "exact": {"raw": ["1", "-3"], "normalized": ["1/3", "-1"]},   # exact fractions as text
+     "exact": {"raw": ["1", "-3"], "normalized": ["1/3", "-1"], "amounts": [null, null]},
+     "amounts": [null, null],            # per axis the measured change in its unit, or null
+     "units": ["m", "m"],                # the unit of each axis's amounts (null: none)
      "meaning": "1·higher + 3·left",
      "tokens": [{"text": "a little", "column": 1, "category": "(S\\\\S)/(S\\\\S)"}, ...],
      "derivation": {"category": ..., "rule": ..., "meaning": ..., "children": [...]}}
@@ -22,6 +24,15 @@ float, exact in binary for the shipped scales, and ``exact`` always holds the fr
 
 and a phrase with several readings of different meaning gives the error
 ``AmbiguousPhraseError`` plus ``"readings": [<one object as above per reading>]``.
+
+A phrase parsed after another correction (``adverbs parse --after PREVIOUS``, the REPL after a
+phrase) also says so::
+
+    "context": {"previous": "much higher", "raw": [0, 3], "amounts": [null, null],
+                "used": true}
+
+``used`` is whether the phrase's meaning refers to the last step ("a bit less", "once more");
+``amounts`` of "4 cm to the right" on Fetch Slide are ``[null, 0.04]``.
 
 Text from files and from people (a phrase or a labeller's name in a label file, a word of a
 grammar file, a line typed) can hold characters a terminal obeys rather than shows: ESC and
@@ -92,17 +103,38 @@ def reading_tokens(reading) -> list:
     return list(reading.derivation.leaves())
 
 
-def reading_to_json(grammar, phrase: str, reading) -> dict:
-    """The JSON object of one parsed phrase (see the module docstring)."""
+def _amounts(values, exact: bool = False) -> list:
+    return [None if v is None else fraction_text(v) if exact else json_number(v) for v in values]
+
+
+def context_to_json(reading, when_used: bool = False) -> dict | None:
+    """What a reading was said after, or ``None`` (also when it does not refer to it, with
+    ``when_used``)."""
+    previous = getattr(reading, "previous", None)
+    if previous is None or (when_used and not reading.used_context):
+        return None
     return {
+        "previous": previous.phrase,
+        "raw": [json_number(v) for v in previous.raw],
+        "amounts": _amounts(previous.amounts),
+        "used": bool(reading.used_context),
+    }
+
+
+def reading_to_json(grammar, phrase: str, reading, context_when_used: bool = False) -> dict:
+    """The JSON object of one parsed phrase (see the module docstring)."""
+    answer = {
         "phrase": phrase,
         "grammar": grammar.name,
         "axes": list(grammar.axes),
         "raw": [json_number(v) for v in reading.raw],
         "normalized": [float(v) for v in reading.normalized],
+        "amounts": _amounts(reading.amounts),
+        "units": list(reading.units),
         "exact": {
             "raw": [fraction_text(v) for v in reading.raw],
             "normalized": [fraction_text(v) for v in reading.normalized],
+            "amounts": _amounts(reading.amounts, exact=True),
         },
         "meaning": reading.meaning,
         "tokens": [
@@ -111,6 +143,10 @@ def reading_to_json(grammar, phrase: str, reading) -> dict:
         ],
         "derivation": reading.derivation.to_json(),
     }
+    context = context_to_json(reading, context_when_used)
+    if context is not None:
+        answer["context"] = context
+    return answer
 
 
 def error_to_json(phrase: str, error) -> dict:
@@ -134,14 +170,20 @@ def ambiguity_to_json(grammar, phrase: str, error) -> dict:
 
 
 def format_vector_table(grammar, reading) -> str:
-    rows = [("axis", "raw", "normalized")]
-    for axis, raw, normalized in zip(grammar.axes, reading.raw, reading.normalized):
+    measured = any(a is not None for a in reading.amounts)
+    rows = [("axis", "raw", "normalized", "amount")[: 4 if measured else 3]]
+    for axis, raw, normalized, amount, unit in zip(
+        grammar.axes, reading.raw, reading.normalized, reading.amounts, reading.units
+    ):
         exact = fraction_text(normalized)
         shown = (
             exact if Fraction(normalized).denominator == 1 else f"{exact} = {float(normalized):.3f}"
         )
-        rows.append((axis, fraction_text(raw), shown))
-    return _table(rows, align="<><")
+        row = (axis, fraction_text(raw), shown)
+        if measured:
+            row += ("" if amount is None else f"{float(amount):+.6g} {unit or ''}".rstrip(),)
+        rows.append(row)
+    return _table(rows, align="<><>"[: len(rows[0])])
 
 
 def format_tokens(reading) -> str:
@@ -150,9 +192,18 @@ def format_tokens(reading) -> str:
     return _table(rows, align="><<")
 
 
-def format_reading(grammar, phrase: str, reading, *, show_derivation: bool = True) -> str:
-    """Tokens with categories, derivation, meaning and both vectors, as text."""
-    parts = [f"phrase: {phrase}", "tokens:", _indent(format_tokens(reading))]
+def format_reading(
+    grammar, phrase: str, reading, *, show_derivation: bool = True, context_when_used=False
+) -> str:
+    """Tokens with categories, derivation, meaning and both vectors (and amounts), as text;
+    the correction the phrase was said after (only when it refers to it, with
+    ``context_when_used``)."""
+    parts = [f"phrase: {phrase}"]
+    previous = getattr(reading, "previous", None)
+    if previous is not None and (reading.used_context or not context_when_used):
+        how = "refers to it" if reading.used_context else "does not refer to it"
+        parts.append(f"after: {previous.phrase} ({previous.meaning}); the phrase {how}")
+    parts += ["tokens:", _indent(format_tokens(reading))]
     if show_derivation:
         parts += ["derivation:", _indent(reading.derivation.to_text())]
     parts += [
@@ -186,32 +237,69 @@ def format_error(phrase: str, error) -> str:
 
 
 def answer_phrase(
-    grammar, phrase: str, *, as_json: bool, show_derivation: bool = True
+    grammar,
+    phrase: str,
+    *,
+    as_json: bool,
+    show_derivation: bool = True,
+    previous=None,
+    context_when_used: bool = False,
 ) -> tuple[str, bool]:
-    """Parse one phrase; return the text to print and whether it was accepted (the answer of
-    ``adverbs parse`` and of the REPL to a phrase).
+    """Parse one phrase (after ``previous``, a Reading or a phrase, when given); return the
+    text to print and whether it was accepted (the answer of ``adverbs parse`` and of the REPL
+    to a phrase).
 
     A phrase with several readings of different meaning is shown with all its readings and
     counts as rejected, since no single vector can be handed on.
     """
+    reading, text, accepted = answer_reading(
+        grammar,
+        phrase,
+        as_json=as_json,
+        show_derivation=show_derivation,
+        previous=previous,
+        context_when_used=context_when_used,
+    )
+    return text, accepted
+
+
+def answer_reading(
+    grammar,
+    phrase: str,
+    *,
+    as_json: bool,
+    show_derivation: bool = True,
+    previous=None,
+    context_when_used: bool = False,
+):
+    """:func:`answer_phrase`, with the reading (``None`` when the phrase was refused)."""
     try:
-        readings = grammar.parse_all(phrase)
+        readings = grammar.parse_all(phrase, previous)
         if len(readings) > 1:
             raise AmbiguousPhraseError(
                 f"{len(readings)} readings with different meanings", phrase, 1, readings
             )
-        reading = readings[0] if readings else grammar.parse(phrase)
+        reading = readings[0] if readings else grammar.parse(phrase, previous)
     except AmbiguousPhraseError as error:
         if as_json:
-            return json.dumps(ambiguity_to_json(grammar, phrase, error), ensure_ascii=False), False
-        return format_ambiguity(grammar, phrase, error, show_derivation=show_derivation), False
+            answer = json.dumps(ambiguity_to_json(grammar, phrase, error), ensure_ascii=False)
+            return None, answer, False
+        return (
+            None,
+            format_ambiguity(grammar, phrase, error, show_derivation=show_derivation),
+            False,
+        )
     except AdverbError as error:
         if as_json:
-            return json.dumps(error_to_json(phrase, error), ensure_ascii=False), False
-        return format_error(phrase, error), False
+            return None, json.dumps(error_to_json(phrase, error), ensure_ascii=False), False
+        return None, format_error(phrase, error), False
     if as_json:
-        return json.dumps(reading_to_json(grammar, phrase, reading), ensure_ascii=False), True
-    return format_reading(grammar, phrase, reading, show_derivation=show_derivation), True
+        return (
+            reading,
+            json.dumps(reading_to_json(grammar, phrase, reading), ensure_ascii=False),
+            True,
+        )
+    return reading, format_reading(grammar, phrase, reading, show_derivation=show_derivation), True
 
 
 # Grammars -----------------------------------------------------------------------------------
