@@ -4,10 +4,16 @@
 
 FILE holds one phrase a line (UTF-8; blank lines and lines starting with ``#`` are skipped),
 optionally followed by a TAB and what the phrase should give: a comma-separated raw vector on
-the paper's scale (``1,-3``, ``1/2, 0``), or ``ERR`` when it must be refused. The command
-prints the share of phrases the grammar parses, the share of the lines with an expectation
-that meet it, every mismatch, the rejections grouped by error type (with an example each), and
-the unknown words by frequency: the words to add to a grammar file first.
+the paper's scale (``1,-3``, ``1/2, 0``), then optionally ``;`` and the amounts of a quantity,
+one per axis in its unit with ``_`` where none (``0,2;_,0.04``: "4 cm to the right"), or
+``ERR`` when it must be refused. A raw vector without amounts expects none. A third column,
+after another TAB, is the correction the phrase is said after ("once more" after "much
+higher"). A comment line ``# family: NAME`` starts a family of phrases, counted apart.
+
+The command prints the share of phrases the grammar parses, the share of the lines with an
+expectation that meet it (and per family), every mismatch, the rejections grouped by error
+type (with an example each), and the unknown words by frequency: the words to add to a grammar
+file first.
 
 Exit status: 0 when every line meets its expectation (a line without one is expected to
 parse), 1 when any does not, 2 on a usage error, an unreadable FILE, a malformed expectation
@@ -38,10 +44,13 @@ class CoverageFileError(AdverbError):
 class Line:
     number: int
     phrase: str
-    expected: tuple[Fraction, ...] | str | None
+    expected: tuple | str | None
     raw: tuple[Fraction, ...] | None = None
     meaning: str | None = None
     error: PhraseError | None = None
+    previous: str | None = None
+    family: str | None = None
+    amounts: tuple | None = None
 
     @property
     def meets(self) -> bool:
@@ -49,7 +58,8 @@ class Line:
             return self.error is None
         if self.expected == REFUSED:
             return self.error is not None
-        return self.raw == self.expected
+        raw, amounts = self.expected
+        return self.raw == raw and self.amounts == amounts
 
 
 @dataclass
@@ -72,6 +82,17 @@ class Report:
         return [line for line in self.expected if not line.meets]
 
     @property
+    def families(self) -> dict[str, tuple[int, int]]:
+        """Per family, ``(lines that meet their expectation, lines with one)``."""
+        found: dict[str, list[int]] = {}
+        for line in self.expected:
+            if line.family is not None:
+                counts = found.setdefault(line.family, [0, 0])
+                counts[0] += line.meets
+                counts[1] += 1
+        return {family: (met, total) for family, (met, total) in found.items()}
+
+    @property
     def rejections(self) -> dict[str, list[Line]]:
         groups: dict[str, list[Line]] = {}
         for line in self.lines:
@@ -80,29 +101,44 @@ class Report:
         return dict(sorted(groups.items(), key=lambda item: (-len(item[1]), item[0])))
 
 
-def read_lines(path: Path, axes: int) -> list[tuple[int, str, object]]:
-    """``(line number, phrase, expectation)`` for each phrase of a coverage file."""
+FAMILY = "# family:"
+
+
+def read_lines(path: Path, axes: int) -> list[tuple]:
+    """``(line number, phrase, expectation, previous correction, family)`` for each phrase of
+    a coverage file."""
     found = []
+    family = None
     text = path.read_text(encoding="utf-8")
     for number, line in enumerate(text.splitlines(), start=1):
+        if line.lstrip().lower().startswith(FAMILY):
+            family = line.split(":", 1)[1].strip() or None
+            continue
         if not line.strip() or line.lstrip().startswith("#"):
             continue
-        phrase, tab, expectation = line.partition("\t")
+        phrase, tab, rest = line.partition("\t")
+        expectation, _, previous = rest.partition("\t")
         found.append(
-            (number, phrase, _expectation(expectation.strip(), axes, path, number) if tab else None)
+            (
+                number,
+                phrase,
+                _expectation(expectation.strip(), axes, path, number) if tab else None,
+                previous.strip() or None,
+                family,
+            )
         )
     return found
 
 
-def _expectation(text: str, axes: int, path: Path, number: int):
-    if text.upper() == REFUSED:
-        return REFUSED
+def _numbers(text: str, axes: int, path: Path, number: int, what: str, blank=False):
     try:
-        values = tuple(Fraction(value.strip()) for value in text.split(","))
+        values = tuple(
+            None if blank and value.strip() == "_" else Fraction(value.strip())
+            for value in text.split(",")
+        )
     except (ValueError, ZeroDivisionError):
         raise CoverageFileError(
-            f"{path}:{number}: expected a comma-separated raw vector such as 1,-3 "
-            f"or {REFUSED} after the tab, not {text!r}"
+            f"{path}:{number}: expected {what} after the tab, not {text!r}"
         ) from None
     if len(values) != axes:
         raise CoverageFileError(
@@ -112,15 +148,29 @@ def _expectation(text: str, axes: int, path: Path, number: int):
     return values
 
 
+def _expectation(text: str, axes: int, path: Path, number: int):
+    if text.upper() == REFUSED:
+        return REFUSED
+    raw, semicolon, amounts = text.partition(";")
+    what = f"a comma-separated raw vector such as 1,-3 (then ';' and amounts) or {REFUSED}"
+    values = _numbers(raw, axes, path, number, what)
+    measured = (
+        _numbers(amounts, axes, path, number, "amounts such as _,0.04 after ';'", blank=True)
+        if semicolon
+        else (None,) * axes
+    )
+    return values, measured
+
+
 def measure(grammar, path: Path) -> Report:
     """Parse every phrase of a coverage file and compare it with its expectation."""
     report = Report(grammar.name, str(path))
     entry_words = {word for entry in grammar.lexicon for word in entry.words}
-    for number, phrase, expected in read_lines(path, len(grammar.axes)):
-        line = Line(number, phrase, expected)
+    for number, phrase, expected, previous, family in read_lines(path, len(grammar.axes)):
+        line = Line(number, phrase, expected, previous=previous, family=family)
         try:
-            reading = grammar.parse(phrase)
-            line.raw, line.meaning = reading.raw, reading.meaning
+            reading = grammar.parse(phrase, previous=previous)
+            line.raw, line.meaning, line.amounts = reading.raw, reading.meaning, reading.amounts
         except PhraseError as error:
             line.error = error
             report.unknown.update(
@@ -138,6 +188,23 @@ def _vector(values) -> str:
     return ",".join(fraction_text(value) for value in values)
 
 
+def _expected_text(expected) -> str:
+    if expected == REFUSED:
+        return REFUSED
+    raw, amounts = expected
+    text = _vector(raw)
+    if any(a is not None for a in amounts):
+        text += ";" + ",".join("_" if a is None else fraction_text(a) for a in amounts)
+    return text
+
+
+def _got_text(line: Line) -> str:
+    text = _vector(line.raw)
+    if line.amounts and any(a is not None for a in line.amounts):
+        text += ";" + ",".join("_" if a is None else fraction_text(a) for a in line.amounts)
+    return text
+
+
 def _share(part: int, whole: int) -> str:
     return f"{part}/{whole} ({100 * part / whole:.1f}%)" if whole else "0/0"
 
@@ -151,17 +218,22 @@ def format_report(report: Report) -> str:
         f"matches:  {_share(met, len(report.expected))} of the lines with an expected vector "
         f"or {REFUSED}",
     ]
+    for family, (met, whole) in report.families.items():
+        lines.append(f"  {family}: {_share(met, whole)}")
     if report.mismatches:
         lines.append(f"mismatches ({len(report.mismatches)}):")
         for line in report.mismatches:
-            expected = REFUSED if line.expected == REFUSED else _vector(line.expected)
+            expected = _expected_text(line.expected)
             got = (
                 f"refused: {type(line.error).__name__} at column {line.error.column}: "
                 f"{line.error.message}"
                 if line.error
-                else f"got {_vector(line.raw)} ({line.meaning})"
+                else f"got {_got_text(line)} ({line.meaning})"
             )
-            lines.append(f"  line {line.number}: {line.phrase!r}  expected {expected}  {got}")
+            after = f" after {line.previous!r}" if line.previous else ""
+            lines.append(
+                f"  line {line.number}: {line.phrase!r}{after}  expected {expected}  {got}"
+            )
     if report.rejections:
         lines.append("rejections by error type:")
         for kind, group in report.rejections.items():
@@ -181,10 +253,17 @@ def format_report(report: Report) -> str:
 def report_to_json(report: Report) -> dict:
     def line_json(line: Line) -> dict:
         item = {"line": line.number, "phrase": line.phrase}
+        if line.previous is not None:
+            item["after"] = line.previous
+        if line.family is not None:
+            item["family"] = line.family
         if line.expected is not None:
-            item["expected"] = (
-                REFUSED if line.expected == REFUSED else [json_number(v) for v in line.expected]
-            )
+            if line.expected == REFUSED:
+                item["expected"] = REFUSED
+            else:
+                raw, amounts = line.expected
+                item["expected"] = [json_number(v) for v in raw]
+                item["expected_amounts"] = [None if a is None else json_number(a) for a in amounts]
         if line.error is not None:
             item["error"] = {
                 "type": type(line.error).__name__,
@@ -193,6 +272,7 @@ def report_to_json(report: Report) -> dict:
             }
         else:
             item["raw"] = [json_number(v) for v in line.raw]
+            item["amounts"] = [None if a is None else json_number(a) for a in line.amounts]
             item["meaning"] = line.meaning
         return item
 
@@ -203,6 +283,10 @@ def report_to_json(report: Report) -> dict:
         "parsed": len(report.parsed),
         "expected": len(report.expected),
         "matched": len(report.expected) - len(report.mismatches),
+        "families": {
+            family: {"matched": met, "expected": whole}
+            for family, (met, whole) in report.families.items()
+        },
         "mismatches": [line_json(line) for line in report.mismatches],
         "rejections": {kind: len(group) for kind, group in report.rejections.items()},
         "rejected": [line_json(line) for group in report.rejections.values() for line in group],

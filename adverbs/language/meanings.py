@@ -104,9 +104,13 @@ class Measure:
                 unit_column or None,
             )
         if measure.base != self.base:
+            unit = (
+                measure.unit
+                if measure.unit == measure.base
+                else (f"{measure.unit} ({measure.base})")
+            )
             raise MeaningError(
-                f"{self.text!r} is a quantity in {self.base}, and this axis is measured in "
-                f"{measure.unit} ({measure.base})",
+                f"{self.text!r} is a quantity in {self.base}, and this axis is measured in {unit}",
                 FUNCTOR,
                 QUANTITY,
                 unit_column or None,

@@ -371,7 +371,9 @@ class Tokenizer:
         roles = [token.role if token.kind != TRAILING else TRAILING for token in tokens[:end]]
         kept = [tokens[i] for i in significant(roles)]
         if not kept:
-            fillers = [t.text for t in tokens[:end] if t.kind == FILLER]
+            fillers = [
+                t.text for t in tokens[:end] if t.kind == FILLER or t.role in (REPAIRING, NEGATING)
+            ]
             if fillers:
                 raise EmptyPhraseError(
                     "the phrase holds only words that add nothing "
