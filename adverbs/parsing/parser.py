@@ -50,7 +50,7 @@ from adverbs.parsing.diagnostics import Diagnosis
 from adverbs.parsing.driver import FAILED, RICH, drive, total, working_meaning
 from adverbs.parsing.ellipsis import StepTokens, wants_after
 from adverbs.parsing.quantities import QuantityReader
-from adverbs.parsing.reading import Reading, Utterance, vector_of
+from adverbs.parsing.reading import PhraseTypeError, Reading, Utterance, previous_reading, vector_of
 from adverbs.parsing.realise import RealiseError, realise
 from adverbs.parsing.table import ParseTable
 from adverbs.parsing.tagging import looks_right
@@ -229,7 +229,7 @@ class Grammar:
     def _shift(self, text, context) -> tuple[Shift, bool]:
         """The displacement of a phrase and whether it used the context (the hot path)."""
         tokens = self._tokens
-        if text.__class__ is str and len(text) <= MAX_CHARACTERS:
+        if (text.__class__ is str or isinstance(text, str)) and len(text) <= MAX_CHARACTERS:
             body = text.rstrip(tokens.strip)
             tagged = tokens.fast_tokens(body) if body.isascii() else None
             if tagged and len(tagged) <= MAX_TOKENS:
@@ -297,46 +297,31 @@ class Grammar:
 
     def context_of(self, text, previous=None) -> Reading | None:
         """The reading of the correction ``text`` is said after (see the module docstring)."""
-        if previous is None:
-            previous = getattr(text, "previous", None)
-        if previous is None or isinstance(previous, Reading):
-            if previous is not None and tuple(previous.grammar.axes) != tuple(self.axes):
-                raise PreviousPhraseError(
-                    f"the previous correction was read over the axes "
-                    f"{', '.join(previous.grammar.axes)}; this grammar has {', '.join(self.axes)}",
-                    previous.phrase,
-                    1,
-                )
-            return previous
-        if not isinstance(previous, str):
-            raise PhraseTypeError(
-                f"the previous correction must be a Reading or a phrase, not "
-                f"{type(previous).__name__}",
-                "",
-                1,
-            )
-        cached = getattr(previous, "_reading", None)
-        if cached is not None and cached.grammar is self:
-            return cached
+        return previous_reading(self, text, previous)
+
+    def _contextual(self, text, previous, work):
+        """``work(context shift)`` for ``text`` after ``previous``; a previous correction that
+        does not parse matters only to a phrase that refers to it."""
         try:
-            reading = self.parse(previous)
-        except PhraseError as error:
-            raise PreviousPhraseError(
-                f"the previous correction does not parse: {error.message}",
-                error.phrase,
-                error.column,
-            ) from None
-        if isinstance(previous, Utterance):
-            previous._reading = reading
-        return reading
+            context = self.context_of(text, previous)
+        except PreviousPhraseError as error:
+            try:
+                return None, work(None)
+            except MissingContextError:
+                raise error from None
+        return context, work(None if context is None else context.shift)
 
     def parse(self, text: str, previous=None) -> Reading:
         """The reading of ``text``, after the correction ``previous`` when one is given (a
         Reading or a phrase; see the module docstring); raises a
         :class:`~adverbs.errors.PhraseError` subclass."""
-        context = self.context_of(text, previous)
-        shift, used = self._shift(text, None if context is None else context.shift)
-        return Reading(self, text, shift, context, used)
+        context, (shift, used) = self._contextual(
+            text, previous, lambda shift: self._shift(text, shift)
+        )
+        reading = Reading(self, text, shift, context, used)
+        if isinstance(text, Utterance):
+            text._reading = reading  # what the phrase said after it is read against
+        return reading
 
     def parse_all(self, text: str, previous=None) -> list[Reading]:
         """Every reading with a distinct meaning (the grammar is LALR(1), so there is one)."""
@@ -344,16 +329,18 @@ class Grammar:
 
     def embed(self, text: str, previous=None) -> np.ndarray:
         """The normalised vector of ``text`` (what groundings consume)."""
-        context = self.context_of(text, previous)
-        return vector_of(self._shift(text, None if context is None else context.shift)[0])
+        _, (shift, _) = self._contextual(text, previous, lambda s: self._shift(text, s))
+        return vector_of(shift)
 
     def derive(self, text: str, previous=None) -> Derivation:
         """The derivation tree of ``text`` (after ``previous``, as :meth:`parse`)."""
-        context = self.context_of(text, previous)
-        shift = None if context is None else context.shift
-        text = _as_text(text)
-        tokens, _ = self._analysed(text, shift)
-        root, _ = self._derive(text, tokens, shift)
+        text_ = _as_text(text)
+
+        def build(shift):
+            tokens, _ = self._analysed(text_, shift)
+            return self._derive(text_, tokens, shift)[0]
+
+        _, root = self._contextual(text, previous, build)
         return Derivation(root, self.axes, self.poles, self.measures)
 
     def _derive(self, text: str, tokens, context):
@@ -382,7 +369,3 @@ def _as_text(text) -> str:
     if isinstance(text, (bytes, bytearray)):
         return bytes(text).decode("utf-8", errors="replace")
     raise PhraseTypeError(f"a phrase must be text, not {type(text).__name__}", "", 1)
-
-
-class PhraseTypeError(PhraseError):
-    """A phrase that is not text at all."""

@@ -6,10 +6,15 @@ from fractions import Fraction
 
 import numpy as np
 
+from adverbs.errors import PhraseError, PreviousPhraseError
 from adverbs.language.derivation import Derivation, describe_meaning
 from adverbs.language.semantics import SCALE_OF_MAXIMUM, Shift, normalize
 
-__all__ = ["Reading", "Utterance", "vector_of"]
+__all__ = ["PhraseTypeError", "Reading", "Utterance", "previous_reading", "vector_of"]
+
+
+class PhraseTypeError(PhraseError):
+    """A phrase (or a previous correction) that is not text at all."""
 
 
 class Utterance(str):
@@ -117,3 +122,38 @@ def vector_of(shift: Shift) -> np.ndarray:
         [-1.0 if n <= -scale else 1.0 if n >= scale else n / scale for n in shift.numerators],
         dtype=np.float64,
     )
+
+
+def previous_reading(grammar, text, previous=None) -> Reading | None:
+    """The reading of the correction ``text`` is said after: ``previous`` (a Reading of
+    ``grammar``'s axes, or a phrase parsed first), else the ``previous`` an
+    :class:`Utterance` carries, else ``None``."""
+    if previous is None:
+        previous = getattr(text, "previous", None)
+    if previous is None or isinstance(previous, Reading):
+        if previous is not None and tuple(previous.grammar.axes) != tuple(grammar.axes):
+            raise PreviousPhraseError(
+                f"the previous correction was read over the axes "
+                f"{', '.join(previous.grammar.axes)}; this grammar has {', '.join(grammar.axes)}",
+                previous.phrase,
+                1,
+            )
+        return previous
+    if not isinstance(previous, str):
+        raise PhraseTypeError(
+            f"the previous correction must be a Reading or a phrase, not {type(previous).__name__}",
+            "",
+            1,
+        )
+    cached = getattr(previous, "_reading", None)
+    if cached is not None and cached.grammar is grammar:
+        return cached
+    try:
+        reading = grammar.parse(previous)
+    except PhraseError as error:
+        raise PreviousPhraseError(
+            f"the previous correction does not parse: {error.message}", error.phrase, error.column
+        ) from None
+    if isinstance(previous, Utterance):
+        previous._reading = reading
+    return reading

@@ -48,6 +48,11 @@ Noise (all zero by default, each a parameter):
 - ``skip``: the probability of leaving out one of two axes that both deserve a word;
 - ``synonyms``: the probability of saying a degree with another word of the same meaning
   ("slightly", "a lot") and of naming the axes in the other order.
+
+*Quantities.* With ``quantities`` the person says how much instead of a degree word, on each
+axis Algorithm 1 finds worth a word: "0.25 seconds sooner and 2.5 metres higher", each number
+an estimate of the perceived difference off by ``estimation`` (Weber's law,
+:mod:`adverbs.skills.labels.quantities`) and rounded as people round.
 """
 
 from __future__ import annotations
@@ -56,6 +61,13 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from adverbs.skills.labels.quantities import (
+    WEBER,
+    checked_quantities,
+    estimate,
+    number_text,
+    round_nicely,
+)
 from adverbs.skills.labels.wording import (
     LARGE,
     SMALL,
@@ -126,6 +138,10 @@ class BallThrowLabeller:
         Noise levels (see the module docstring); all 0 gives the noiseless Algorithm 1.
     rng : numpy.random.Generator, optional
         The source of the noise.
+    quantities : bool
+        Say quantities in seconds and metres rather than degree words.
+    estimation : float
+        The relative error of a quantity said (0.15: 15 %).
     """
 
     def __init__(
@@ -135,12 +151,18 @@ class BallThrowLabeller:
         skip: float = 0.0,
         synonyms: float = 0.0,
         rng: np.random.Generator | None = None,
+        quantities: bool = False,
+        estimation: float = WEBER,
     ) -> None:
         for name, value in (("misjudge", misjudge), ("skip", skip), ("synonyms", synonyms)):
             if not np.isfinite(value) or value < 0:
                 raise ValueError(f"{name} must be a non-negative number, got {value!r}")
         if skip > 1 or synonyms > 1:
             raise ValueError("skip and synonyms are probabilities in [0, 1]")
+        if not np.isfinite(estimation) or estimation < 0:
+            raise ValueError(f"estimation must be a non-negative number, got {estimation!r}")
+        self.quantities = bool(quantities)
+        self.estimation = float(estimation)
         self.grammar = grammar
         self.misjudge = float(misjudge)
         self.skip = float(skip)
@@ -222,8 +244,43 @@ class BallThrowLabeller:
 
         The phrase has been through the grammar, which reads it as the levels meant.
         """
+        if self.quantities:
+            return self.measured(first, second)
         levels = self.levels(first, second)
         return checked(self.grammar, self.words(levels), self.raw(levels))
+
+    def measured(self, first: Sequence[float], second: Sequence[float]) -> str | None:
+        """How ``second`` lies relative to ``first`` in seconds and metres (see the module
+        docstring), or None with nothing to say."""
+        first = np.asarray(first, dtype=float)
+        seen = self.perceive(first, second)
+        levels = omit_one(algorithm1(first, seen), self.skip, self.rng)
+        delta = seen - first
+        measures = dict(zip(self.grammar.axes, self.grammar.measures))
+        parts, amounts = [], {}
+        for index, (axis, said_level) in enumerate(zip(("speed", "height"), levels)):
+            if said_level == 0:
+                continue
+            measure = measures[axis]
+            said = round_nicely(estimate(abs(delta[index]), self.estimation, self.rng))
+            said = min(said, measure.maximum)
+            unit = "seconds" if axis == "speed" else "metres"
+            if axis == "speed":  # a later arrival is slower
+                word = "later" if delta[index] > 0 else "sooner"
+                amounts[axis] = -said if delta[index] > 0 else said
+            else:
+                word = "higher" if delta[index] > 0 else "lower"
+                amounts[axis] = said if delta[index] > 0 else -said
+            parts.append(f"{number_text(said)} {unit} {word}")
+        if not parts:
+            return None
+        raw = in_grammar_order(
+            self.grammar,
+            ("speed", "height"),
+            [2 * (1 if amounts[a] > 0 else -1) if a in amounts else 0 for a in ("speed", "height")],
+        )
+        meant = [amounts.get(axis) for axis in self.grammar.axes]
+        return checked_quantities(self.grammar, " and ".join(parts), raw, meant)
 
     def raw(self, levels: tuple[int, int]) -> tuple[int, ...]:
         """The levels in the grammar's axis order (what its parse of the words should give)."""

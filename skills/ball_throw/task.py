@@ -65,6 +65,22 @@ def make_labeller(noise: float, rng: np.random.Generator):
     )
 
 
+def make_measuring_labeller(noise: float, rng: np.random.Generator):
+    """Algorithm 1 at one noise level (as :func:`make_labeller`) saying seconds and metres,
+    each off by a person's estimation error (15 %)."""
+    from adverbs.skills.ball_throw.labeller import BallThrowLabeller
+
+    noise = float(noise)
+    return BallThrowLabeller(
+        _grammar(),
+        misjudge=noise,
+        skip=min(1.0, noise / 2),
+        synonyms=min(1.0, 2 * noise),
+        rng=rng,
+        quantities=True,
+    )
+
+
 class BallThrowRenderer:
     """Ball-Throw's pictures and words (the :class:`~adverbs.skills.core.protocols.Renderer`
     protocol),
@@ -127,4 +143,7 @@ def make_task() -> Task:
         exploration=(0.25, 0.1, 0.5),
         error_label="range-scaled distance",
         renderer=BallThrowRenderer,
+        # One second sooner (the speed axis's unit, faster) is one second less of t_goal.
+        axis_coordinates={"speed": ("t_goal", -1.0), "height": ("y_goal", 1.0)},
+        make_measuring_labeller=make_measuring_labeller,
     )

@@ -62,7 +62,15 @@ def register_experiment(subparsers) -> None:
         default=None,
         metavar="METHOD",
         help="methods to run (default: all of "
-        "asg asg-halving asg-projected asg-posterior oracle pi2cma cmaes cem bo)",
+        "asg asg-halving asg-projected asg-posterior oracle pi2cma cmaes cem bo; "
+        "asg-quantities runs only when named or with --quantities)",
+    )
+    parser.add_argument(
+        "--quantities",
+        action="store_true",
+        help="also run asg-quantities: the paper's update with a simulated person who says "
+        "quantities ('4 cm to the left', 'half a second sooner') with a person's estimation "
+        "error, next to the one who says degree words",
     )
     add_backend_options(parser, "trials")
     parser.add_argument(
@@ -112,6 +120,14 @@ def register_experiment(subparsers) -> None:
     parser.set_defaults(func=run_experiment_command)
 
 
+def _methods(args: argparse.Namespace, default) -> tuple[str, ...]:
+    """The methods named, or the default ones; ``--quantities`` adds ``asg-quantities``."""
+    methods = tuple(args.methods) if args.methods else tuple(default)
+    if args.quantities and "asg-quantities" not in methods:
+        methods += ("asg-quantities",)
+    return methods
+
+
 def _pair_count(text: str) -> int:
     """An argparse type: a number of labelled pairs, at least the 2 a grounding needs."""
     value = positive_int(text)
@@ -124,6 +140,7 @@ def _pair_count(text: str) -> int:
 
 def run_experiment_command(args: argparse.Namespace) -> int:
     from adverbs.skills.experiment import (
+        DEFAULT_METHODS,
         DEFAULT_NOISE,
         METHODS,
         ExperimentConfig,
@@ -162,7 +179,7 @@ def run_experiment_command(args: argparse.Namespace) -> int:
         seed=args.seed,
         regressor=args.regressor,
         noise=tuple(args.noise) if args.noise else DEFAULT_NOISE,
-        methods=tuple(args.methods) if args.methods else METHODS,
+        methods=_methods(args, DEFAULT_METHODS),
         jobs=args.jobs,
         labels=args.labels,
         model=args.model,

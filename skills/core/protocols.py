@@ -254,6 +254,15 @@ class Task:
     renderer : callable () -> Renderer, or None
         Makes the task's :class:`Renderer` (its pictures and plots). ``None``: the person
         sees text only and the experiment draws its generic plots only.
+    axis_coordinates : dict
+        For each measured axis of the grammar (one whose unit the grammar declares), the task
+        coordinate it moves and the change of that coordinate per unit of the axis's positive
+        direction: ``{"speed": ("t_goal", -1.0)}`` (:mod:`adverbs.skills.core.measures`).
+        The paper's update steps by a phrase's amount along it. Empty: amounts are not used.
+    make_measuring_labeller : callable (noise, rng) -> Labeller, or None
+        The simulated person who says quantities ("4 cm to the right") with a person's
+        estimation error, for the experiment's ``asg-quantities`` row; ``None``: the task has
+        none.
     """
 
     name: str
@@ -275,3 +284,5 @@ class Task:
     exploration: tuple[float, float, float] = (0.25, 0.01, 0.5)
     error_label: str = "error"
     renderer: Callable[[], Renderer] | None = None
+    axis_coordinates: dict[str, tuple[str, float]] = field(default_factory=dict)
+    make_measuring_labeller: Callable[[float, np.random.Generator], Labeller] | None = None

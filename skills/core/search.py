@@ -17,6 +17,10 @@ Episodes are counted two ways:
     same τ runs again and the silent turn counts); for a reward-based search ``K × updates``
     until its *mean* is judged converged.
 
+Each phrase a phrase searcher is told is an :class:`adverbs.Utterance` that carries the last
+correction said before it, so "once more" or "half way back" reads against it in whatever
+searcher parses it.
+
 A search that exhausts its budget is not converged; its counts are then the budget it used
 (a lower bound on what it would have needed). A reward-based search never runs more than
 ``max_episodes`` executions: it stops before a round of ``K`` rollouts and the mean's
@@ -29,6 +33,8 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
+
+from adverbs import Utterance
 
 __all__ = ["SearchResult", "run_search"]
 
@@ -133,6 +139,7 @@ def run_search(
 
 def _phrase_search(searcher, skill, target, error, converged, labeller, max_corrections):
     result = SearchResult(converged=False, episodes=0, paper_episodes=0)
+    last = None
     for turn in range(max_corrections + 1):
         taus = searcher.ask()
         result.means.append(list(map(float, searcher.mean)))
@@ -151,6 +158,8 @@ def _phrase_search(searcher, skill, target, error, converged, labeller, max_corr
             break
         phrase = labeller.describe(outcome.result, target)
         result.phrases.append(phrase)
+        if phrase is not None:
+            phrase = last = Utterance(phrase, previous=last)
         searcher.tell(taus, [phrase])
     result.paper_episodes = max_corrections
     return result

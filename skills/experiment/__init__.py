@@ -16,6 +16,11 @@ runs every method from the same start towards the same target:
     the same pairs and phrases read as evidence about the target: a belief over ``τ*`` on a
     grid, each phrase's likelihood learned from the pairs, the next execution its mean
     (:mod:`adverbs.skills.searchers.posterior`);
+``asg-quantities`` (only when asked for: ``--quantities``)
+    the paper's update and grounding with a person who says quantities instead of degree
+    words ("10 cm higher", "0.25 seconds sooner"), each off by a person's estimation error;
+    the search steps by each amount along the coordinate its axis moves
+    (:attr:`~adverbs.skills.core.protocols.Task.axis_coordinates`);
 ``oracle``
     the floor, not a method: a search that knows the simulated person and executes the centre
     of the targets consistent with every phrase so far (:mod:`adverbs.skills.searchers.oracle`);
@@ -47,6 +52,7 @@ folder: the trial journal a rerun resumes from, and the files a run owns),
 
 from adverbs.skills.experiment.config import (
     ADVERB_METHODS,
+    DEFAULT_METHODS,
     DEFAULT_NOISE,
     LABELS,
     METHODS,
@@ -61,6 +67,7 @@ __all__ = [
     "ExperimentConfig",
     "METHODS",
     "ADVERB_METHODS",
+    "DEFAULT_METHODS",
     "REWARD_METHODS",
     "DEFAULT_NOISE",
     "LABELS",

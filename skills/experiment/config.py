@@ -11,6 +11,8 @@ __all__ = [
     "REWARD_METHODS",
     "METHODS",
     "FLOOR",
+    "QUANTITY_METHODS",
+    "DEFAULT_METHODS",
     "STREAMS",
     "DEFAULT_NOISE",
     "LABELS",
@@ -31,10 +33,16 @@ ADVERB_METHODS = {
     "asg-projected": "projected",
     "asg-posterior": "posterior",
     "oracle": "oracle",
+    "asg-quantities": "asg",
 }
 FLOOR = "oracle"
+QUANTITY_METHODS = frozenset({"asg-quantities"})
+"""Methods whose simulated person says quantities ("4 cm to the right") instead of degree
+words (the task's ``make_measuring_labeller``); the search steps by each amount."""
 REWARD_METHODS = ("pi2cma", "cmaes", "cem", "bo")
 METHODS = tuple(ADVERB_METHODS) + REWARD_METHODS
+DEFAULT_METHODS = tuple(m for m in METHODS if m not in QUANTITY_METHODS)
+"""What an experiment runs when no methods are named (``--quantities`` adds the rest)."""
 # The spawn key of each method's random streams, fixed so that adding a method changes no
 # other method's numbers.
 STREAMS = {
@@ -47,6 +55,7 @@ STREAMS = {
     "asg-posterior": 6,
     "bo": 7,
     "oracle": 8,
+    "asg-quantities": 9,
 }
 DEFAULT_NOISE = (0.0, 0.1, 0.2, 0.3)
 LABELS = {
@@ -55,6 +64,7 @@ LABELS = {
     "asg-projected": "ASG, halving + projection",
     "asg-posterior": "ASG, posterior over τ*",
     "oracle": "oracle (knows the person)",
+    "asg-quantities": "ASG, the person says quantities",
     "pi2cma": "PI²-CMA",
     "cmaes": "CMA-ES",
     "cem": "CEM",
@@ -75,7 +85,7 @@ class ExperimentConfig:
     seed: int = 0
     regressor: str | None = None
     noise: tuple[float, ...] = DEFAULT_NOISE
-    methods: tuple[str, ...] = METHODS
+    methods: tuple[str, ...] = DEFAULT_METHODS
     jobs: int = 1
     labels: str | None = None
     model: str | None = None

@@ -43,6 +43,7 @@ COLOURS = {
     "asg-halving": "tab:purple",
     "asg-projected": "tab:cyan",
     "asg-posterior": "tab:red",
+    "asg-quantities": "tab:olive",
     "oracle": "black",
     "pi2cma": "tab:green",
     "cmaes": "tab:orange",

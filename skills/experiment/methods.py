@@ -99,6 +99,9 @@ def adverb_searcher(
         if level_model is None:
             raise ValueError("the posterior search needs a level model fitted on the pairs")
         return PosteriorSearch(level_model, grammar, task.task_space, start)
+    from adverbs.skills.core.measures import axis_coordinates
     from adverbs.skills.searchers.adverb import AdverbSearch
 
-    return AdverbSearch(grounding, grammar, start, update=kind)
+    return AdverbSearch(
+        grounding, grammar, start, update=kind, coordinates=axis_coordinates(task, grammar)
+    )

@@ -22,6 +22,7 @@ from collections.abc import Sequence
 from adverbs.skills.experiment.config import (
     ADVERB_METHODS,
     METHODS,
+    QUANTITY_METHODS,
     ExperimentConfig,
     ExperimentConfigError,
 )
@@ -99,6 +100,12 @@ def run_experiment(
     if unknown:
         raise ValueError(f"unknown method(s) {unknown}; known: {', '.join(METHODS)}")
     methods = tuple(m for m in METHODS if m in config.methods)
+    measuring = [m for m in methods if m in QUANTITY_METHODS]
+    if measuring and task.make_measuring_labeller is None:
+        raise ExperimentConfigError(
+            f"{', '.join(measuring)}: task {task.name!r} has no simulated person who says "
+            "quantities (its Task has no make_measuring_labeller)"
+        )
     noise = tuple(dict.fromkeys(float(n) + 0.0 for n in config.noise)) or (0.0,)
     if any(not math.isfinite(n) or n < 0 for n in noise):
         raise ValueError(f"noise levels must be non-negative numbers, got {list(noise)}")

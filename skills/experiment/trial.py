@@ -22,6 +22,7 @@ from adverbs.skills.experiment.config import (
     ADVERB_METHODS,
     FLOOR,
     METHODS,
+    QUANTITY_METHODS,
     REWARD_METHODS,
     STREAMS,
     ExperimentConfig,
@@ -213,9 +214,8 @@ def _adverb_runs(
         level_model = fit_level_model(grounding, task.task_space)
     for name in names:
         stream = STREAMS[name]
-        labeller = task.make_labeller(
-            level, np.random.default_rng(_child(trial_seq, 2, level_key, 1 + stream))
-        )
+        person = task.make_measuring_labeller if name in QUANTITY_METHODS else task.make_labeller
+        labeller = person(level, np.random.default_rng(_child(trial_seq, 2, level_key, 1 + stream)))
         own = np.random.default_rng(_child(trial_seq, 3, level_key, stream))
         searcher = adverb_searcher(
             name, task, grammar, start, grounding, skill, level, own, level_model=level_model

@@ -28,6 +28,11 @@ Noise, each a parameter (all zero gives the noiseless worker above):
 - ``synonyms``: the probability of saying a degree or a direction with another word of the same
   meaning ("slightly", "a lot", "more to the left", "left") and of naming the axes the other way
   round.
+
+*Quantities.* With ``quantities`` the worker says how far in centimetres instead of a degree
+word, on each axis worth a word: "10 cm higher and 3.5 cm to the left", each number an estimate
+of the displacement seen off by ``estimation`` (Weber's law,
+:mod:`adverbs.skills.labels.quantities`) and rounded as people round.
 """
 
 from __future__ import annotations
@@ -37,6 +42,13 @@ from collections.abc import Sequence
 import numpy as np
 
 from adverbs.skills.fetch_slide.table import picture_axes
+from adverbs.skills.labels.quantities import (
+    WEBER,
+    checked_quantities,
+    estimate,
+    number_text,
+    round_nicely,
+)
 from adverbs.skills.labels.wording import (
     LARGE,
     SMALL,
@@ -88,6 +100,10 @@ class CrowdWorker:
         The source of all noise and word choice.
     thresholds : (float, float, float)
         The worker's (none, bare, much) thresholds before ``threshold_spread``.
+    quantities : bool
+        Say centimetres rather than degree words.
+    estimation : float
+        The relative error of a quantity said (0.15: 15 %).
     """
 
     def __init__(
@@ -99,6 +115,8 @@ class CrowdWorker:
         synonyms: float = 0.0,
         rng: np.random.Generator | None = None,
         thresholds: Sequence[float] = THRESHOLDS,
+        quantities: bool = False,
+        estimation: float = WEBER,
     ) -> None:
         for name, value in (
             ("perception", perception),
@@ -110,6 +128,10 @@ class CrowdWorker:
                 raise ValueError(f"{name} must be a non-negative number, got {value!r}")
         if omission > 1 or synonyms > 1:
             raise ValueError("omission and synonyms are probabilities in [0, 1]")
+        if not np.isfinite(estimation) or estimation < 0:
+            raise ValueError(f"estimation must be a non-negative number, got {estimation!r}")
+        self.quantities = bool(quantities)
+        self.estimation = float(estimation)
         thresholds = tuple(float(t) for t in thresholds)
         if len(thresholds) != 3 or not (0 <= thresholds[0] < thresholds[1] < thresholds[2]):
             raise ValueError(f"thresholds must be 0 <= none < bare < much, got {thresholds}")
@@ -206,5 +228,36 @@ class CrowdWorker:
 
     def describe(self, first: Sequence[float], second: Sequence[float]) -> str | None:
         """How the puck at ``second`` lies relative to the puck at ``first``, in words."""
+        if self.quantities:
+            return self.measured(first, second)
         levels = self.levels(first, second)
         return checked(self.grammar, self.words(levels), self.raw(levels))
+
+    def measured(self, first: Sequence[float], second: Sequence[float]) -> str | None:
+        """How far the puck at ``second`` lies from the puck at ``first``, in centimetres (see
+        the module docstring), or None with nothing to say."""
+        seen = self.perceive(first, second)
+        vertical = int(np.sign(seen[0])) * level(abs(seen[0]), self.thresholds)
+        horizontal = int(np.sign(seen[1])) * level(abs(seen[1]), self.thresholds)
+        levels = omit_one((vertical, horizontal), self.omission, self.rng)
+        measures = dict(zip(self.grammar.axes, self.grammar.measures))
+        parts, amounts = [], {}
+        for index, (axis, value) in enumerate(zip(AXES, levels)):
+            if value == 0:
+                continue
+            centimetres = round_nicely(100 * estimate(abs(seen[index]), self.estimation, self.rng))
+            metres = min(centimetres / 100, measures[axis].maximum)
+            centimetres = metres * 100
+            sign = 1 if seen[index] > 0 else -1
+            direction = DIRECTION_WORDS[(axis, sign)][0]
+            parts.append(f"{number_text(centimetres)} cm {direction}")
+            amounts[axis] = sign * metres
+        if not parts:
+            return None
+        raw = in_grammar_order(
+            self.grammar,
+            AXES,
+            [2 * (1 if amounts[a] > 0 else -1) if a in amounts else 0 for a in AXES],
+        )
+        meant = [amounts.get(axis) for axis in self.grammar.axes]
+        return checked_quantities(self.grammar, " and ".join(parts), raw, meant)

@@ -65,6 +65,23 @@ def make_labeller(noise: float, rng: np.random.Generator):
     )
 
 
+def make_measuring_labeller(noise: float, rng: np.random.Generator):
+    """The crowd worker at one noise level (as :func:`make_labeller`) who says centimetres,
+    each off by a person's estimation error (15 %)."""
+    from adverbs.skills.fetch_slide.labeller import CrowdWorker
+
+    noise = float(noise)
+    return CrowdWorker(
+        _grammar(),
+        perception=0.05 * noise,
+        threshold_spread=noise,
+        omission=min(1.0, noise / 2),
+        synonyms=min(1.0, 2 * noise),
+        rng=rng,
+        quantities=True,
+    )
+
+
 def plot_search_from_above(results: dict, out_dir: str | Path, method: str = "asg") -> list[Path]:
     """The paper's Fig. 2b: one trial's adverb search seen from above, one puck per execution,
     each phrase the worker said written beside the step it asked for.
@@ -159,4 +176,7 @@ def make_task() -> Task:
         exploration=(0.25, 0.1, 0.5),
         error_label="distance to the target (m)",
         renderer=FetchSlideRenderer,
+        # The picture's up is the world's +x, its right the robot's right, -y.
+        axis_coordinates={"vertical": ("x", 1.0), "horizontal": ("y", -1.0)},
+        make_measuring_labeller=make_measuring_labeller,
     )

@@ -86,12 +86,17 @@ def error_record(error: AdverbError) -> dict[str, Any]:
 
 
 def reading_record(reading) -> dict[str, Any]:
-    """An accepted phrase as JSON: its meaning, the exact raw vector and the normalised one."""
-    return {
+    """An accepted phrase as JSON: its meaning, the exact raw vector, the normalised one, and
+    the amounts a quantity measured (only when it gives one)."""
+    record: dict[str, Any] = {
         "meaning": str(reading.meaning),
         "raw": [str(Fraction(v)) for v in reading.raw],
         "vector": [float(v) for v in reading.vector],
     }
+    amounts = getattr(reading, "amounts", ())
+    if any(a is not None for a in amounts):
+        record["amounts"] = [None if a is None else str(Fraction(a)) for a in amounts]
+    return record
 
 
 def example_phrases(grammar) -> list[str]:

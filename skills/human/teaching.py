@@ -11,6 +11,12 @@ about the target, :mod:`adverbs.skills.searchers.posterior`; ``update="asg"`` is
 ``τ_{t+1} = τ_t + Λ(l, τ_t)``, clipped into the task space); :meth:`~TeachingSession.finish`
 records how the session ended.
 
+*A conversation.* Each phrase is said after the last one accepted
+(:class:`adverbs.Utterance`): "once more", "half way back", "a bit less" read against it, in
+the session as in the search; the transcript records it. A phrase that measures an axis ("4 cm
+to the right") steps by that amount along the coordinate the task maps the axis onto, with the
+paper's update and its variants (:mod:`adverbs.skills.searchers.adverb`).
+
 *Continuing.* When the folder holds a session this one may continue
 (:meth:`adverbs.skills.human.transcript.Transcript.open`), the accepted phrases are told to the
 search again in order, which rebuilds its state (the halving update's shrunk axes) and checks
@@ -27,8 +33,9 @@ from typing import IO, Any
 
 import numpy as np
 
-from adverbs import AdverbError
+from adverbs import AdverbError, Utterance
 from adverbs.console.lines import UndecodableLineError
+from adverbs.skills.core.measures import axis_coordinates
 from adverbs.skills.core.protocols import Outcome, Task
 from adverbs.skills.human.answers import error_record, interpret, reading_record
 from adverbs.skills.human.pictures import Pictures
@@ -43,8 +50,10 @@ best, learned from the pairs the grounding was fitted on) or one of
 :data:`adverbs.skills.searchers.adverb.UPDATES` (``"asg"`` is the paper's)."""
 
 
-def make_search(update: str, grounding, grammar, space, start):
-    """The search that turns each phrase into the next execution (see :data:`TEACH_UPDATES`)."""
+def make_search(update: str, grounding, grammar, space, start, coordinates=None):
+    """The search that turns each phrase into the next execution (see :data:`TEACH_UPDATES`);
+    ``coordinates`` are where amounts step
+    (:func:`adverbs.skills.core.measures.axis_coordinates`)."""
     if update not in TEACH_UPDATES:
         raise ValueError(f"unknown update {update!r}; known updates: {', '.join(TEACH_UPDATES)}")
     if update == "posterior":
@@ -52,7 +61,7 @@ def make_search(update: str, grounding, grammar, space, start):
         from adverbs.skills.searchers.posterior import PosteriorSearch
 
         return PosteriorSearch(fit_level_model(grounding, space), grammar, space, start)
-    return AdverbSearch(grounding, grammar, start, update=update)
+    return AdverbSearch(grounding, grammar, start, update=update, coordinates=coordinates)
 
 
 def _floats(values) -> list[float]:
@@ -102,7 +111,10 @@ class TeachingSession:
         self.out = Path(out)
         space = task.task_space
         self.tau = space.check(start)
-        self.search = make_search(update, grounding, grammar, space, self.tau)
+        self.search = make_search(
+            update, grounding, grammar, space, self.tau, axis_coordinates(task, grammar)
+        )
+        self.previous = None
         self.skill = task.make_skill()
         self.drawer = Pictures(
             task, self.out, enabled=pictures, stderr=stderr if stderr is not None else sys.stderr
@@ -154,7 +166,9 @@ class TeachingSession:
             if not accepted:
                 continue
             phrase = accepted[-1]
-            self.search.tell(np.asarray(step["tau"], dtype=float)[None, :], [phrase["text"]])
+            said = Utterance(phrase["text"], previous=self.previous)
+            self.search.tell(np.asarray(step["tau"], dtype=float)[None, :], [said])
+            self.previous = self.grammar.parse(said)
             again = space.clip(self.search.mean)
             if not np.allclose(again, phrase["next_tau"], rtol=0, atol=1e-9):
                 raise TranscriptError(
@@ -205,8 +219,10 @@ class TeachingSession:
         return self.transcript.steps[-1], False
 
     def tell(self, text: str) -> Reply:
-        """Take one line the person said about the latest execution."""
-        answer = interpret(text, self.grammar)
+        """Take one line the person said about the latest execution (after the last phrase
+        accepted)."""
+        said = Utterance(text, previous=self.previous)
+        answer = interpret(said, self.grammar)
         if answer.kind == "rejected":
             self.transcript.phrase(
                 {"text": text, "accepted": False, "error": error_record(answer.error)}
@@ -215,19 +231,17 @@ class TeachingSession:
         if answer.kind != "phrase":
             return Reply(answer.kind, text)
         space = self.task.task_space
-        self.search.tell(self.tau[None, :], [text])
+        self.search.tell(self.tau[None, :], [said])
         next_tau = space.clip(self.search.mean)
         step = next_tau - self.tau
+        record = {"text": text, "accepted": True, **reading_record(answer.reading)}
+        if answer.reading.used_context:
+            record["after"] = self.previous.phrase
         self.transcript.phrase(
-            {
-                "text": text,
-                "accepted": True,
-                **reading_record(answer.reading),
-                "delta_tau": _floats(step),
-                "next_tau": _floats(next_tau),
-            }
+            {**record, "delta_tau": _floats(step), "next_tau": _floats(next_tau)}
         )
         self.tau = next_tau
+        self.previous = answer.reading
         return Reply("phrase", text, reading=answer.reading, step=step)
 
     def refuse(self, error: UndecodableLineError) -> None:

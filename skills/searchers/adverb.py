@@ -25,6 +25,16 @@ the directions of the axes the phrase names,
 (the grounding's own effect of axis ``i``, in range-scaled coordinates), so the silent axes'
 coordinates stay put. A phrase naming as many independent axes as τ has coordinates is not
 changed by it.
+
+*Quantities.* A phrase that measures an axis ("4 cm to the right") gives a displacement, not a
+degree: with the task's map of axes onto coordinates (``coordinates``,
+:func:`adverbs.skills.core.measures.axis_coordinates`), the step along that coordinate is the
+amount, whatever the update, and the grounding steps the rest::
+
+    δ_j = f_a · amount_a       for the coordinate j that axis a moves (f_a: its factor)
+
+A phrase said after another (an :class:`adverbs.Utterance`) is read in that context ("half way
+back"), as every searcher reads it through ``grammar.parse``.
 """
 
 from __future__ import annotations
@@ -34,6 +44,7 @@ from typing import Any
 
 import numpy as np
 
+from adverbs.skills.core.measures import measured_displacement
 from adverbs.skills.searchers.told_phrases import PhraseSearch
 
 __all__ = ["AdverbSearch", "UPDATES"]
@@ -59,10 +70,20 @@ class AdverbSearch(PhraseSearch):
         the module docstring).
     shrink : float
         The factor ``s_i`` is multiplied by on each sign flip (0.5 halves).
+    coordinates : sequence, optional
+        Per grammar axis, ``(task coordinate index, factor)`` or ``None``
+        (:func:`adverbs.skills.core.measures.axis_coordinates`): where an amount steps.
+        Without it amounts are not used.
     """
 
     def __init__(
-        self, grounding, grammar, start: Sequence[float], update: str = "asg", shrink: float = 0.5
+        self,
+        grounding,
+        grammar,
+        start: Sequence[float],
+        update: str = "asg",
+        shrink: float = 0.5,
+        coordinates: Sequence | None = None,
     ) -> None:
         if update not in UPDATES:
             raise ValueError(f"unknown update {update!r}; known updates: {', '.join(UPDATES)}")
@@ -78,15 +99,35 @@ class AdverbSearch(PhraseSearch):
         self._last_sign = np.zeros(n_axes)
         self.corrections = 0
         self.history: list[tuple[np.ndarray, str | None]] = []
+        self.coordinates = None if coordinates is None else tuple(coordinates)
+        self.last_reading = None
 
     def tell(self, taus: np.ndarray, feedback: Sequence[Any]) -> None:
         """Take the phrase about the asked execution (``None``: nothing to say, stay put)."""
         tau, phrase = self._told(taus, feedback)
         if phrase is None:
             return
-        vector = self.grammar.parse(phrase).vector
+        reading = self.grammar.parse(phrase)
         self.corrections += 1
-        self._tau = tau + self.step(tau, vector)
+        self.last_reading = reading
+        delta = self.step(tau, reading.vector)
+        if self.coordinates is not None:
+            moved = measured_displacement(reading.amounts, self.coordinates)
+            if moved:
+                delta = delta.copy()
+                for index, value in moved.items():
+                    delta[index] = value
+                delta = self._clipped(tau, delta)
+        self._tau = tau + delta
+
+    def _clipped(self, tau: np.ndarray, delta: np.ndarray) -> np.ndarray:
+        lower = getattr(self.grounding, "low", None)
+        upper = getattr(self.grounding, "high", None)
+        if lower is None and upper is None:
+            return delta
+        lo = -np.inf if lower is None else np.asarray(lower, dtype=float)
+        hi = np.inf if upper is None else np.asarray(upper, dtype=float)
+        return np.clip(tau + delta, lo, hi) - tau
 
     def step(self, tau: np.ndarray, vector: np.ndarray) -> np.ndarray:
         """The step for one phrase vector at ``tau`` under this search's update."""
@@ -121,11 +162,7 @@ class AdverbSearch(PhraseSearch):
             effects = steps[1 + len(shrunk) :]
             directions = 0.5 * (effects[0::2] - effects[1::2])
             delta = _project(delta, directions, lower, upper)
-        if lower is not None or upper is not None:
-            lo = -np.inf if lower is None else np.asarray(lower, dtype=float)
-            hi = np.inf if upper is None else np.asarray(upper, dtype=float)
-            delta = np.clip(tau + delta, lo, hi) - tau
-        return delta
+        return self._clipped(tau, delta)
 
 
 def _project(delta: np.ndarray, directions: np.ndarray, lower, upper) -> np.ndarray:
