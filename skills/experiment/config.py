@@ -64,7 +64,7 @@ LABELS = {
     "asg-projected": "ASG, halving + projection",
     "asg-posterior": "ASG, posterior over τ*",
     "oracle": "oracle (knows the person)",
-    "asg-quantities": "ASG, the person says quantities",
+    "asg-quantities": "ASG with quantities",
     "pi2cma": "PI²-CMA",
     "cmaes": "CMA-ES",
     "cem": "CEM",

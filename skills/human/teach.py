@@ -40,13 +40,17 @@ __all__ = ["teach", "help_text", "ENDED_WELL"]
 
 
 def help_text(grammar, knows_target: bool) -> str:
-    """What the person can say, in two lines."""
+    """What the person can say, in three lines."""
     poles = "; ".join(f"{positive}/{negative}" for positive, negative in grammar.poles.values())
     examples = " or ".join(f"'{e}'" for e in example_phrases(grammar))
     verb = grammar.verbs[0] if grammar.verbs else "execution"
     first = (
         f"Say how the next {verb} should differ from this one ({poles}; 'a little' and "
         f"'much' set the degree)" + (f", e.g. {examples}." if examples else ".")
+    )
+    units = getattr(grammar, "units", None)
+    first += "\n'once more', 'half way back' and 'a bit less' refer to the last correction" + (
+        f"; quantities are understood too (units: {units.describe()})." if units else "."
     )
     ending = (
         (" (the session also ends once the target counts as reached by the experiments' own test)")

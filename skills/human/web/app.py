@@ -85,6 +85,10 @@ class Page:
         """Take a committed line; return what became of it (``{"kind": ...}``)."""
         raise NotImplementedError
 
+    def check(self, text: str) -> dict[str, Any]:
+        """How ``text`` reads as it is typed (:func:`check_phrase`)."""
+        return check_phrase(text, self.grammar)
+
     def call(self, name: str, body: dict[str, Any]) -> dict[str, Any]:
         """A call other than ``check`` and ``answer`` (``same``, ``undo``)."""
         raise NotFound(name)
@@ -173,7 +177,7 @@ class PageApp:
         if not isinstance(text, str):
             return Answer({"error": "'text' must be text"}, status=400)
         if name == "check":
-            return Answer(check_phrase(text, page.grammar))
+            return Answer(page.check(text))
         with self.lock:
             if page.done:
                 return Answer({"result": {"kind": "ended"}, "state": page.state()}, status=409)

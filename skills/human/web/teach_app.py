@@ -4,7 +4,8 @@ The page drives a :class:`~adverbs.skills.human.teaching.TeachingSession`, the o
 drives: the same session folder, transcript, lock and continuation. It shows the latest
 execution's picture (the execution beside the target) beside the previous one's, with their
 summaries and the target in words unless numbers are hidden; the phrase typed is read by the
-grammar as it is typed, Enter says it, and the skill executes the step; ``good`` (a button as
+grammar as it is typed, after the last phrase accepted ("once more" reads against it), Enter
+says it, and the skill executes the step; ``good`` (a button as
 well as a word) ends the session, as does the target reached or the step limit.
 """
 
@@ -12,9 +13,10 @@ from __future__ import annotations
 
 from typing import Any
 
+from adverbs import Utterance
 from adverbs.skills.human.teach import help_text
 from adverbs.skills.human.teaching import TeachingSession
-from adverbs.skills.human.web.app import Page, PageApp, rejection
+from adverbs.skills.human.web.app import Page, PageApp, check_phrase, rejection
 
 __all__ = ["TeachPage", "TeachApp"]
 
@@ -112,6 +114,9 @@ class TeachPage(Page):
                 raise
             return {"kind": "phrase", "reading": meaning}
         return {"kind": reply.kind}
+
+    def check(self, text: str) -> dict[str, Any]:
+        return check_phrase(Utterance(text, previous=self.session.previous), self.grammar)
 
     def call(self, name: str, body: dict[str, Any]) -> dict[str, Any]:
         if name == "good":
