@@ -42,8 +42,10 @@ def matches(expected: list[str], actual: list[str]) -> bool:
     if expected[0].strip() == "...":
         return any(matches(expected[1:], actual[k:]) for k in range(len(actual) + 1))
     pattern = ".*".join(re.escape(part) for part in expected[0].split("..."))
-    return bool(actual) and re.fullmatch(pattern, actual[0]) is not None and matches(
-        expected[1:], actual[1:]
+    return (
+        bool(actual)
+        and re.fullmatch(pattern, actual[0]) is not None
+        and matches(expected[1:], actual[1:])
     )
 
 
