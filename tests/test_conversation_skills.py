@@ -163,8 +163,8 @@ def test_a_task_without_a_person_who_says_quantities_refuses_the_row(monkeypatch
     from dataclasses import replace
 
     from adverbs.skills.experiment import ExperimentConfig, run_experiment
-    from adverbs.skills.experiment.config import ExperimentConfigError
     from adverbs.skills.experiment import run as run_module
+    from adverbs.skills.experiment.config import ExperimentConfigError
 
     mute = replace(make_task(), make_measuring_labeller=None)
     monkeypatch.setattr(run_module, "adopt", lambda source: mute)
