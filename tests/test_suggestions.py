@@ -93,3 +93,9 @@ def test_a_refusal_says_what_kind_of_word_fits(grammar, text, hint):
 def test_refused_words_give_their_reason_at_their_column(grammar, text, column, reason):
     error = refused(grammar, text)
     assert error.column == column and reason in error.message
+
+
+@pytest.mark.parametrize("text", ["higher sory lower", "higher, actualy lower", "reverce that"])
+def test_no_guess_takes_back_what_was_said(text):
+    # A repair marker or "reverse that" guessed from a typo would discard or reverse a step.
+    assert refused(FETCH, text).suggestions == ()

@@ -1,7 +1,8 @@
 """What a word is, in words, and which entries are safe to suggest for a word nobody knows.
 
 A suggestion must never change what a phrase means by more than the typo did: candidates that
-flip a direction are never suggested, and candidates that disagree (opposite signs on an axis,
+flip a direction or take back what was said (a repair marker, "reverse that") are never
+suggested, and candidates that disagree (opposite signs on an axis,
 degree words of different sizes) are not suggested at all (see :mod:`adverbs.parsing.diagnostics`).
 """
 
@@ -15,10 +16,12 @@ from adverbs.language.categories import (
     FRAME,
     MODIFIED,
     POSITIVE,
+    REPAIR,
     Functor,
     S,
     is_adverb,
 )
+from adverbs.language.meanings import Previous
 from adverbs.language.semantics import Scale, Shift
 
 __all__ = ["kind_name", "edit_distance", "flips", "signature", "agree"]
@@ -64,9 +67,15 @@ def edit_distance(a: str, b: str) -> int:
 
 
 def flips(entries) -> bool:
-    """Whether an entry reverses a direction: a guess there would reverse the meaning."""
+    """Whether an entry reverses a direction or takes back what was said (a repair marker,
+    "reverse that"): a guess there would reverse the meaning."""
     return any(
-        e.category == CONTRAST or (isinstance(e.meaning, Scale) and e.meaning.value < 0)
+        e.category in (CONTRAST, REPAIR)
+        or (isinstance(e.meaning, Scale) and e.meaning.value < 0)
+        or (
+            isinstance(e.meaning, Previous)
+            and ((e.meaning.factor or 0) < 0 or e.meaning.comparative < 0)
+        )
         for e in entries
     )
 
