@@ -58,7 +58,7 @@ class Line:
             return self.error is None
         if self.expected == REFUSED:
             return self.error is not None
-        raw, amounts = self.expected
+        raw, amounts = tuple(self.expected)
         return self.raw == raw and self.amounts == amounts
 
 
@@ -191,7 +191,7 @@ def _vector(values) -> str:
 def _expected_text(expected) -> str:
     if expected == REFUSED:
         return REFUSED
-    raw, amounts = expected
+    raw, amounts = tuple(expected)
     text = _vector(raw)
     if any(a is not None for a in amounts):
         text += ";" + ",".join("_" if a is None else fraction_text(a) for a in amounts)

@@ -9,6 +9,7 @@ there is none), and ``{verb}``, ``{conj}``, ``{restate}``, ``{contrast}``, ``{fr
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from fractions import Fraction
 
 from adverbs.errors import GrammarFileError
@@ -52,7 +53,7 @@ def is_scale_category(category: Category) -> bool:
     return is_scale_category(category.result) and is_scale_category(category.argument)
 
 
-_WORD_KINDS = {
+_WORD_KINDS: dict[str, tuple[tuple[Category, ...], Callable[[str], object]]] = {
     "verb": ((S,), Skill),
     "conj": ((CONJ,), Word),
     "restate": ((CONJ,), lambda word: Word(word, restates=True)),

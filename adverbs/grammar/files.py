@@ -43,6 +43,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from fractions import Fraction
 from pathlib import Path
+from typing import Any
 
 from lark import Lark, Token, Tree
 from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken
@@ -215,7 +216,7 @@ def _number(token: Token, path: str) -> Fraction:
         ) from None
 
 
-def _terms(node: Tree, path: str) -> tuple:
+def _terms(node: Any, path: str) -> tuple:
     """``(name, number or word or None, line, column)`` for each term of a meaning."""
     terms = []
     for term in node.children:
@@ -236,9 +237,10 @@ def _first_position(node) -> tuple[int, int]:
     return 0, 0
 
 
-def _statement(node: Tree, path: str) -> Statement:
+def _statement(node: Any, path: str) -> Statement:
     kind = node.data
-    children = [child for child in node.children]
+    children: list[Any] = [child for child in node.children]
+    values: tuple
     line, column = _first_position(node)
     if kind in ("grammar", "include"):
         values = (str(children[0]),)

@@ -90,6 +90,7 @@ class Category:
     """Base of :class:`Atom` and :class:`Functor`."""
 
     __slots__ = ()
+    feature: str | None
 
     @staticmethod
     def parse(text: str) -> Category:

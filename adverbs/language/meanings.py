@@ -199,7 +199,7 @@ class Previous:
             return self.fallback
         if self.comparative:
             return LastStep(previous, self.comparative, Fraction(1))
-        factor = Fraction(self.factor)
+        factor = Fraction(self.factor if self.factor is not None else 1)
         if factor == 1:
             # The last step itself, which a comparative compares with ("further that way").
             return LastStep(previous)

@@ -28,6 +28,7 @@ class Utterance(str):
     """
 
     previous: object
+    _reading: Reading | None = None
 
     def __new__(cls, text: str, previous=None):
         said = super().__new__(cls, text)
@@ -56,14 +57,15 @@ class Reading:
         self.shift = shift
         self.previous = previous
         self.used_context = used_context
-        self._raw = None
-        self._derivation = None
+        self._raw: tuple[Fraction, ...] | None = None
+        self._derivation: Derivation | None = None
 
     @property
     def raw(self) -> tuple[Fraction, ...]:
-        if self._raw is None:
-            self._raw = self.shift.raw
-        return self._raw
+        raw = self._raw
+        if raw is None:
+            raw = self._raw = self.shift.raw
+        return raw
 
     @property
     def normalized(self) -> tuple[Fraction, ...]:
@@ -94,9 +96,11 @@ class Reading:
 
     @property
     def derivation(self) -> Derivation:
-        if self._derivation is None:
-            self._derivation = self.grammar.derive(self.phrase, previous=self.previous)
-        return self._derivation
+        derivation = self._derivation
+        if derivation is None:
+            derivation = self.grammar.derive(self.phrase, previous=self.previous)
+            self._derivation = derivation
+        return derivation
 
     def to_json(self) -> dict:
         return {

@@ -107,9 +107,9 @@ def segmentation(words, items: dict, longest: int, grammar):
     first among equal cuts (a quantity counts as one); ``None`` if a word is left over."""
     numbers = quantities(words, grammar)
     n = len(words)
-    best = {n: (0, [])}
+    best: dict[int, tuple[int, list]] = {n: (0, [])}
     for start in range(n - 1, -1, -1):
-        options = [(best[start + 1][0] + 1, -(start + 1), None)]
+        options: list[tuple[int, float, object]] = [(best[start + 1][0] + 1, -(start + 1), None)]
         for stop in range(start + 1, min(n, start + longest) + 1):
             if words[start:stop] in items:
                 options.append((best[stop][0], -stop, items[words[start:stop]]))
@@ -125,7 +125,7 @@ def segmentation(words, items: dict, longest: int, grammar):
     return None if left else found
 
 
-def role(item, refused) -> str:
+def role(item, refused) -> object:
     if item == FILLER:
         return FILLER
     categories = [e.category for e in item]

@@ -252,10 +252,10 @@ class BallThrowLabeller:
     def measured(self, first: Sequence[float], second: Sequence[float]) -> str | None:
         """How ``second`` lies relative to ``first`` in seconds and metres (see the module
         docstring), or None with nothing to say."""
-        first = np.asarray(first, dtype=float)
-        seen = self.perceive(first, second)
-        levels = omit_one(algorithm1(first, seen), self.skip, self.rng)
-        delta = seen - first
+        start = np.asarray(first, dtype=float)
+        seen = self.perceive(start, second)
+        levels = omit_one(algorithm1(start, list(seen)), self.skip, self.rng)
+        delta = seen - start
         measures = dict(zip(self.grammar.axes, self.grammar.measures))
         parts, amounts = [], {}
         for index, (axis, said_level) in enumerate(zip(("speed", "height"), levels)):

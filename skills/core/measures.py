@@ -35,7 +35,7 @@ def axis_coordinates(task, grammar) -> tuple[tuple[int, float] | None, ...]:
             f"task {task.name!r} maps axes {unknown} onto its coordinates, but grammar "
             f"{grammar.name!r} has the axes {', '.join(grammar.axes)}"
         )
-    found = []
+    found: list[tuple[int, float] | None] = []
     for axis in grammar.axes:
         if axis not in declared:
             found.append(None)

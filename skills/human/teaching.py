@@ -114,7 +114,7 @@ class TeachingSession:
         self.search = make_search(
             update, grounding, grammar, space, self.tau, axis_coordinates(task, grammar)
         )
-        self.previous = None
+        self.previous: Any = None
         self.skill = task.make_skill()
         self.drawer = Pictures(
             task, self.out, enabled=pictures, stderr=stderr if stderr is not None else sys.stderr
