@@ -6,7 +6,9 @@ Two fixed sets of distinct phrases are drawn with a seeded generator
 ``classic``
     the set this benchmark has always used: commands of degree words, adverbs and coordinators
     drawn from the first, smaller lexicon (``benchmarks/classic/``, the core and Ball-Throw as
-    they were before the grammar grew), so figures compare across versions. The phrases are
+    they were before the grammar grew), so figures compare across versions. (Since a comma
+    restates, "lower, much lower" being 3 lower, the few phrases of the set that now cancel
+    out are left out, and the next ones drawn take their place.) The phrases are
     parsed with the shipped grammar of today, NLTK with that first lexicon.
 ``grown``
     the same shapes drawn from today's lexicon, with degree words after the direction ("higher
@@ -51,12 +53,13 @@ import platform
 import re
 import sys
 import time
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
 
 from adverbs import load_grammar
-from adverbs.testing import distinct_phrases, entry_text, lexicon_entries
+from adverbs.testing import Vocabulary, distinct_phrases, entry_text, lexicon_entries, sum_raw
 
 GOAL_RATIO = 30.0
 CLOCK = [time.perf_counter]
@@ -71,7 +74,7 @@ def nltk_category(category) -> str | None:
     text = str(category)
     if text in ("conj", "contrast"):
         return r"var\.,var/.,var"
-    if "contrast" in text or "frame" in text:
+    if "contrast" in text or "frame" in text or "repair" in text:
         return None
     return FEATURE.sub("", text)
 
@@ -114,8 +117,18 @@ def phrase_set(
         if grammar_name != "ball-throw":
             raise SystemExit("the classic set exists for ball-throw only")
         source = load_grammar(CLASSIC / "ball-throw.ccg")
-        drawn = distinct_phrases(source, count, rng, after=False, flips=False, **shape)
-        return drawn, [p.text for p in drawn], source
+        drawn = distinct_phrases(source, count + 100, rng, after=False, flips=False, **shape)
+        # Today a comma restates ("lower, much lower" is 3 lower): each phrase's vector is the
+        # one today's language gives, and the few that now cancel out are left out.
+        restating = Vocabulary.from_grammar(load_grammar(grammar_name)).restating
+        axes = len(source.axes)
+        kept = []
+        for phrase in drawn:
+            raw = sum_raw(phrase.conjuncts, axes, phrase.coordinators, restating)
+            if any(raw):
+                kept.append(replace(phrase, raw=raw))
+        kept = kept[:count]
+        return kept, [p.text for p in kept], source
     source = load_grammar(grammar_name)
     drawn = distinct_phrases(source, count, rng, after=True, flips=True, **shape)
     texts = []

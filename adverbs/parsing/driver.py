@@ -87,6 +87,11 @@ def working_meaning(meaning):
 
 def restating(left, right) -> bool:
     """Whether term ``right`` names an axis again in the direction term(s) ``left`` give it."""
+    named = {
+        axis for _, _, moved in ((left,) if left.__class__ is tuple else left) for axis, _ in moved
+    }
+    if not any(axis in named for axis, _ in right[2]):
+        return False  # the usual case: another axis
     signs = _signs(left)
     return any(signs.get(axis) == sign for axis, sign in _signs(right).items())
 
@@ -118,16 +123,21 @@ def total(value, axis_count: int) -> Shift | None:
 
 
 def _signs(value) -> dict[int, int]:
-    """The sign of a term or term list on each axis it moves."""
-    signs: dict[int, int] = {}
-    sums: dict[int, object] = {}
+    """The sign of a term or term list on each axis it moves (exact, in integers)."""
+    sums: dict[int, tuple[int, int]] = {}
     for num, den, amounts in (value,) if value.__class__ is tuple else value:
         for axis, amount in amounts:
-            sums[axis] = sums.get(axis, 0) + Fraction(num * amount, den)
-    for axis, amount in sums.items():
-        if amount:
-            signs[axis] = 1 if amount > 0 else -1
-    return signs
+            top = num * amount
+            if axis in sums:
+                above, below = sums[axis]
+                sums[axis] = (above * den + top * below, below * den)
+            else:
+                sums[axis] = (top, den)
+    return {
+        axis: (1 if top > 0 else -1) * (1 if below > 0 else -1)
+        for axis, (top, below) in sums.items()
+        if top
+    }
 
 
 def _restate(left, right):

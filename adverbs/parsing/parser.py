@@ -315,6 +315,8 @@ class Grammar:
         """The reading of ``text``, after the correction ``previous`` when one is given (a
         Reading or a phrase; see the module docstring); raises a
         :class:`~adverbs.errors.PhraseError` subclass."""
+        if previous is None and text.__class__ is str:  # no context: the hot path
+            return Reading(self, text, self._shift(text, None)[0])
         context, (shift, used) = self._contextual(
             text, previous, lambda shift: self._shift(text, shift)
         )
@@ -329,6 +331,8 @@ class Grammar:
 
     def embed(self, text: str, previous=None) -> np.ndarray:
         """The normalised vector of ``text`` (what groundings consume)."""
+        if previous is None and text.__class__ is str:
+            return vector_of(self._shift(text, None)[0])
         _, (shift, _) = self._contextual(text, previous, lambda s: self._shift(text, s))
         return vector_of(shift)
 

@@ -46,6 +46,9 @@ REPAIRING, NEGATING = "repairing", "negating"
 """Repair markers; a ``NEGATING`` one ("no") is also a refused word, kept at the start so that
 the parse refuses it there ("no higher" is negation)."""
 MARKERS = (REPAIRING, NEGATING)
+_AFTER_COMMA = (COMMA, COORDINATOR, CONTRASTING, REPAIRING, NEGATING)
+_AFTER_MARKER = (COMMA, REPAIRING, NEGATING)
+_OPENING = (FILLER, REPAIRING)
 NUMBER = re.compile(r"\d+")
 
 # A payload: (terminal id, value, kind, info, choose, values by terminal, role). An entry whose
@@ -154,14 +157,18 @@ def significant(roles: list[str]) -> list[int]:
     """The indices of the tokens left when fillers go (see the module docstring)."""
     start, stop = 0, len(roles)
     dropped = False
-    while start < stop and (
-        roles[start] in (FILLER, REPAIRING)
-        or (roles[start] == NEGATING and start + 1 < stop and roles[start + 1] == COMMA)
-    ):
-        while start < stop and (
-            roles[start] in (FILLER, REPAIRING)
-            or (roles[start] == NEGATING and start + 1 < stop and roles[start + 1] == COMMA)
-        ):
+
+    def opening(index: int) -> bool:
+        # Fillers and repair markers open a phrase; a bare "no" only with a comma after it.
+        role = roles[index]
+        return (
+            role is FILLER
+            or role is REPAIRING
+            or (role is NEGATING and index + 1 < stop and roles[index + 1] is COMMA)
+        )
+
+    while start < stop and opening(start):
+        while start < stop and opening(start):
             start, dropped = start + 1, True
         while start < stop and roles[start] in (COMMA, TRAILING):
             start += 1
@@ -177,15 +184,11 @@ def significant(roles: list[str]) -> list[int]:
         role = roles[index]
         if role == FILLER:
             continue
-        if (
-            kept
-            and roles[kept[-1]] == COMMA
-            and role in (COMMA, COORDINATOR, CONTRASTING, *MARKERS)
-        ):
+        if kept and roles[kept[-1]] == COMMA and role in _AFTER_COMMA:
             # Two commas, or a comma before "and", "not" or "no": the comma adds nothing.
             kept[-1] = index
             continue
-        if kept and roles[kept[-1]] in MARKERS and role in (COMMA, *MARKERS):
+        if kept and roles[kept[-1]] in MARKERS and role in _AFTER_MARKER:
             # "wait, no, down": one repair, the last marker; a comma after it adds nothing.
             if role != COMMA:
                 kept[-1] = index
