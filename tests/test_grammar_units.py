@@ -99,3 +99,10 @@ def test_the_shipped_ranges_are_the_tasks_ranges():
             assert measure is not None and where is not None, (name, axis)
             coordinate = task.task_space.names[where[0]]
             assert float(measure.maximum) == pytest.approx(spans[coordinate], abs=5e-3)
+
+
+@pytest.mark.parametrize("text, column", [("4 cm 5 cm left", 1), ("4 cm left by 3 cm", 11)])
+def test_a_direction_takes_one_quantity(text, column):
+    with pytest.raises(QuantityError) as caught:
+        load_grammar("fetch-slide").parse(text)
+    assert caught.value.column == column and "quantity already" in caught.value.message

@@ -140,6 +140,12 @@ class Measure:
                 QUANTITY,
             )
         axis = named[0]
+        if shift.amount(axis) is not None:
+            raise MeaningError(
+                f"{self.text!r}: this direction has a quantity already; give it one",
+                FUNCTOR,
+                QUANTITY,
+            )
         amounts = list(shift.amounts or (None,) * len(shift.numerators))
         amounts[axis] = self.amount_on(axis, 1 if shift.numerators[axis] > 0 else -1)
         return shift.with_amounts(amounts)
