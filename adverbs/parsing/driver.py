@@ -13,8 +13,9 @@ and forms the sum once, at the root (:func:`total`). This is the arithmetic of
 :mod:`adverbs.language.semantics` done with small integers; the tests compare the two on every
 reading.
 
-The rules of a conversation (repairs, negation, a comma after which a conjunct names an axis
-again) and the tokens whose meaning depends on more than the lexicon (quantities, references to
+A comma after which a conjunct names an axis again ("lower, much lower") keeps only that
+conjunct's terms on the axis. The other rules of a conversation (repairs, negation) and the
+tokens whose meaning depends on more than the lexicon (quantities, references to
 the last step) are not done here: the loop still checks their syntax, carrying a value of the
 right shape, and answers :data:`RICH`, and the parser computes their meaning through the
 derivation and :mod:`adverbs.language.semantics` (:meth:`adverbs.parsing.parser.Grammar.parse`).
@@ -85,15 +86,25 @@ def working_meaning(meaning):
     return None
 
 
-def restating(left, right) -> bool:
-    """Whether term ``right`` names an axis again in the direction term(s) ``left`` give it."""
-    named = {
-        axis for _, _, moved in ((left,) if left.__class__ is tuple else left) for axis, _ in moved
-    }
+def mended(left, right):
+    """Term(s) ``left`` joined by a restating coordinator to term ``right``: ``None`` when
+    ``right`` names no axis again in the direction ``left`` gives it (then they add); else the
+    term list in which ``right`` says the last word on those axes."""
+    terms = (left,) if left.__class__ is tuple else left
+    named = {axis for _, _, moved in terms for axis, _ in moved}
     if not any(axis in named for axis, _ in right[2]):
-        return False  # the usual case: another axis
+        return None  # the usual case: another axis
     signs = _signs(left)
-    return any(signs.get(axis) == sign for axis, sign in _signs(right).items())
+    again = {axis for axis, sign in _signs(right).items() if signs.get(axis) == sign}
+    if not again:
+        return None
+    kept = []
+    for num, den, moved in terms:
+        rest = tuple((axis, amount) for axis, amount in moved if axis not in again)
+        if rest:
+            kept.append((num, den, rest))
+    kept.append(right)
+    return kept
 
 
 def total(value, axis_count: int) -> Shift | None:
@@ -201,10 +212,12 @@ def drive(table, tokens):
             values[-1] = (scale[0] * num, scale[1] * den, amounts)
         elif op == OP_SUM:
             right = values.pop()
-            if values.pop() is RESTATE and not rich and restating(values[-1], right):
-                rich = True
+            joiner = values.pop()
             left = values[-1]
-            if left.__class__ is list:
+            again = mended(left, right) if joiner is RESTATE else None
+            if again is not None:
+                values[-1] = again  # "lower, much lower": the last word on the axis
+            elif left.__class__ is list:
                 left.append(right)
             else:
                 values[-1] = [left, right]
