@@ -64,6 +64,10 @@ from adverbs.errors import CategorySyntaxError
 
 FORWARD, BACKWARD = "/", "\\"
 CONJ_FEATURE = "conj"
+#: The features of an adverb category: ``(S\S)[p]`` a positive form ("high", read after "too"),
+#: ``[d]`` a description whose meaning is its fix ("short"), ``[m]`` a degree word after its
+#: direction ("higher a bit"), ``[n]`` a negated command ("not lower"), ``[c]`` a contrast that
+#: begins with one ("not lower but higher").
 POSITIVE, DESCRIPTION, MODIFIED, NEGATED, CONTRASTED = "p", "d", "m", "n", "c"
 DESCRIPTION_CONJ, MIXED = "dconj", "dmix"
 

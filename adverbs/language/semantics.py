@@ -85,6 +85,8 @@ class Shift:
 
     @staticmethod
     def from_fractions(values, amounts=None) -> Shift:
+        """The shift of these exact values, over their least common denominator (with these
+        amounts)."""
         values = [Fraction(value) for value in values]
         denominator = 1
         for value in values:
@@ -94,10 +96,12 @@ class Shift:
 
     @property
     def raw(self) -> tuple[Fraction, ...]:
+        """The displacement on each axis, as exact fractions."""
         return tuple(Fraction(n, self.denominator) for n in self.numerators)
 
     @property
     def is_zero(self) -> bool:
+        """Whether the shift moves along no axis."""
         return not any(self.numerators)
 
     @property

@@ -26,7 +26,9 @@ from adverbs.errors import EmptyPhraseError, PhraseTooLongError, UnexpectedWordE
 PIECES = re.compile(r"\d+|[^\W\d_]+|_+|[^\w\s]")
 """Runs of letters, runs of digits ("10cm" is "10" and "cm") and single other signs."""
 MAX_CHARACTERS = 10_000
+"""The longest phrase read, in characters."""
 MAX_TOKENS = 200
+"""The most pieces a phrase may have."""
 
 # Token kinds that are not lexicon entries.
 FILLER, FOREIGN, REFUSED, TRAILING, UNKNOWN = "filler", "foreign", "refused", "trailing", "unknown"

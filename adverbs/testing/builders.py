@@ -335,7 +335,8 @@ def build_description(
 
 
 def random_phrase(vocabulary: Vocabulary, rng, **options) -> GeneratedPhrase:
-    """One phrase drawn with a :class:`numpy.random.Generator` (same builder as :func:`phrases`)."""
+    """One phrase drawn with a :class:`numpy.random.Generator` (the builder of
+    :func:`adverbs.testing.phrases`)."""
     return build_phrase(
         vocabulary,
         lambda seq: seq[int(rng.integers(len(seq)))],

@@ -25,8 +25,8 @@ class ExperimentConfigError(SkillError, ValueError):
     """Settings that cannot be run together (the message says which)."""
 
 
-# Each method told phrases, by name, and the search it runs: an AdverbSearch update, the
-# posterior search, or the oracle (the floor, which knows the simulated person).
+#: Each method told phrases, by name, and the search it runs: an AdverbSearch update, the
+#: posterior search, or the oracle (the floor, which knows the simulated person).
 ADVERB_METHODS = {
     "asg": "asg",
     "asg-halving": "halving",
@@ -40,7 +40,9 @@ QUANTITY_METHODS = frozenset({"asg-quantities"})
 """Methods whose simulated person says quantities ("4 cm to the right") instead of degree
 words (the task's ``make_measuring_labeller``); the search steps by each amount."""
 REWARD_METHODS = ("pi2cma", "cmaes", "cem", "bo")
+"""The methods told costs, not phrases."""
 METHODS = tuple(ADVERB_METHODS) + REWARD_METHODS
+"""Every method, by name, in the order of the table."""
 DEFAULT_METHODS = tuple(m for m in METHODS if m not in QUANTITY_METHODS)
 """What an experiment runs when no methods are named (``--quantities`` adds the rest)."""
 # The spawn key of each method's random streams, fixed so that adding a method changes no
@@ -58,6 +60,7 @@ STREAMS = {
     "asg-quantities": 9,
 }
 DEFAULT_NOISE = (0.0, 0.1, 0.2, 0.3)
+"""The label noise levels an experiment runs unless told otherwise."""
 LABELS = {
     "asg": "ASG (paper's update)",
     "asg-halving": "ASG, halving on sign flips",
@@ -70,6 +73,7 @@ LABELS = {
     "cem": "CEM",
     "bo": "Bayesian optimisation",
 }
+"""Each method's name in the table and the plots."""
 
 
 @dataclass(frozen=True)
