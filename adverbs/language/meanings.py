@@ -12,14 +12,14 @@ one axis, a unit of that axis's kind, and at most the axis's range.
 :class:`~adverbs.language.semantics.Shift`, amounts included). A lexicon entry's meaning
 :class:`Previous` is resolved against it when the phrase is parsed:
 
-============================  ==========================================================
-``{previous Q}``              ``Q·P``: "once more" (1), "reverse that" (-1), "half way
-                              back" (-1/2), "too far" after a step (-1/2); degree words
-                              multiply as usual ("back a bit" = -1/2·P)
-``{previous more}``, ``less``  a :class:`LastStep`: "further that way" = 3/2·P
-(elided)                      a degree word with nothing to modify takes the last step:
-                              "a bit more", "less", "again" (see :class:`LastStep`)
-============================  ==========================================================
+- ``{previous Q}``: ``Q·P``: "reverse that" (-1), "half way back" (-1/2), "too far" after a
+  step (-1/2); degree words multiply as usual ("back a bit" = -1/2·P); ``{previous 1}`` ("once
+  more", "that way") is the step itself, a :class:`LastStep` a comparative compares with
+  ("further that way" = 3/2·P);
+- ``{previous more}``, ``{previous less}``: a :class:`LastStep` compared ("more of that" =
+  3/2·P);
+- the elided step: a degree word with nothing to modify takes the last step ("a bit more",
+  "less", "again"; :mod:`adverbs.parsing.ellipsis`).
 
 A step compares with the last one: ``LastStep(P, sign, size)`` is ``P·(1 + sign·size/2)``. A
 comparative sets the sign (+1 "more", -1 "less" and the other flips) and degree words the

@@ -8,7 +8,7 @@ Meanings (frozen values; the ``meaning`` of a lexicon entry is one of them):
     as integers over one common denominator, so that sums and products stay exact and cheap;
     :attr:`Shift.raw` gives them as ``fractions.Fraction``. A description ("too fast") denotes
     the displacement that fixes what it describes. A phrase that gives a quantity ("4 cm to the
-    right") also carries :attr:`Shift.amounts`: per axis, the measured change along the axis's
+    right") also carries the shift's ``amounts``: per axis, the measured change along the axis's
     positive direction in the axis's unit, ``None`` where the phrase gives none.
 :class:`Scale`  (``(S\S)/(S\S)`` and the other functors between adverb categories)
     A degree word, comparative or flip: a multiple of the identity ("a little" = 1/2, "much" =
@@ -50,6 +50,8 @@ SCALE_OF_MAXIMUM = 3
 BARE = 2
 """A bare adverb's size on the paper's scale ("higher" is 2, "a little higher" 1)."""
 
+#: The kinds of :class:`MeaningError`: parts at odds, a reference to the last step with none
+#: given, a quantity that does not fit its axis.
 CONTRADICTION, CONTEXT, QUANTITY = "contradiction", "context", "quantity"
 FUNCTOR = -1
 """The ``child`` of a :class:`MeaningError` raised by a functor about itself (the combinator
@@ -59,9 +61,8 @@ puts in its own index)."""
 class MeaningError(Exception):
     """Meanings that do not go together; ``child`` is the index of the child to blame.
 
-    ``kind`` says what went wrong: :data:`CONTRADICTION` (parts at odds), :data:`CONTEXT` (a
-    reference to the last step with none given) or :data:`QUANTITY` (a quantity that does not
-    fit its axis); ``column``, when set, is the exact column to point at.
+    ``kind`` says what went wrong: ``CONTRADICTION`` (parts at odds), ``CONTEXT`` (a reference to
+    the last step with none given) or ``QUANTITY`` (a quantity that does not fit its axis); ``column``, when set, is the exact column to point at.
     """
 
     def __init__(self, message: str, child: int, kind: str = CONTRADICTION, column=None):

@@ -12,7 +12,7 @@ about the target, :mod:`adverbs.skills.searchers.posterior`; ``update="asg"`` is
 records how the session ended.
 
 *A conversation.* Each phrase is said after the last one accepted
-(:class:`adverbs.Utterance`): "once more", "half way back", "a bit less" read against it, in
+(:class:`~adverbs.parsing.reading.Utterance`): "once more", "half way back", "a bit less" read against it, in
 the session as in the search; the transcript records it. A phrase that measures an axis ("4 cm
 to the right") steps by that amount along the coordinate the task maps the axis onto, with the
 paper's update and its variants (:mod:`adverbs.skills.searchers.adverb`).

@@ -33,7 +33,7 @@ amount, whatever the update, and the grounding steps the rest::
 
     δ_j = f_a · amount_a       for the coordinate j that axis a moves (f_a: its factor)
 
-A phrase said after another (an :class:`adverbs.Utterance`) is read in that context ("half way
+A phrase said after another (an :class:`~adverbs.parsing.reading.Utterance`) is read in that context ("half way
 back"), as every searcher reads it through ``grammar.parse``.
 """
 
