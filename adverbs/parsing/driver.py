@@ -11,7 +11,15 @@ Every adverb constituent the categories allow is a scaled lexical adverb, and ev
 
 and forms the sum once, at the root (:func:`total`). This is the arithmetic of
 :mod:`adverbs.language.semantics` done with small integers; the tests compare the two on every
-reading. The loop mirrors lark's ``ParserState.feed_token`` over the same table (see
+reading.
+
+A comma after which a conjunct names an axis again ("lower, much lower") keeps only that
+conjunct's terms on the axis. The other rules of a conversation (repairs, negation) and the
+tokens whose meaning depends on more than the lexicon (quantities, references to
+the last step) are not done here: the loop still checks their syntax, carrying a value of the
+right shape, and answers :data:`RICH`, and the parser computes their meaning through the
+derivation and :mod:`adverbs.language.semantics` (:meth:`adverbs.parsing.parser.Grammar.parse`).
+The loop mirrors lark's ``ParserState.feed_token`` over the same table (see
 :mod:`adverbs.parsing.table`), on integer ids instead of names and without building a tree.
 """
 
@@ -20,7 +28,8 @@ from __future__ import annotations
 from fractions import Fraction
 from math import gcd
 
-from adverbs.language.semantics import Restatement, Scale, Shift
+from adverbs.language.meanings import Previous
+from adverbs.language.semantics import Restatement, Scale, Shift, Word
 
 # What a reduction does to the values of its children (chosen per production by the table).
 OP_KEEP = 0  # a unit rule: the token's value is the category's value
@@ -33,6 +42,8 @@ OP_SCALE_SCALE_LEFT = 6  # degree word, post-modifier     =>  the degree word sc
 OP_RESTATE = 7  # description(s), conj, command  =>  a restatement
 OP_CONTRAST = 8  # command, "not", its opposite   =>  the command
 OP_SECOND = 9  # frame, description             =>  the description
+OP_RICH_FIRST = 10  # a rule of the conversation: the first child's value, and RICH at the end
+OP_RICH_LAST = 11  # the same with the last child's value
 OP_SELECT = 16  # OP_SELECT + k: the k-th of a token's values (one per category)
 
 Term = tuple[int, int, tuple[tuple[int, int], ...]]
@@ -42,6 +53,12 @@ Terms = Term | list[Term]
 
 FAILED = -1
 """The position :func:`drive` gives for meanings that do not go together ("higher, not left")."""
+RICH = -2
+"""The value :func:`drive` gives for a phrase whose meaning takes the derivation (see above)."""
+RESTATE = "restate"
+"""The value of a coordinator after which a conjunct may say the last word on an axis."""
+PLACEHOLDER = (1, 1, ())
+"""The value a reference to the last step carries through the loop (its meaning comes later)."""
 
 
 class Restated:
@@ -65,10 +82,37 @@ def working_meaning(meaning):
         )
     if isinstance(meaning, Scale):
         return (meaning.numerator, meaning.denominator)
+    if isinstance(meaning, Previous):
+        return PLACEHOLDER
+    if getattr(meaning, "is_measure", False):
+        return (1, 1)
+    if isinstance(meaning, Word) and meaning.restates:
+        return RESTATE
     return None
 
 
-def total(value: Terms | Restated | None, axis_count: int) -> Shift | None:
+def mended(left, right):
+    """Term(s) ``left`` joined by a restating coordinator to term ``right``: ``None`` when
+    ``right`` names no axis again in the direction ``left`` gives it (then they add); else the
+    term list in which ``right`` says the last word on those axes."""
+    terms = (left,) if left.__class__ is tuple else left
+    named = {axis for _, _, moved in terms for axis, _ in moved}
+    if not any(axis in named for axis, _ in right[2]):
+        return None  # the usual case: another axis
+    signs = _signs(left)
+    again = {axis for axis, sign in _signs(right).items() if signs.get(axis) == sign}
+    if not again:
+        return None
+    kept = []
+    for num, den, moved in terms:
+        rest = tuple((axis, amount) for axis, amount in moved if axis not in again)
+        if rest:
+            kept.append((num, den, rest))
+    kept.append(right)
+    return kept
+
+
+def total(value, axis_count: int) -> Shift | None:
     """The displacement of a driver value: a term, a list of terms, or ``None``."""
     if value is None:
         return None
@@ -95,17 +139,22 @@ def _sum(value: Terms, axis_count: int) -> Shift:
     return Shift(tuple(numerators), denominator)
 
 
-def _signs(value: Terms) -> dict[int, int]:
-    """The sign of a term or term list on each axis it moves."""
-    signs: dict[int, int] = {}
-    sums: dict[int, Fraction] = {}
-    for num, den, amounts in [value] if isinstance(value, tuple) else value:
+def _signs(value) -> dict[int, int]:
+    """The sign of a term or term list on each axis it moves (exact, in integers)."""
+    sums: dict[int, tuple[int, int]] = {}
+    for num, den, amounts in (value,) if value.__class__ is tuple else value:
         for axis, amount in amounts:
-            sums[axis] = sums.get(axis, 0) + Fraction(num * amount, den)
-    for axis, summed in sums.items():
-        if summed:
-            signs[axis] = 1 if summed > 0 else -1
-    return signs
+            top = num * amount
+            if axis in sums:
+                above, below = sums[axis]
+                sums[axis] = (above * den + top * below, below * den)
+            else:
+                sums[axis] = (top, den)
+    return {
+        axis: (1 if top > 0 else -1) * (1 if below > 0 else -1)
+        for axis, (top, below) in sums.items()
+        if top
+    }
 
 
 def _restate(left, right):
@@ -143,6 +192,7 @@ def drive(table, tokens):
     state = table.start_state
     states = [state]
     values = []
+    rich = False
     count = len(tokens)
     position = 0
     terminal = tokens[0][0] if count else end
@@ -168,9 +218,12 @@ def drive(table, tokens):
             values[-1] = (scale[0] * num, scale[1] * den, amounts)
         elif op == OP_SUM:
             right = values.pop()
-            values.pop()
+            joiner = values.pop()
             left = values[-1]
-            if left.__class__ is list:
+            again = mended(left, right) if joiner is RESTATE else None
+            if again is not None:
+                values[-1] = again  # "lower, much lower": the last word on the axis
+            elif left.__class__ is list:
                 left.append(right)
             else:
                 values[-1] = [left, right]
@@ -212,8 +265,17 @@ def drive(table, tokens):
         elif op == OP_CONTRAST:
             right = values.pop()
             values.pop()
-            if not _opposite(values[-1], right):
+            # "X, not D" (a degree word after the direction) is X.
+            if len(right) == 3 and not _opposite(values[-1], right):
                 return False, FAILED
+        elif op == OP_RICH_FIRST:
+            rich = True
+            del values[len(values) - sizes[rule] + 1 :]
+        elif op == OP_RICH_LAST:
+            rich = True
+            last = values.pop()
+            del values[len(values) - sizes[rule] + 2 :]
+            values[-1] = last
         # ... pop its children's states (the first child's slot is reused for the result) ...
         size = sizes[rule]
         if size > 1:
@@ -221,6 +283,6 @@ def drive(table, tokens):
         # ... and accept at the start rule, or go to the state the table gives for its origin.
         origin = origins[rule]
         if origin == start_origin:
-            return True, values[-1]
+            return True, RICH if rich else values[-1]
         state = goto_rows[states[-2]][origin]
         states[-1] = state

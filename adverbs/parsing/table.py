@@ -23,7 +23,7 @@ import re
 from dataclasses import dataclass
 from itertools import product
 
-from lark import Lark, Transformer
+from lark import Lark
 from lark import Token as LarkToken
 from lark.exceptions import GrammarError, UnexpectedInput, UnexpectedToken
 from lark.grammar import Rule
@@ -31,7 +31,7 @@ from lark.lexer import Lexer
 
 from adverbs.errors import GrammarFileError
 from adverbs.grammar.lexicon import is_scale_category
-from adverbs.language.categories import DESCRIBED_SKILL, ROOT, Atom, Category, S, is_adverb
+from adverbs.language.categories import DESCRIBED_SKILL, NEGATED, ROOT, Atom, Category, S, is_adverb
 from adverbs.language.combinators import (
     BACKWARD,
     COMBINATORS,
@@ -39,11 +39,13 @@ from adverbs.language.combinators import (
     COORDINATION,
     FORWARD,
     FRAMING,
+    NEGATED_CONTRAST,
+    NEGATION,
+    REPAIRING,
     Combinator,
 )
-from adverbs.language.derivation import Leaf, Step
-from adverbs.language.semantics import MeaningError
 from adverbs.parsing import driver
+from adverbs.parsing.derivations import DerivationBuilder
 from adverbs.parsing.tagging import Tagger
 
 END = "$END"
@@ -138,6 +140,8 @@ def _driver_op(production: Production, children: tuple) -> int:
     if combinator is BACKWARD:
         if children[0] == S:
             return driver.OP_ADD_TO_SKILL
+        if children[0].feature == NEGATED:
+            return driver.OP_RICH_FIRST
         return (
             driver.OP_SCALE_SCALE_LEFT if is_scale_category(children[0]) else driver.OP_SCALE_LEFT
         )
@@ -147,7 +151,11 @@ def _driver_op(production: Production, children: tuple) -> int:
         return driver.OP_CONTRAST
     if combinator is FRAMING:
         return driver.OP_SECOND
-    raise ValueError(f"no driver operation for {combinator}")
+    if combinator in (REPAIRING, NEGATED_CONTRAST):
+        return driver.OP_RICH_FIRST
+    if combinator is NEGATION:
+        return driver.OP_RICH_LAST
+    raise ValueError(f"no driver operation for {combinator.name}")
 
 
 class ParseTable:
@@ -297,16 +305,18 @@ class ParseTable:
             for index, t in enumerate(terminals)
         ]
 
-    def derive(self, tokens, terminals, phrase: str):
-        """The derivation tree of typed tokens with their terminal ids; a meaning that does not
-        hold raises :class:`~adverbs.language.semantics.MeaningError` with ``column`` set; ``None``
+    def derive(self, tokens, terminals, phrase: str, context=None):
+        """The derivation tree of typed tokens with their terminal ids, and whether it used the
+        ``context`` (the last step's displacement, or ``None``); a meaning that does not hold
+        raises :class:`~adverbs.language.semantics.MeaningError` with ``column`` set; ``None``
         when the terminals do not parse (a driver that stopped at a meaning that does not hold has
         not yet seen the rest of the phrase, which may not parse either)."""
         try:
             tree = self.lark.parse(self._lark_tokens(terminals))
         except UnexpectedInput:
             return None
-        return _Derivation(self, tokens).transform(tree)
+        builder = DerivationBuilder(self.productions, tokens, context)
+        return builder.transform(tree), builder.used
 
     def expected(self, terminals) -> tuple[int, list[int]]:
         """Where a terminal sequence stops parsing (its length for the end) and the terminal
@@ -351,41 +361,6 @@ class ParseTable:
             line,
             entries[-1].column if entries else 0,
         )
-
-
-class _Derivation(Transformer):
-    """Builds a derivation from lark's tree: a leaf per token, a step per combinator."""
-
-    def __init__(self, table: ParseTable, tokens):
-        super().__init__(visit_tokens=True)
-        self.table, self.tokens = table, tokens
-
-    def __default_token__(self, token):
-        return token.start_pos
-
-    def __default__(self, data, children, meta):
-        if data == "start":
-            return children[0]
-        production = self.table.productions[int(data[1:])]
-        combinator = production.combinator
-        if combinator is None:
-            token = self.tokens[children[0]]
-            entry = next(e for e in token.entries if e.category == production.category)
-            return Leaf(token.text, token.column, entry.category, entry.meaning)
-        try:
-            meaning = combinator.meaning(
-                tuple(child.meaning for child in children), production.category
-            )
-        except MeaningError as error:
-            error.column = _first_column(children[error.child])
-            raise
-        return Step(combinator.symbol, production.category, meaning, tuple(children))
-
-
-def _first_column(node) -> int:
-    while not isinstance(node, Leaf):
-        node = node.children[0]
-    return node.column
 
 
 __all__ = ["ParseTable", "closure", "combinations", "symbol_name", "END"]

@@ -23,8 +23,8 @@ import re
 
 from adverbs.errors import EmptyPhraseError, PhraseTooLongError, UnexpectedWordError
 
-PIECES = re.compile(r"\w+|[^\w\s]")
-"""The pieces of a text: runs of word characters, and each other non-space character."""
+PIECES = re.compile(r"\d+|[^\W\d_]+|_+|[^\w\s]")
+"""Runs of letters, runs of digits ("10cm" is "10" and "cm") and single other signs."""
 MAX_CHARACTERS = 10_000
 """The longest phrase read, in characters."""
 MAX_TOKENS = 200
@@ -33,6 +33,9 @@ MAX_TOKENS = 200
 # Token kinds that are not lexicon entries.
 FILLER, FOREIGN, REFUSED, TRAILING, UNKNOWN = "filler", "foreign", "refused", "trailing", "unknown"
 ENTRY = "entry"
+RICH = "rich"
+"""The payload kind of an entry whose meaning the parser computes through the derivation (a
+quantity, a reference to the last step, a repair marker); its token's kind is ``ENTRY``."""
 # What a token is to the filler rules.
 COMMA, COORDINATOR, CONTRASTING, VERB, OTHER = (
     "comma",
@@ -41,6 +44,13 @@ COMMA, COORDINATOR, CONTRASTING, VERB, OTHER = (
     "verb",
     "other",
 )
+REPAIRING, NEGATING = "repairing", "negating"
+"""Repair markers; a ``NEGATING`` one ("no") is also a refused word, kept at the start so that
+the parse refuses it there ("no higher" is negation)."""
+MARKERS = (REPAIRING, NEGATING)
+_AFTER_COMMA = (COMMA, COORDINATOR, CONTRASTING, REPAIRING, NEGATING)
+_AFTER_MARKER = (COMMA, REPAIRING, NEGATING)
+_OPENING = (FILLER, REPAIRING)
 NUMBER = re.compile(r"\d+")
 
 # A payload: (terminal id, value, kind, info, choose, values by terminal, role). An entry whose
@@ -150,8 +160,18 @@ def significant(roles: list[str]) -> list[int]:
     """The indices of the tokens left when fillers go (see the module docstring)."""
     start, stop = 0, len(roles)
     dropped = False
-    while start < stop and roles[start] == FILLER:
-        while start < stop and roles[start] == FILLER:
+
+    def opening(index: int) -> bool:
+        # Fillers and repair markers open a phrase; a bare "no" only with a comma after it.
+        role = roles[index]
+        return (
+            role is FILLER
+            or role is REPAIRING
+            or (role is NEGATING and index + 1 < stop and roles[index + 1] is COMMA)
+        )
+
+    while start < stop and opening(start):
+        while start < stop and opening(start):
             start, dropped = start + 1, True
         while start < stop and roles[start] in (COMMA, TRAILING):
             start += 1
@@ -167,9 +187,14 @@ def significant(roles: list[str]) -> list[int]:
         role = roles[index]
         if role == FILLER:
             continue
-        if kept and roles[kept[-1]] == COMMA and role in (COMMA, COORDINATOR, CONTRASTING):
-            # Two commas, or a comma before "and" or "not": the comma adds nothing.
+        if kept and roles[kept[-1]] == COMMA and role in _AFTER_COMMA:
+            # Two commas, or a comma before "and", "not" or "no": the comma adds nothing.
             kept[-1] = index
+            continue
+        if kept and roles[kept[-1]] in MARKERS and role in _AFTER_MARKER:
+            # "wait, no, down": one repair, the last marker; a comma after it adds nothing.
+            if role != COMMA:
+                kept[-1] = index
             continue
         if kept and role == VERB and roles[kept[-1]] in (COMMA, COORDINATOR):
             # "higher and throw it harder": the skill named again after a coordinator.
@@ -204,8 +229,9 @@ class Tokenizer:
         The terminal id of the end of the phrase.
     """
 
-    def __init__(self, lexicon, classes: dict, payload_of, end: int):
+    def __init__(self, lexicon, classes: dict, payload_of, end: int, quantities=None):
         self.name, self.axes, self.verbs = lexicon.name, lexicon.axes, lexicon.verbs
+        self.quantities = quantities
         self.end = end
         self.trie: dict = {}
         self.refused = dict(lexicon.refused)
@@ -279,10 +305,42 @@ class Tokenizer:
         payloads = [payloads[i] for i in significant([p[6] for p in payloads])]
         return tag(payloads, self.end) if payloads else None
 
+    def _longest(self, lowered, index: int) -> int:
+        """The end of the longest entry, filler or other known word at piece ``index``."""
+        ends: list[int] = []
+        found = segment(self.trie, lowered[index : index + 16], ends)
+        return index + ends[0] if found and found[0] is not None else index
+
     def tokenize(self, text: str) -> list[Token]:
-        """Typed tokens by longest match, with 1-based columns (fillers included)."""
+        """Typed tokens by longest match, with 1-based columns (fillers included); a quantity
+        ("4 cm") is one token (:mod:`adverbs.parsing.quantities`)."""
         pieces = [(match.group(), match.start(), match.end()) for match in PIECES.finditer(text)]
         lowered = [piece.lower() for piece, _, _ in pieces]
+        spans = (
+            self.quantities.spans(lowered, lambda i: self._longest(lowered, i))
+            if self.quantities and any(p in self.quantities.unit_words for p in lowered)
+            else []
+        )
+        tokens: list[Token] = []
+        position = 0
+        for quantity in [*spans, None]:
+            stop = quantity.start if quantity is not None else len(pieces)
+            tokens.extend(self._tokens(text, pieces[position:stop], lowered[position:stop]))
+            if quantity is not None:
+                payload = self.quantities.payload(quantity, text, pieces)
+                start, end = pieces[quantity.start][1], pieces[quantity.end - 1][2]
+                if payload is None:
+                    tokens.append(Token(text[start:end], start + 1, UNKNOWN))
+                else:
+                    tokens.append(
+                        Token(text[start:end], start + 1, ENTRY, payload[3], payload=payload)
+                    )
+                position = quantity.end
+        return tokens
+
+    def _tokens(self, text: str, pieces, lowered) -> list[Token]:
+        if not pieces:
+            return []
         ends: list[int] = []
         payloads = segment(self.trie, lowered, ends)
         if None in payloads:
@@ -294,7 +352,7 @@ class Tokenizer:
             if found is None:
                 kind = TRAILING if pieces[position][0].lower() in self.trailing_marks else UNKNOWN
                 tokens.append(Token(piece_text, start_offset + 1, kind))
-            elif found[2] == ENTRY:
+            elif found[2] == ENTRY or found[2] == RICH:
                 tokens.append(Token(piece_text, start_offset + 1, ENTRY, found[3], payload=found))
             else:
                 tokens.append(
@@ -319,7 +377,9 @@ class Tokenizer:
         roles = [token.role if token.kind != TRAILING else TRAILING for token in tokens[:end]]
         kept = [tokens[i] for i in significant(roles)]
         if not kept:
-            fillers = [t.text for t in tokens[:end] if t.kind == FILLER]
+            fillers = [
+                t.text for t in tokens[:end] if t.kind == FILLER or t.role in (REPAIRING, NEGATING)
+            ]
             if fillers:
                 raise EmptyPhraseError(
                     "the phrase holds only words that add nothing "

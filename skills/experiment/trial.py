@@ -25,6 +25,7 @@ from adverbs.skills.experiment.config import (
     ADVERB_METHODS,
     FLOOR,
     METHODS,
+    QUANTITY_METHODS,
     REWARD_METHODS,
     STREAMS,
     ExperimentConfig,
@@ -274,7 +275,10 @@ class _Shared:
         for name in names:
             with self.clock.part(name):
                 stream = STREAMS[name]
-                labeller = task.make_labeller(
+                person = (
+                    task.make_measuring_labeller if name in QUANTITY_METHODS else task.make_labeller
+                )
+                labeller = person(
                     level, np.random.default_rng(_child(trial_seq, 2, level_key, 1 + stream))
                 )
                 own = np.random.default_rng(_child(trial_seq, 3, level_key, stream))
