@@ -262,7 +262,7 @@ def report_to_json(report: Report) -> dict:
             if line.expected == REFUSED:
                 item["expected"] = REFUSED
             else:
-                raw, amounts = line.expected
+                raw, amounts = tuple(line.expected)
                 item["expected"] = [json_number(v) for v in raw]
                 item["expected_amounts"] = [None if a is None else json_number(a) for a in amounts]
         if line.error is not None:

@@ -179,7 +179,7 @@ def format_vector_table(grammar, reading) -> str:
         shown = (
             exact if Fraction(normalized).denominator == 1 else f"{exact} = {float(normalized):.3f}"
         )
-        row = (axis, fraction_text(raw), shown)
+        row: tuple[str, ...] = (axis, fraction_text(raw), shown)
         if measured:
             row += ("" if amount is None else f"{float(amount):+.6g} {unit or ''}".rstrip(),)
         rows.append(row)

@@ -62,7 +62,8 @@ class MeaningError(Exception):
     """Meanings that do not go together; ``child`` is the index of the child to blame.
 
     ``kind`` says what went wrong: ``CONTRADICTION`` (parts at odds), ``CONTEXT`` (a reference to
-    the last step with none given) or ``QUANTITY`` (a quantity that does not fit its axis); ``column``, when set, is the exact column to point at.
+    the last step with none given) or ``QUANTITY`` (a quantity that does not fit its axis);
+    ``column``, when set, is the exact column to point at.
     """
 
     def __init__(self, message: str, child: int, kind: str = CONTRADICTION, column=None):

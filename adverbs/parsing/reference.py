@@ -86,7 +86,8 @@ class _Reference:
     def tagged(self, items, context):
         """Each item's signs after the rule for words with several categories, references to
         the last step resolved (``None`` for one that has none to refer to)."""
-        signs, following = [None] * len(items), None
+        signs: list[set | None] = [None] * len(items)
+        following: set | None = None
         for index in range(len(items) - 1, -1, -1):
             entries = items[index]
             right = [
@@ -114,7 +115,7 @@ class _Reference:
                         return None
                 cell.add((e.category, meaning))
             signs[index] = cell
-            following = {category for category, _ in signs[index]}
+            following = {category for category, _ in cell}
         return signs
 
     def chart(self, signs) -> set:

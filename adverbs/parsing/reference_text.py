@@ -118,9 +118,9 @@ def segmentation(words, items: dict, longest: int, grammar):
             entry_stop = max((-o[1] for o in options[1:]), default=start)
             if stop >= entry_stop:
                 options = [(best[stop][0], -stop - 0.5, item)]
-        left, stop, item = min(options, key=lambda option: option[:2])
-        stop = int(-stop)
-        best[start] = (left, [item] + best[stop][1])
+        left, rank, chosen = min(options, key=lambda option: option[:2])
+        stop = int(-rank)
+        best[start] = (left, [chosen] + best[stop][1])
     left, found = best[0]
     return None if left else found
 
@@ -195,7 +195,8 @@ def with_elided_step(items, roles):
     or ``None`` when there is no such place."""
     step = Item(_Synthetic(("(the last step)",), c, ELIDED) for c in STEP_CATEGORIES)
     joiners = (",", CONJ, CONTRAST, "repair", "no")
-    out, placed = [], False
+    out: list = []
+    placed = False
     for index, item in enumerate(items):
         before = out[-1] if out else None
         functors = all(isinstance(e.category, Functor) for e in item)

@@ -155,7 +155,7 @@ def _driver_op(production: Production, children: tuple) -> int:
         return driver.OP_RICH_FIRST
     if combinator is NEGATION:
         return driver.OP_RICH_LAST
-    raise ValueError(f"no driver operation for {combinator.name}")
+    raise ValueError(f"no driver operation for {combinator}")
 
 
 class ParseTable:

@@ -251,7 +251,7 @@ class BallThrowLabeller:
         levels = self.levels(first, second)
         return checked(self.grammar, self.words(levels), self.raw(levels))
 
-    def measured(self, first: Sequence[float], second: Sequence[float]) -> str | None:
+    def measured(self, first: ArrayLike, second: ArrayLike) -> str | None:
         """How ``second`` lies relative to ``first`` in seconds and metres (see the module
         docstring), or None with nothing to say."""
         start = np.asarray(first, dtype=float)

@@ -17,8 +17,8 @@ Episodes are counted two ways:
     same τ runs again and the silent turn counts); for a reward-based search ``K × updates``
     until its *mean* is judged converged.
 
-Each phrase a phrase searcher is told is an :class:`~adverbs.parsing.reading.Utterance` that carries the last
-correction said before it, so "once more" or "half way back" reads against it in whatever
+Each phrase a phrase searcher is told is an :class:`~adverbs.parsing.reading.Utterance` that carries
+the last correction said before it, so "once more" or "half way back" reads against it in whatever
 searcher parses it.
 
 A search that exhausts its budget is not converged; its counts are then the budget it used

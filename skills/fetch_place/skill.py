@@ -29,8 +29,6 @@ the far top corners of the region, at the edge of the arm's reach.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
-
 import numpy as np
 from numpy.typing import ArrayLike
 
@@ -116,16 +114,16 @@ class FetchPlaceSkill:
         place = np.asarray(tau, dtype=float)
         return self.env.run(place, PlaceController(place), start=self.grasp())
 
-    def execute(self, tau: Sequence[float]) -> Outcome:
+    def execute(self, tau: ArrayLike) -> Outcome:
         """Place the block at ``tau``; the result is where the block is at the episode's end."""
-        tau = self.task_space.check(tau)
-        episode = self.run(tau)
+        checked = self.task_space.check(tau)
+        episode = self.run(checked)
         block = episode.final_block.copy()
         return Outcome(
-            tau=tau,
+            tau=checked,
             result=block,
             info={
-                "distance": float(np.linalg.norm(block - tau)),
+                "distance": float(np.linalg.norm(block - checked)),
                 "held": bool(np.linalg.norm(block - episode.gripper[-1]) < 0.03),
                 "trajectory": {"block": episode.block, "gripper": episode.gripper},
             },

@@ -171,7 +171,7 @@ def draw_scene(ax, view: str, title: str | None = None) -> None:
     start = to_view(view, (*BLOCK_START, RESTING_Z))
     ax.add_patch(
         Rectangle(
-            start - BLOCK_HALF,
+            _corner(start),
             2 * BLOCK_HALF,
             2 * BLOCK_HALF,
             facecolor="none",
@@ -207,7 +207,7 @@ def draw_block(ax, view: str, xyz, alpha: float = 1.0, label: str | None = None)
     centre, moved = _on_view(view, to_view(view, xyz))
     ax.add_patch(
         Rectangle(
-            centre - BLOCK_HALF,
+            _corner(centre),
             2 * BLOCK_HALF,
             2 * BLOCK_HALF,
             facecolor=BLOCK_COLOUR,
@@ -325,3 +325,8 @@ def add_legend(fig, kinds: Sequence[str], columns: int = 3) -> None:
         fontsize=10,
         frameon=False,
     )
+
+
+def _corner(centre: np.ndarray) -> tuple[float, float]:
+    """The lower left corner of the block's square drawn around ``centre``."""
+    return float(centre[0] - BLOCK_HALF), float(centre[1] - BLOCK_HALF)

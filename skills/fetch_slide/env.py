@@ -194,5 +194,5 @@ class FetchSlide:
 def process_env(puck_start: tuple[float, float] = PUCK_START) -> FetchSlide:
     """The one :class:`FetchSlide` of this process and thread (built on first use): a Dask
     worker may run several searches in threads, and two must never step one simulator."""
-    start = tuple(float(v) for v in puck_start)
+    start = (float(puck_start[0]), float(puck_start[1]))
     return one_per_thread(lambda: FetchSlide(puck_start=start), *start)

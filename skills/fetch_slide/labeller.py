@@ -234,7 +234,7 @@ class CrowdWorker:
         levels = self.levels(first, second)
         return checked(self.grammar, self.words(levels), self.raw(levels))
 
-    def measured(self, first: Sequence[float], second: Sequence[float]) -> str | None:
+    def measured(self, first: ArrayLike, second: ArrayLike) -> str | None:
         """How far the puck at ``second`` lies from the puck at ``first``, in centimetres (see
         the module docstring), or None with nothing to say."""
         seen = self.perceive(first, second)

@@ -12,10 +12,10 @@ about the target, :mod:`adverbs.skills.searchers.posterior`; ``update="asg"`` is
 records how the session ended.
 
 *A conversation.* Each phrase is said after the last one accepted
-(:class:`~adverbs.parsing.reading.Utterance`): "once more", "half way back", "a bit less" read against it, in
-the session as in the search; the transcript records it. A phrase that measures an axis ("4 cm
-to the right") steps by that amount along the coordinate the task maps the axis onto, with the
-paper's update and its variants (:mod:`adverbs.skills.searchers.adverb`).
+(:class:`~adverbs.parsing.reading.Utterance`): "once more", "half way back", "a bit less" read
+against it, in the session as in the search; the transcript records it. A phrase that measures an
+axis ("4 cm to the right") steps by that amount along the coordinate the task maps the axis onto,
+with the paper's update and its variants (:mod:`adverbs.skills.searchers.adverb`).
 
 *Continuing.* When the folder holds a session this one may continue
 (:meth:`adverbs.skills.human.transcript.Transcript.open`), the accepted phrases are told to the

@@ -33,8 +33,8 @@ amount, whatever the update, and the grounding steps the rest::
 
     δ_j = f_a · amount_a       for the coordinate j that axis a moves (f_a: its factor)
 
-A phrase said after another (an :class:`~adverbs.parsing.reading.Utterance`) is read in that context ("half way
-back"), as every searcher reads it through ``grammar.parse``.
+A phrase said after another (an :class:`~adverbs.parsing.reading.Utterance`) is read in that context
+("half way back"), as every searcher reads it through ``grammar.parse``.
 """
 
 from __future__ import annotations

@@ -14,9 +14,12 @@ One sample per ask: the search loop's ``K × updates`` is then the number of rew
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 from bayes_opt import BayesianOptimization, acquisition
-from numpy.typing import ArrayLike
+from bayes_opt.target_space import TargetSpace
+from numpy.typing import ArrayLike, NDArray
 
 __all__ = ["BayesOpt"]
 
@@ -149,12 +152,20 @@ class _ExpectedImprovement(acquisition.ExpectedImprovement):
         super().__init__(xi=xi)
         self.random_points, self.starts = int(random_points), int(starts)
 
-    def suggest(self, gp, target_space, n_random=10_000, n_smart=10, fit_gp=True, **rest):
+    def suggest(
+        self,
+        gp: Any,
+        target_space: TargetSpace,
+        n_random: int = 10_000,
+        n_smart: int = 10,
+        fit_gp: bool = True,
+        random_state: int | np.random.RandomState | None = None,
+    ) -> NDArray[np.floating]:
         return super().suggest(
             gp,
             target_space,
             n_random=self.random_points,
             n_smart=self.starts,
             fit_gp=fit_gp,
-            **rest,
+            random_state=random_state,
         )

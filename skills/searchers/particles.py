@@ -115,7 +115,7 @@ class AxisTables:
     def lookup(self, table: np.ndarray, points: np.ndarray) -> np.ndarray:
         """``Σ_a table_a(w_a · c)`` at unit-box ``points`` (linear interpolation); a stack of
         tables (shape ``(k, axes, points)``) gives one sum per table, shape ``(k, m)``."""
-        stacked = table.reshape((-1,) + table.shape[-2:])
+        stacked = table.reshape((-1, *table.shape[-2:]))
         k, axes, size = stacked.shape
         position = (points @ self.directions.T - self.low) / self.step
         index = np.clip(position.astype(int), 0, size - 2)
