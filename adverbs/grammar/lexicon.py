@@ -243,13 +243,14 @@ def assemble(paths, foreign_paths=()) -> Lexicon:
     units = unit_table(statements, axes, set(by_words) | set(fillers))
     for words in units.words:
         refused.pop(words, None)
-    # A word this grammar refuses keeps its own reason, even when another skill has it.
+    # A word this grammar refuses keeps its own reason, even when another skill has it or a
+    # phrase of another skill begins with it ("above" refused here, "above the target" elsewhere).
     foreign = {
         words: owner
         for words, owner in foreign_words(
             foreign_paths, set(by_words) | set(fillers) | set(units.words)
         ).items()
-        if words not in refused
+        if not any(words[:n] in refused for n in range(1, len(words) + 1))
     }
     return Lexicon(
         name=name,

@@ -162,4 +162,5 @@ def make_task() -> Task:
         exploration=(0.25, 0.2, 0.5),
         error_label="distance to the target (m)",
         renderer=FetchPlaceRenderer,
+        axis_coordinates={"height": ("z", 1.0), "side": ("y", -1.0), "reach": ("x", 1.0)},
     )
