@@ -43,7 +43,7 @@ from numpy.typing import ArrayLike
 
 from adverbs.skills.core.protocols import TaskSpace
 from adverbs.skills.searchers.beliefs import choose_belief, make_belief
-from adverbs.skills.searchers.grid import GridBelief, default_points_per_axis
+from adverbs.skills.searchers.grid import MAX_CELLS, GridBelief, default_points_per_axis
 from adverbs.skills.searchers.levels import phrase_levels
 from adverbs.skills.searchers.person import PersonEvidence, PersonLevels, axis_dependence
 from adverbs.skills.searchers.told_phrases import PhraseSearch
@@ -64,6 +64,11 @@ SLOW_PARTICLES = 200
 
 NOISY_PARTICLES = 1000
 """Particles of the oracle's particle belief for a noisy person."""
+
+NOISY_GRID_DRAWS = 400_000
+"""Draws of a noisy person per phrase at most on the grid (copies × cells): a noisy person's
+likelihood is smooth, so a grid of 6,250 cells at 64 copies (79 points per axis at two
+coordinates) holds it as well as one of 25,000 cells, at a quarter of the cost."""
 
 PARTICLE_COPIES = 16
 """Copies of a noisy person per particle at most: every move asks them at every particle
@@ -90,8 +95,9 @@ class OracleSearch(PhraseSearch):
     rng : numpy.random.Generator
         The source of the copies' noise.
     points_per_axis : int, optional
-        The grid's resolution (default: at most 25,000 cells, or :data:`SLOW_CALLS` labeller
-        calls per phrase for a labeller without ``sample_levels``).
+        The grid's resolution (default: at most 25,000 cells, :data:`NOISY_GRID_DRAWS` draws
+        of a noisy person per phrase, or :data:`SLOW_CALLS` labeller calls per phrase for a
+        labeller without ``sample_levels``).
     belief : {"auto", "grid", "factored", "particles"}
         The belief over targets (see the module docstring; ``"auto"`` keeps the grid at two
         coordinates or fewer).
@@ -132,6 +138,10 @@ class OracleSearch(PhraseSearch):
             self.copies = min(self.copies, SLOW_COPIES)
             if points_per_axis is None:
                 points_per_axis = default_points_per_axis(space.dim, SLOW_CALLS // self.copies)
+        elif points_per_axis is None and self.copies > 1:
+            points_per_axis = default_points_per_axis(
+                space.dim, min(MAX_CELLS, NOISY_GRID_DRAWS // self.copies)
+            )
         self.labellers = [first] + (
             [] if self._vectorised else [make_labeller(self.rng) for _ in range(self.copies - 1)]
         )
