@@ -21,7 +21,7 @@ from dataclasses import dataclass
 from adverbs.language.categories import Category
 from adverbs.language.combinators import COMBINATORS
 from adverbs.language.meanings import LastStep, Measure, Negated, Previous
-from adverbs.language.semantics import Restatement, Scale, Shift, Skill
+from adverbs.language.semantics import Repaired, Restatement, Scale, Shift, Skill
 
 RULE_NAMES = {combinator.symbol: combinator.name for combinator in COMBINATORS}
 
@@ -64,7 +64,7 @@ def describe_meaning(meaning, axes, poles, measures=None) -> str:
         return "not " + describe_meaning(meaning.shift, axes, poles, measures)
     if isinstance(meaning, Previous):
         return "the last step"
-    if isinstance(meaning, Restatement):
+    if isinstance(meaning, (Restatement, Repaired)):
         return describe_meaning(meaning.shift, axes, poles, measures)
     return "and" if getattr(meaning, "word", "and") == "and" else "—"
 

@@ -46,6 +46,7 @@ from adverbs.language.semantics import (
     FUNCTOR,
     QUANTITY,
     MeaningError,
+    Repaired,
     Scale,
     Shift,
     Skill,
@@ -291,9 +292,8 @@ def repair(left, marker, right):
     if _degree_of(right):
         if before.is_zero:
             raise MeaningError("there is no direction before the repair to give a degree", 2)
-        repaired = _redegreed(before, right)
-        mended = before.replaced_on(repaired, before.named)
+        after = _redegreed(before, right)
     else:
         after = as_shift(right)
-        mended = before.replaced_on(after, after.named)
-    return Skill(skill.verb, mended) if skill is not None else mended
+    repaired = Repaired(before, after)
+    return Skill(skill.verb, repaired.shift) if skill is not None else repaired

@@ -262,6 +262,24 @@ class Restatement:
         return self.described.replaced_on(self.commanded, named)
 
 
+@dataclass(frozen=True, slots=True)
+class Repaired:
+    """A repaired phrase: ``before`` with ``after`` on the axes ``after`` names. What is
+    coordinated after the repair joins ``after``: the repair marker's scope runs to the end of
+    the phrase ("up and right, I mean up and left" repairs with "up and left"), though the
+    derivation attaches each later conjunct by itself."""
+
+    before: Shift
+    after: Shift
+
+    @property
+    def shift(self) -> Shift:
+        return self.before.replaced_on(self.after, self.after.named)
+
+    def apply(self, skill: Skill) -> Skill:
+        return self.shift.apply(skill)
+
+
 def check_restatement(described: Shift, command: Shift) -> None:
     """A command after a description must not contradict it on an axis both name."""
     for d, c in zip(described.numerators, command.numerators):
@@ -315,6 +333,8 @@ def coordination(left, right, mixed: bool = False, restating: bool = False):
     """``<Φ>``: coordinated adverbs add their displacements; commands after descriptions
     (``mixed``) restate them; after a restating coordinator (a comma), a conjunct that names an
     axis again in the same direction says the last word on it ("lower, much lower")."""
+    if isinstance(left, Repaired) and not mixed:
+        return Repaired(left.before, coordination(left.after, right, False, restating))
     left, right = as_shift(left), as_shift(right)
     if not mixed:
         check_amounts(left, right, 2)
@@ -382,7 +402,7 @@ def root_shift(meaning) -> Shift | None:
     """The displacement a complete phrase denotes (``None`` for a bare verb)."""
     if isinstance(meaning, Skill):
         return meaning.shift
-    if isinstance(meaning, Restatement):
+    if isinstance(meaning, (Restatement, Repaired)):
         return meaning.shift
     return as_shift(meaning)
 

@@ -29,6 +29,7 @@ from adverbs.language.combinators import FORWARD as FORWARD_APPLICATION
 from adverbs.language.meanings import Previous, resolve
 from adverbs.parsing.reference_text import (
     FILLER,
+    TRAILING,
     canonical_words,
     segmentation,
     spaced_words,
@@ -52,6 +53,8 @@ class _Reference:
         self.items: dict[tuple[str, ...], object] = {w: tuple(e) for w, e in found.items()}
         for filler in getattr(grammar, "fillers", ()):
             self.items.setdefault(spaced_words(filler, self.trailing), FILLER)
+        for mark in self.trailing:
+            self.items.setdefault((mark,), TRAILING)
         refused = getattr(getattr(grammar, "_lexicon", None), "refused", ())
         self.refused = frozenset(spaced_words(" ".join(w), self.trailing) for w in refused)
         self.coordinable = tuple(_attribute(grammar, "coordinable"))
@@ -147,7 +150,7 @@ class _Reference:
         if not items:
             return []
         items, roles = without_fillers(items, self.refused)
-        if not items:
+        if not items or TRAILING in items:
             return []
         signs = self.tagged(items, context)
         found = self.chart(signs) if signs is not None else set()

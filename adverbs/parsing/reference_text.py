@@ -33,6 +33,9 @@ from adverbs.language.categories import (
 from adverbs.language.meanings import ELIDED, Measure
 
 FILLER = "filler"
+TRAILING = "trailing"
+"""The item of a punctuation mark inside a phrase: dropped after the fillers and repair markers
+that open it ("ok! a bit left"), and anywhere else no reading."""
 PRE = Category.parse(r"(S\S)/(S\S)")
 STEP_CATEGORIES = (Category.parse(r"S\S"), Category.parse(r"(S\S)[p]"))
 _SPLIT = re.compile(r"\d+|[^\W\d_]+|_+|[^\w\s]")
@@ -126,8 +129,8 @@ def segmentation(words, items: dict, longest: int, grammar):
 
 
 def role(item, refused) -> object:
-    if item == FILLER:
-        return FILLER
+    if item in (FILLER, TRAILING):
+        return item
     categories = [e.category for e in item]
     words = tuple(" ".join(item[0].words).replace(",", " , ").split())
     if len(words) == 1 and not words[0].isalnum() and CONJ in categories:
@@ -153,14 +156,14 @@ def without_fillers(items, refused):
     while start < stop and opening(start):
         while start < stop and opening(start):
             start, dropped = start + 1, True
-        while start < stop and roles[start] == ",":
+        while start < stop and roles[start] in (",", TRAILING):
             start += 1
     if dropped and start < stop and roles[start] == CONJ:
         start += 1
     while stop > start and roles[stop - 1] == FILLER:
         while stop > start and roles[stop - 1] == FILLER:
             stop -= 1
-        while stop > start and roles[stop - 1] == ",":
+        while stop > start and roles[stop - 1] in (",", TRAILING):
             stop -= 1
     kept: list[int] = []
     markers = ("repair", "no")

@@ -6,8 +6,8 @@ means, computed from the lexicon entries (their meanings, the units the grammar 
 from the parser:
 
 :func:`repairs`
-    ``(text, raw)``: "X, M, Y" for a command X, a repair marker M and a single command Y; on
-    the axes Y names Y's values, elsewhere X's.
+    ``(text, raw)``: "X, M, Y" for a command X, a repair marker M and a command or a
+    coordination of two Y; on the axes Y names Y's values, elsewhere X's.
 :func:`references`
     ``(previous, text, raw)``: a phrase that refers to the last step said after ``previous``
     ("once more", "half way back", "a bit less", ...), with the multiple of the previous raw
@@ -61,7 +61,8 @@ def _single(vocabulary: Vocabulary):
 
 
 def repairs(grammar):
-    """Repairs "X, M, Y" with the raw vector the repair law gives."""
+    """Repairs "X, M, Y" with the raw vector the repair law gives; ``Y`` may be a coordination,
+    which replaces what came before as a whole ("up and right, I mean up and left")."""
     vocabulary = Vocabulary.from_grammar(grammar)
     markers = list(vocabulary.repairs)
 
@@ -71,7 +72,7 @@ def repairs(grammar):
             vocabulary, *_drawn(draw), max_conjuncts=2, verbs=False, endings=False, flips=False
         )
         after = build_phrase(
-            vocabulary, *_drawn(draw), max_conjuncts=1, verbs=False, endings=False, flips=False
+            vocabulary, *_drawn(draw), max_conjuncts=2, verbs=False, endings=False, flips=False
         )
         marker = draw(st.sampled_from(markers))
         named = [i for i, v in enumerate(after.raw) if v]
