@@ -12,7 +12,7 @@ import pytest
 import adverbs
 from adverbs.errors import CategorySyntaxError
 from adverbs.grammar.files import parse_grammar_text
-from adverbs.language import categories, semantics
+from adverbs.language import categories, semantics, signs
 from adverbs.language.categories import CONJ, Atom, Category, Functor, S
 
 ADVERB = Category.parse(r"S\S")
@@ -106,19 +106,19 @@ def test_sign_combinators_compute_exact_meanings():
     little = (DEGREE, semantics.Scale(1, 2))
     much = (DEGREE, semantics.Scale(3, 2))
     conj = (CONJ, semantics.Coordinator())
-    one_higher = semantics.forward(little, higher)
-    three_left = semantics.forward(much, left)
+    one_higher = signs.forward(little, higher)
+    three_left = signs.forward(much, left)
     assert one_higher[0] == ADVERB and one_higher[1].raw == (1, 0)
-    both = semantics.coordinate(one_higher, conj, three_left, (ADVERB,))
+    both = signs.coordinate(one_higher, conj, three_left, (ADVERB,))
     assert str(both[0]) == r"(S\S)[conj]"
     assert both[1].raw == (Fraction(1), Fraction(-3))
     assert semantics.normalize(both[1].raw) == (Fraction(1, 3), Fraction(-1))
     verb = (S, semantics.Skill("hit"))
-    hit = semantics.backward(verb, both)
+    hit = signs.backward(verb, both)
     assert hit[0] == S and semantics.root_shift(hit[1]).raw == (1, -3)
-    assert semantics.forward(higher, little) is None
-    assert semantics.backward(higher, verb) is None
-    assert semantics.coordinate(higher, little, left, (ADVERB,)) is None
+    assert signs.forward(higher, little) is None
+    assert signs.backward(higher, verb) is None
+    assert signs.coordinate(higher, little, left, (ADVERB,)) is None
 
 
 def test_exact_arithmetic_over_mixed_denominators():

@@ -17,8 +17,9 @@ NOT_FOREIGN = {"scale", "comparative", "previous", "conj", "restate", "contrast"
 
 
 def foreign_words(paths, own) -> dict[tuple[str, ...], tuple[str, str]]:
-    """Adverbs and verbs of other skills: words -> (kind, skill name)."""
-    foreign: dict[tuple[str, ...], tuple[str, str]] = {}
+    """Adverbs and verbs of other skills: words -> (kind, skill names): "fetch-slide", or
+    "fetch-place and fetch-slide" for words of two."""
+    found: dict[tuple[str, ...], tuple[str, list[str]]] = {}
     for path in paths:
         try:
             statements, _ = read_statements([path])
@@ -38,8 +39,14 @@ def foreign_words(paths, own) -> dict[tuple[str, ...], tuple[str, str]]:
             for phrase in statement.values[0]:
                 words = _words_of(phrase)
                 if words and not _covered(words, own):
-                    foreign.setdefault(words, (kind, skill))
-    return foreign
+                    skills = found.setdefault(words, (kind, []))[1]
+                    if skill not in skills:
+                        skills.append(skill)
+    return {words: (kind, _joined(skills)) for words, (kind, skills) in found.items()}
+
+
+def _joined(names: list[str]) -> str:
+    return names[0] if len(names) == 1 else f"{', '.join(names[:-1])} and {names[-1]}"
 
 
 def _covered(words, own) -> bool:

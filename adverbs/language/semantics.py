@@ -44,8 +44,6 @@ from dataclasses import dataclass
 from fractions import Fraction
 from math import gcd
 
-from adverbs.language import categories
-
 SCALE_OF_MAXIMUM = 3
 BARE = 2
 """A bare adverb's size on the paper's scale ("higher" is 2, "a little higher" 1)."""
@@ -371,31 +369,6 @@ def contrast(left, right):
 def framing(frame, described):
     """``<F>``: a frame ("it was") adds nothing to what it introduces."""
     return as_shift(described)
-
-
-def forward(left, right):
-    """Forward application on signs ``(category, meaning)``."""
-    category = categories.forward(left[0], right[0])
-    return None if category is None else (category, forward_application(left[1], right[1]))
-
-
-def backward(left, right):
-    """Backward application on signs ``(category, meaning)``."""
-    category = categories.backward(left[0], right[0])
-    return None if category is None else (category, backward_application(left[1], right[1]))
-
-
-def coordinate(left, conj, right, coordinable):
-    """Coordination on signs: ``left`` and ``right`` joined by the coordinator sign ``conj``."""
-    if conj[0] != categories.CONJ:
-        return None
-    category = categories.coordinate(left[0], right[0], coordinable)
-    if category is None:
-        return None
-    restating = getattr(conj[1], "restates", False)
-    return category, coordination(
-        left[1], right[1], category.feature == categories.MIXED, restating
-    )
 
 
 def root_shift(meaning) -> Shift | None:

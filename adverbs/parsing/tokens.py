@@ -37,13 +37,8 @@ RICH = "rich"
 """The payload kind of an entry whose meaning the parser computes through the derivation (a
 quantity, a reference to the last step, a repair marker); its token's kind is ``ENTRY``."""
 # What a token is to the filler rules.
-COMMA, COORDINATOR, CONTRASTING, VERB, OTHER = (
-    "comma",
-    "coordinator",
-    "contrasting",
-    "verb",
-    "other",
-)
+COMMA, COORDINATOR, CONTRASTING, VERB = "comma", "coordinator", "contrasting", "verb"
+OTHER = "other"
 REPAIRING, NEGATING = "repairing", "negating"
 """Repair markers; a ``NEGATING`` one ("no") is also a refused word, kept at the start so that
 the parse refuses it there ("no higher" is negation)."""
@@ -64,13 +59,8 @@ class Token:
     __slots__ = ("text", "column", "entry", "entries", "kind", "detail", "payload")
 
     def __init__(self, text, column, kind, entries=(), detail=None, payload=None):
-        self.text, self.column, self.kind, self.detail, self.payload = (
-            text,
-            column,
-            kind,
-            detail,
-            payload,
-        )
+        self.text, self.column, self.kind = text, column, kind
+        self.detail, self.payload = detail, payload
         self.entries = tuple(entries)
         self.entry = self.entries[0] if self.entries else None
 

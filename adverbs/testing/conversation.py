@@ -21,7 +21,12 @@ from __future__ import annotations
 
 from fractions import Fraction
 
-from hypothesis import strategies as st
+try:
+    from hypothesis import strategies as st
+except ImportError as missing:  # strategies, every one: nothing here works without it
+    raise ImportError(
+        "adverbs.testing.conversation needs hypothesis (pip install 'adverbs[test]')"
+    ) from missing
 
 from adverbs.testing.builders import Vocabulary, build_phrase
 

@@ -149,14 +149,17 @@ def _dask_client(backend: Backend):
             client = distributed.Client(backend.scheduler, timeout="20s")
         else:
             # On this machine only; its dashboard on a free port (it shows the trials'
-            # progress to whoever opens client.dashboard_link).
+            # progress to whoever opens client.dashboard_link). The workers' own logs are
+            # silenced up to their errors: a trial's exception reaches us through its future,
+            # and on Ctrl-C a worker that outlives the scheduler by a heartbeat would print a
+            # traceback of the lost connection.
             cluster = distributed.LocalCluster(
                 n_workers=backend.jobs,
                 threads_per_worker=1,
                 processes=True,
                 host="127.0.0.1",
                 dashboard_address="127.0.0.1:0",
-                silence_logs=logging.ERROR,
+                silence_logs=logging.CRITICAL,
             )
             client = distributed.Client(cluster)
     except (OSError, TimeoutError) as error:
