@@ -99,3 +99,20 @@ def test_the_command_prints_the_table_and_writes_the_results_and_figures(small, 
     assert results["task"] == "fetch-place-small" and len(results["per_trial"]) == 1
     for name in ("error_curves.png", "search_from_above.png"):
         assert (out / name).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n", name
+
+
+def test_the_command_runs_a_worker_who_says_centimetres_with_quantities(small, tmp_path, cli):
+    from adverbs import load_grammar
+
+    grammar = load_grammar("fetch-place")
+    out = tmp_path / "run"
+    args = ["fetch-place-small", "--trials", "1", "--noise", "0", "--methods", "asg"]
+    run = cli("experiment", *args, "--quantities", "--no-plots", "--out", str(out))
+    assert run.returncode == 0, run.stderr
+    assert "ASG with quantities" in run.stdout
+    results = json.loads((out / "results.json").read_text())
+    runs = results["per_trial"][0]["adverb"][0]
+    said = [p for p in runs["asg-quantities"]["phrases"] if p]
+    assert said and all(" cm " in p for p in said)
+    assert all(any(a is not None for a in grammar.parse(p).amounts) for p in said)
+    assert runs["asg-quantities"]["converged"]

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import itertools
 from collections import Counter
+from fractions import Fraction
 
 import numpy as np
 import pytest
@@ -111,6 +112,40 @@ def test_omission_leaves_out_one_axis_of_those_said_only(grammar):
     # Each of three axes said is the one left out alike.
     shares = Counter(np.argmax(dropped[:, 0], axis=-1)[dropped[:, 0].any(axis=-1)])
     assert all(abs(shares[axis] / sum(shares.values()) - 1 / 3) < 0.05 for axis in range(3))
+
+
+def test_a_noiseless_measuring_worker_says_the_rounded_truth_in_centimetres(grammar):
+    worker = CrowdWorker(grammar, quantities=True, estimation=0.0)
+    phrase = worker.describe(FIRST, np.add(FIRST, (0.05, -0.2, 0.1)))
+    assert phrase == "10 cm higher, 20 cm to the right and 5 cm further away"
+    reading = grammar.parse(phrase)
+    assert reading.amounts == (Fraction(1, 10), Fraction(1, 5), Fraction(1, 20))
+    assert worker.describe(FIRST, np.add(FIRST, (-0.037, 0.012, 0.0))) == "3.5 cm closer"
+    assert worker.describe(FIRST, np.add(FIRST, (0.01, 0.01, -0.015))) is None
+    # never more than the grammar's measure of the axis: 45 cm of height
+    assert worker.describe(FIRST, np.add(FIRST, (0.0, 0.0, -0.6))) == "45 cm lower"
+    with pytest.raises(ValueError, match="estimation"):
+        CrowdWorker(grammar, quantities=True, estimation=-0.1)
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_a_measuring_worker_is_off_by_about_a_persons_estimation_error(grammar, seed):
+    rng = np.random.default_rng(seed)
+    worker = CrowdWorker(grammar, quantities=True, omission=0.2, synonyms=0.5, rng=rng)
+    errors = []
+    for _ in range(60):
+        first, second = TASK_SPACE.sample(rng), TASK_SPACE.sample(rng)
+        phrase = worker.describe(first, second)
+        if phrase is None:
+            continue
+        dx, dy, dz = second - first
+        seen = dict(zip(("height", "side", "reach"), (dz, -dy, dx)))
+        said = dict(zip(grammar.axes, grammar.parse(phrase).amounts))
+        for axis, amount in said.items():
+            if amount is not None and abs(seen[axis]) < 0.3:
+                assert np.sign(float(amount)) == np.sign(seen[axis]), phrase
+                errors.append(abs(float(amount) - seen[axis]) / abs(seen[axis]))
+    assert errors and 0.04 < float(np.median(errors)) < 0.25
 
 
 def test_bad_noise_levels_are_refused(grammar):

@@ -31,6 +31,12 @@ Noise, each a parameter (all zero gives the noiseless worker above), as Fetch Sl
 - ``synonyms``: the probability of saying a degree or a direction with another word of the same
   meaning ("slightly", "a lot", "more to the left", "closer to the robot") and of naming the
   axes in another order.
+
+*Quantities.* With ``quantities`` the worker says how far in centimetres instead of a degree
+word, on each axis worth a word: "12 cm higher, 3.5 cm to the left and 5 cm closer", each number
+an estimate of the displacement seen off by ``estimation`` (Weber's law,
+:mod:`adverbs.skills.labels.quantities`), rounded as people round and at most the axis's
+measure in the grammar (45 cm of height, 30 cm each way on the table).
 """
 
 from __future__ import annotations
@@ -40,6 +46,13 @@ from collections.abc import Sequence
 import numpy as np
 
 from adverbs.skills.fetch_place.views import place_axes
+from adverbs.skills.labels.quantities import (
+    WEBER,
+    checked_quantities,
+    estimate,
+    number_text,
+    round_nicely,
+)
 from adverbs.skills.labels.wording import (
     LARGE,
     SMALL,
@@ -111,6 +124,10 @@ class CrowdWorker:
         The source of all noise and word choice.
     thresholds : (float, float, float)
         The worker's (none, bare, much) thresholds before ``threshold_spread``.
+    quantities : bool
+        Say centimetres rather than degree words.
+    estimation : float
+        The relative error of a quantity said (0.15: 15 %).
     """
 
     def __init__(
@@ -122,6 +139,8 @@ class CrowdWorker:
         synonyms: float = 0.0,
         rng: np.random.Generator | None = None,
         thresholds: Sequence[float] = THRESHOLDS,
+        quantities: bool = False,
+        estimation: float = WEBER,
     ) -> None:
         for name, value in (
             ("perception", perception),
@@ -133,6 +152,10 @@ class CrowdWorker:
                 raise ValueError(f"{name} must be a non-negative number, got {value!r}")
         if omission > 1 or synonyms > 1:
             raise ValueError("omission and synonyms are probabilities in [0, 1]")
+        if not np.isfinite(estimation) or estimation < 0:
+            raise ValueError(f"estimation must be a non-negative number, got {estimation!r}")
+        self.quantities = bool(quantities)
+        self.estimation = float(estimation)
         thresholds = tuple(float(t) for t in thresholds)
         if len(thresholds) != 3 or not (0 <= thresholds[0] < thresholds[1] < thresholds[2]):
             raise ValueError(f"thresholds must be 0 <= none < bare < much, got {thresholds}")
@@ -226,5 +249,33 @@ class CrowdWorker:
 
     def describe(self, first: Sequence[float], second: Sequence[float]) -> str | None:
         """How the block at ``second`` lies relative to the block at ``first``, in words."""
+        if self.quantities:
+            return self.measured(first, second)
         levels = self.levels(first, second)
         return checked(self.grammar, self.words(levels), self.raw(levels))
+
+    def measured(self, first: Sequence[float], second: Sequence[float]) -> str | None:
+        """How far the block at ``second`` lies from the block at ``first``, in centimetres on
+        each axis worth a word (see the module docstring), or None with nothing to say."""
+        seen = self.perceive(first, second)
+        said = [int(np.sign(d)) * level(abs(d), self.thresholds) for d in seen]
+        levels = omit_one(said, self.omission, self.rng)
+        measures = dict(zip(self.grammar.axes, self.grammar.measures))
+        parts, amounts = [], {}
+        for index, (axis, value) in enumerate(zip(AXES, levels)):
+            if value == 0:
+                continue
+            centimetres = round_nicely(100 * estimate(abs(seen[index]), self.estimation, self.rng))
+            metres = min(centimetres / 100, measures[axis].maximum)
+            sign = 1 if seen[index] > 0 else -1
+            direction = DIRECTION_WORDS[(axis, sign)][0]
+            parts.append(f"{number_text(metres * 100)} cm {direction}")
+            amounts[axis] = sign * metres
+        if not parts:
+            return None
+        if len(parts) > 1 and self._vary():
+            parts = [parts[i] for i in self.rng.permutation(len(parts))]
+        phrase = parts[0] if len(parts) == 1 else ", ".join(parts[:-1]) + " and " + parts[-1]
+        raw = self.raw([2 * (1 if amounts[a] > 0 else -1) if a in amounts else 0 for a in AXES])
+        meant = [amounts.get(axis) for axis in self.grammar.axes]
+        return checked_quantities(self.grammar, phrase, raw, meant)

@@ -68,6 +68,23 @@ def make_labeller(noise: float, rng: np.random.Generator):
     )
 
 
+def make_measuring_labeller(noise: float, rng: np.random.Generator):
+    """The crowd worker at one noise level (as :func:`make_labeller`) who says centimetres,
+    each off by a person's estimation error (15 %)."""
+    from adverbs.skills.fetch_place.labeller import CrowdWorker
+
+    noise = float(noise)
+    return CrowdWorker(
+        _grammar(),
+        perception=0.05 * noise,
+        threshold_spread=noise,
+        omission=min(1.0, noise / 2),
+        synonyms=min(1.0, 2 * noise),
+        rng=rng,
+        quantities=True,
+    )
+
+
 def plot_search_from_above(results: dict, out_dir: str | Path, method: str = "asg") -> list[Path]:
     """One trial's adverb search seen from above and from the side, one block per execution,
     each phrase the worker said written beside the step it asked for.
@@ -162,5 +179,8 @@ def make_task() -> Task:
         exploration=(0.25, 0.2, 0.5),
         error_label="distance to the target (m)",
         renderer=FetchPlaceRenderer,
+        # As the worker sees a displacement (views.place_axes): up is +z, the robot's right
+        # is -y, further from the robot is +x.
         axis_coordinates={"height": ("z", 1.0), "side": ("y", -1.0), "reach": ("x", 1.0)},
+        make_measuring_labeller=make_measuring_labeller,
     )
