@@ -18,7 +18,7 @@ def test_the_task_is_set_up_as_fetch_slides():
     task = make_task()
     assert task.name == "fetch-place" and task.grammar == "fetch-place"
     assert task.task_space.dim == 3 and task.task_space.names == ("x", "y", "z")
-    assert task.rollouts_per_update == 5 and task.default_regressor == "svr"
+    assert task.rollouts_per_update == 5 and task.default_regressor == "gp"
     assert task.convergence_error == 0.05
     assert converged(np.array([1.3, 0.7, 0.5]), np.array([1.33, 0.73, 0.52]))
     assert not converged(np.array([1.3, 0.7, 0.5]), np.array([1.3, 0.7, 0.551]))
@@ -93,7 +93,7 @@ def test_the_command_prints_the_table_and_writes_the_results_and_figures(small, 
         str(out),
     )
     assert run.returncode == 0, run.stderr
-    assert "fetch-place-small: 1 trials, seed 0, regressor svr, noise 0" in run.stdout
+    assert "fetch-place-small: 1 trials, seed 0, regressor gp, noise 0" in run.stdout
     assert "PI²-CMA" in run.stdout and "oracle (knows the person)" in run.stdout
     results = json.loads((out / "results.json").read_text())
     assert results["task"] == "fetch-place-small" and len(results["per_trial"]) == 1
