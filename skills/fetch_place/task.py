@@ -168,10 +168,10 @@ def make_task() -> Task:
         converged=converged,
         convergence_error=SUCCESS_RADIUS,
         task_space=TASK_SPACE,
-        # A Gaussian process learns a length scale per input; Fetch Slide's SVR, with one kernel
-        # width for the six inputs (place and phrase), steps the wrong way near the region's
-        # edges (18 trials, seed 0, noise 0, paper_episodes of asg / asg-halving /
-        # asg-projected: svr 4.39 / 2.67 / 3.94, mlp 2.17 / 1.89 / 1.83, gp 2.11 / 1.67 / 1.67).
+        # The Gaussian process fits its kernel to the pairs; Fetch Slide's SVR, its settings
+        # fixed, steps the wrong way for small corrections near the region's edges here (18
+        # trials, seed 0, noise 0, paper_episodes of asg / asg-halving / asg-projected: svr
+        # 4.39 / 2.67 / 3.94, mlp 2.17 / 1.89 / 1.83, gp 2.11 / 1.67 / 1.67).
         default_regressor="gp",
         training_pairs=50,
         rollouts_per_update=5,
