@@ -18,7 +18,7 @@ def test_the_task_is_set_up_as_fetch_slides():
     task = make_task()
     assert task.name == "fetch-place" and task.grammar == "fetch-place"
     assert task.task_space.dim == 3 and task.task_space.names == ("x", "y", "z")
-    assert task.rollouts_per_update == 5 and task.default_regressor == "svr"
+    assert task.rollouts_per_update == 5 and task.default_regressor == "gp"
     assert task.convergence_error == 0.05
     assert converged(np.array([1.3, 0.7, 0.5]), np.array([1.33, 0.73, 0.52]))
     assert not converged(np.array([1.3, 0.7, 0.5]), np.array([1.3, 0.7, 0.551]))
@@ -93,9 +93,26 @@ def test_the_command_prints_the_table_and_writes_the_results_and_figures(small, 
         str(out),
     )
     assert run.returncode == 0, run.stderr
-    assert "fetch-place-small: 1 trials, seed 0, regressor svr, noise 0" in run.stdout
+    assert "fetch-place-small: 1 trials, seed 0, regressor gp, noise 0" in run.stdout
     assert "PI²-CMA" in run.stdout and "oracle (knows the person)" in run.stdout
     results = json.loads((out / "results.json").read_text())
     assert results["task"] == "fetch-place-small" and len(results["per_trial"]) == 1
     for name in ("error_curves.png", "search_from_above.png"):
         assert (out / name).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n", name
+
+
+def test_the_command_runs_a_worker_who_says_centimetres_with_quantities(small, tmp_path, cli):
+    from adverbs import load_grammar
+
+    grammar = load_grammar("fetch-place")
+    out = tmp_path / "run"
+    args = ["fetch-place-small", "--trials", "1", "--noise", "0", "--methods", "asg"]
+    run = cli("experiment", *args, "--quantities", "--no-plots", "--out", str(out))
+    assert run.returncode == 0, run.stderr
+    assert "ASG with quantities" in run.stdout
+    results = json.loads((out / "results.json").read_text())
+    runs = results["per_trial"][0]["adverb"][0]
+    said = [p for p in runs["asg-quantities"]["phrases"] if p]
+    assert said and all(" cm " in p for p in said)
+    assert all(any(a is not None for a in grammar.parse(p).amounts) for p in said)
+    assert runs["asg-quantities"]["converged"]
