@@ -215,3 +215,24 @@ def test_a_grid_belief_is_uniform_first_and_refuses_non_finite_evidence():
     belief.update(np.full(121, -1e6))  # uniformly unlikely evidence changes nothing
     assert np.allclose(belief.weights, 1 / 121)
     assert default_points_per_axis(2) == 158 and default_points_per_axis(3) == 29
+
+
+def test_a_quantity_moves_the_posterior_by_about_its_amount(model):
+    """ "2 m higher" after a throw: the belief's mean lands about 2 m above the throw's height,
+    where "higher" alone leaves it wherever the level model's step for a bare level puts it."""
+    from adverbs.skills.core.measures import axis_coordinates
+
+    start = np.array([2.0, 0.0])
+    coordinates = axis_coordinates(TASK, GRAMMAR)
+    moved = {}
+    for said in ("2 m higher", "6 m higher", "higher"):
+        search = PosteriorSearch(model, GRAMMAR, SPACE, start, coordinates=coordinates)
+        search.tell(start[None, :], [said])
+        moved[said] = search.ask()[0] - start
+    assert abs(moved["2 m higher"][1] - 2.0) < 0.5 and abs(moved["2 m higher"][0]) < 0.2
+    assert abs(moved["6 m higher"][1] - 6.0) < 1.2
+    assert abs(moved["higher"][1] - moved["2 m higher"][1]) > 0.5
+    # Without the task's coordinates a quantity is read as its level alone.
+    plain = PosteriorSearch(model, GRAMMAR, SPACE, start)
+    plain.tell(start[None, :], ["2 m higher"])
+    assert np.allclose(plain.ask()[0] - start, moved["higher"])

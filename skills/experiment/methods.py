@@ -82,6 +82,8 @@ def adverb_searcher(
     ``"factored"``, ``"particles"``; :mod:`adverbs.skills.searchers.beliefs`); None takes the
     task's ``extra["belief"]``, else ``"auto"``.
     """
+    from adverbs.skills.core.measures import axis_coordinates
+
     if belief is None:
         belief = str(task.extra.get("belief", "auto"))
     kind = ADVERB_METHODS.get(name)
@@ -106,8 +108,15 @@ def adverb_searcher(
 
         if level_model is None:
             raise ValueError("the posterior search needs a level model fitted on the pairs")
-        return PosteriorSearch(level_model, grammar, task.task_space, start, belief=belief, rng=rng)
-    from adverbs.skills.core.measures import axis_coordinates
+        return PosteriorSearch(
+            level_model,
+            grammar,
+            task.task_space,
+            start,
+            belief=belief,
+            rng=rng,
+            coordinates=axis_coordinates(task, grammar),
+        )
     from adverbs.skills.searchers.adverb import AdverbSearch
 
     return AdverbSearch(

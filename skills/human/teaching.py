@@ -60,7 +60,9 @@ def make_search(update: str, grounding, grammar, space, start, coordinates=None)
         from adverbs.skills.searchers.levels import fit_level_model
         from adverbs.skills.searchers.posterior import PosteriorSearch
 
-        return PosteriorSearch(fit_level_model(grounding, space), grammar, space, start)
+        return PosteriorSearch(
+            fit_level_model(grounding, space), grammar, space, start, coordinates=coordinates
+        )
     return AdverbSearch(grounding, grammar, start, update=update, coordinates=coordinates)
 
 

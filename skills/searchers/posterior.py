@@ -16,6 +16,13 @@ at most ``η / 7`` per axis and never zeroes it, so phrases that contradict one 
 the belief spread over what they jointly allow rather than empty. A turn in which the person
 says nothing is evidence too (every axis level 0).
 
+A quantity ("4 cm to the right") is a measurement with a person's estimation error: with the
+task's ``coordinates`` (:func:`adverbs.skills.core.measures.axis_coordinates`) its amount is a
+displacement of the task coordinate its axis moves, seen along the axis's direction ``w_a``
+(range-scaled: ``m_a``), and the phrase's likelihood gains the term
+``log N(w_a · (τ* − τ_k); m_a, (r |m_a| + σ₀)²)``
+(:func:`adverbs.skills.searchers.evidence.amount_log_likelihood`), beside the level's.
+
 The belief is held on a grid, on one small grid per block of coordinates, or by particles
 (:mod:`adverbs.skills.searchers.beliefs` chooses from the task: the level model's axis
 directions say which coordinates each axis speaks of). The likelihood is the observation
@@ -38,7 +45,12 @@ from numpy.typing import ArrayLike
 
 from adverbs.skills.core.protocols import TaskSpace
 from adverbs.skills.searchers.beliefs import choose_belief, make_belief
-from adverbs.skills.searchers.evidence import Observation, ObservationModel, Term
+from adverbs.skills.searchers.evidence import (
+    Observation,
+    ObservationModel,
+    Term,
+    amount_log_likelihood,
+)
 from adverbs.skills.searchers.grid import GridBelief
 from adverbs.skills.searchers.levels import phrase_levels
 from adverbs.skills.searchers.told_phrases import PhraseSearch
@@ -76,6 +88,9 @@ class PosteriorSearch(PhraseSearch):
         Particles of a particle belief.
     terms : sequence of Term
         Likelihood terms besides the level model's (:mod:`~adverbs.skills.searchers.evidence`).
+    coordinates : sequence, optional
+        Per axis, ``(coordinate index, factor)`` of the task coordinate a measured amount
+        moves (``None`` for an axis measured in nothing); without it amounts are not read.
     """
 
     def __init__(
@@ -92,6 +107,7 @@ class PosteriorSearch(PhraseSearch):
         rng: np.random.Generator | None = None,
         particles: int = 2000,
         terms: Sequence[Term] = (),
+        coordinates: Sequence[tuple[int, float] | None] | None = None,
     ) -> None:
         if choose not in CHOICES:
             raise ValueError(f"unknown choice {choose!r}; known: {', '.join(CHOICES)}")
@@ -108,7 +124,9 @@ class PosteriorSearch(PhraseSearch):
         self.choose = choose
         self.candidates = int(candidates)
         self.rng = rng if rng is not None else np.random.default_rng(0)
-        self.observations = ObservationModel.from_level_model(model, self.floor, terms)
+        self.coordinates = None if coordinates is None else tuple(coordinates)
+        extra = (*terms, amount_log_likelihood) if self.coordinates else tuple(terms)
+        self.observations = ObservationModel.from_level_model(model, self.floor, extra)
         dependence = self.observations.dependence()
         self.belief_kind = choose_belief(space.dim, dependence, belief)
         self.belief = make_belief(
@@ -122,12 +140,34 @@ class PosteriorSearch(PhraseSearch):
         """Take the phrase about the asked execution (``None``: the person said nothing)."""
         tau, phrase = self._told(taus, feedback)
         tau = self.space.clip(tau)
+        amounts = None
         if phrase is None:
             levels = np.zeros(len(self.grammar.axes), dtype=int)
         else:
-            levels = phrase_levels(self.grammar.parse(phrase).vector)
+            reading = self.grammar.parse(phrase)
+            levels = phrase_levels(reading.vector)
+            amounts = self._measured(reading.amounts)
             self.corrections += 1
-        self.observe(tau, Observation(tuple(int(v) for v in levels)))
+        self.observe(tau, Observation(tuple(int(v) for v in levels), amounts))
+
+    def _measured(self, amounts) -> tuple[float, ...] | None:
+        """A phrase's amounts as range-scaled displacements along the axes' directions (NaN
+        where it measures nothing); ``None`` when it measures nothing at all."""
+        if not self.coordinates or all(a is None for a in amounts):
+            return None
+        directions = self.observations.directions
+        out = []
+        for axis, amount in enumerate(amounts):
+            where = self.coordinates[axis] if axis < len(self.coordinates) else None
+            if amount is None or where is None:
+                out.append(float("nan"))
+                continue
+            coordinate, factor = where
+            out.append(
+                float(directions[axis, coordinate] * factor * float(amount))
+                / float(self.space.span[coordinate])
+            )
+        return tuple(out)
 
     def observe(self, tau: np.ndarray, observation: Observation) -> None:
         """Fold in an observation about the execution of ``tau`` and choose the next one."""
