@@ -7,10 +7,11 @@ Algorithm 1's scale, read back from the grammar's vector). :class:`PhraseLevelMo
 ``P(s_a | τ, δ)`` with ``δ = τ' − τ`` from the pairs alone, per axis in three parts:
 
 direction
-    a logistic regression without intercept of the sign of ``s_a`` on ``δ`` (range-scaled)
-    gives the axis's direction ``w_a`` in task space; ``u_a = w_a · δ`` is the displacement
-    along the axis (for Ball-Throw's speed axis, ``−δt``; for a task whose axes mix the
-    coordinates, their mix);
+    the coordinates it involves by logistic regressions of the sign of ``s_a`` on ``δ``
+    (range-scaled), its direction among them by an ordinal regression of ``s_a`` on ``δ``
+    (:mod:`adverbs.skills.searchers.directions`) give the axis's direction ``w_a``;
+    ``u_a = w_a · δ`` is the displacement along the axis (for Ball-Throw's speed axis,
+    ``−δt``; for a task whose axes mix the coordinates, their mix);
 magnitude
     ``|s_a|`` from ``log |u_a|`` and ``τ``: the thresholds between levels grow with
     ``τ`` in both shipped tasks' people, and on a log scale they are offsets. Either an
@@ -36,6 +37,7 @@ from sklearn.linear_model import LogisticRegression
 from threadpoolctl import threadpool_limits
 
 from adverbs.language.semantics import SCALE_OF_MAXIMUM
+from adverbs.skills.searchers.directions import axis_direction
 from adverbs.skills.searchers.ordinal import (
     TINY,
     TOP,
@@ -187,7 +189,7 @@ class PhraseLevelModel(BaseEstimator):
         for axis in range(self.n_axes_):
             s = levels[:, axis]
             said = s != 0
-            self.directions_[axis] = _direction(deltas[said], np.sign(s[said]))
+            self.directions_[axis] = axis_direction(deltas, s)
             u = deltas @ self.directions_[axis]
             flips = int(np.sum(said & (np.sign(u) != np.sign(s))))
             self.flip_rate_[axis] = max(flips / (said.sum() + 1.0), float(self.min_flip_rate))
@@ -297,59 +299,3 @@ class PhraseLevelModel(BaseEstimator):
             out[:, axis, TOP + 1 :] = size[:, 1:] * positive
             out[:, axis, :TOP] = (size[:, 1:] * (1 - positive))[:, ::-1]
         return np.log(np.clip(out, TINY, 1.0))
-
-
-def _sign_fit(projections: np.ndarray, positive: np.ndarray) -> tuple[np.ndarray, float]:
-    """A logistic regression without intercept of ``positive`` on ``projections``: its
-    coefficients and its negative log-likelihood."""
-    classifier = LogisticRegression(fit_intercept=False, C=10.0, max_iter=2000)
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", ConvergenceWarning)
-        classifier.fit(projections, positive)
-    p = np.clip(classifier.predict_proba(projections)[:, 1], 1e-12, 1 - 1e-12)
-    nll = -np.sum(np.where(positive, np.log(p), np.log(1 - p)))
-    return classifier.coef_[0], float(nll)
-
-
-def _direction(deltas: np.ndarray, signs: np.ndarray) -> np.ndarray:
-    """The unit direction ``w`` along which ``sign(w · δ)`` best explains ``signs``.
-
-    The Bayesian information criterion picks the coordinates ``w`` involves: the best single
-    coordinate first, then, one at a time, the coordinate whose logistic regression (without
-    intercept) on the chosen ones improves it most, while it improves; the regression on all
-    coordinates is a candidate too. An axis that follows one coordinate (both shipped tasks)
-    thus gets that coordinate exactly rather than a direction tilted by the chance of thirty
-    samples, an axis that leans on a neighbour gets the two, and one that mixes every
-    coordinate gets the mix.
-    """
-    n = deltas.shape[1]
-    if len(signs) == 0:
-        return np.zeros(n)
-    positive = signs > 0
-    if positive.all() or not positive.any():
-        w = np.where(positive[0], 1.0, -1.0) * deltas.mean(axis=0)
-        norm = np.linalg.norm(w)
-        return w / norm if norm > 0 else w
-    cost = np.log(len(signs))
-
-    def fitted(columns):
-        coefficients, nll = _sign_fit(deltas[:, columns], positive)
-        w = np.zeros(n)
-        w[columns] = coefficients
-        return w, 2 * nll + len(columns) * cost
-
-    best, best_score = None, np.inf
-    chosen: list[int] = []
-    while len(chosen) < n:
-        trials = [fitted(chosen + [c]) + (c,) for c in range(n) if c not in chosen]
-        w, score, c = min(trials, key=lambda trial: trial[1])
-        if score >= best_score or np.linalg.norm(w) == 0:
-            break
-        best, best_score = w, score
-        chosen.append(c)
-    if n > 1 and len(chosen) < n:
-        w, score = fitted(list(range(n)))
-        if score < best_score and np.linalg.norm(w) > 0:
-            best = w
-    assert best is not None
-    return best / np.linalg.norm(best)
