@@ -32,7 +32,8 @@ from pathlib import Path
 import numpy as np
 
 BENCHMARKS = Path(__file__).resolve().parent
-FAMILIES = {"separable": "", "mixed": "-mixed", "coupled": "-coupled"}
+FAMILIES = {"separable": "", "mixed": "-mixed", "coupled": "-coupled", "warped": "-warped"}
+DEFAULT_FAMILIES = ("separable", "mixed", "coupled")
 METHODS = ("asg", "asg-halving", "asg-projected", "asg-posterior", "oracle", "pi2cma")
 ADVERB_ROWS = ("asg", "asg-halving", "asg-projected", "asg-posterior")
 
@@ -305,7 +306,9 @@ def draw_figure(rows: list[dict], title: str):
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--dims", type=int, nargs="+", default=[2, 3, 4, 6, 8])
-    parser.add_argument("--families", nargs="+", choices=list(FAMILIES), default=list(FAMILIES))
+    parser.add_argument(
+        "--families", nargs="+", choices=list(FAMILIES), default=list(DEFAULT_FAMILIES)
+    )
     parser.add_argument("--trials", type=int, default=20)
     parser.add_argument("--seed", type=int, default=1)
     parser.add_argument("--noise", type=float, default=0.0)

@@ -5,7 +5,7 @@ person compares two outcomes on ``d`` axes of their own (the grammar file
 ``synthetic/synth{d}.ccg``: brighter/dimmer, warmer/cooler, louder/quieter, ...) with
 Algorithm 1's scale against the lamp example's thresholds, 5 %, 20 % and 40 % of the range
 (nothing, "a little", the bare adverb, "much"). A search has converged when the noiseless
-person has nothing to say. Three families, each for any ``d`` from 2 to 8:
+person has nothing to say. Four families, each for any ``d`` from 2 to 8:
 
 ``synth{d}``
     separable: ``r_i = τ_i + s_i 0.05 sin(3π τ_i)`` (``s_i`` alternating ``+1, -1``) and the
@@ -19,6 +19,11 @@ person has nothing to say. Three families, each for any ``d`` from 2 to 8:
     ``i < d`` (``κ = 0.8``), the last coordinate as in ``synth{d}``. Each ``r_i`` rises with
     ``τ_{i+1}`` (by up to a third of the range), the box maps onto itself, so every target is
     reachable; the person speaks of each outcome coordinate.
+
+``synth{d}-warped``
+    held out, never tuned on: the person sees through another rotation (drawn from another
+    seed) and each outcome coordinate is pushed by its neighbour,
+    ``r_i = τ_i + 0.06 sin(2π τ_{i-1})``; the benchmark runs it with ``--families warped``.
 
 A name ending in ``-words`` gives a person who only speaks (``describe``, as the lamp
 example's), so that nothing but words reaches the searches and the oracle.
@@ -44,12 +49,13 @@ from adverbs.skills.labels.wording import LARGE, SMALL, checked, degree_words, l
 
 __all__ = ["make_task", "register", "task_names", "FAMILIES", "DIMENSIONS", "THRESHOLDS"]
 
-FAMILIES = ("", "-mixed", "-coupled")
+FAMILIES = ("", "-mixed", "-coupled", "-warped")
 DIMENSIONS = (2, 3, 4, 6, 8)
 THRESHOLDS = (0.05, 0.20, 0.40)
 COUPLING = 0.8
 GRAMMARS = Path(__file__).resolve().parent / "synthetic"
-_NAME = re.compile(r"synth([2-8])(-mixed|-coupled)?(-words)?")
+_NAME = re.compile(r"synth([2-8])(-mixed|-coupled|-warped)?(-words)?")
+WARP = 0.06
 
 
 def task_names(dims=DIMENSIONS, families=FAMILIES, words: bool = False) -> list[str]:
@@ -59,13 +65,13 @@ def task_names(dims=DIMENSIONS, families=FAMILIES, words: bool = False) -> list[
 
 
 @cache
-def mixing(dim: int) -> np.ndarray:
+def mixing(dim: int, seed: int = 1000) -> np.ndarray:
     """The fixed rotation the ``-mixed`` person sees through: rows are the person's axes.
 
     Drawn from a seed of its own until every axis leans at least 20° away from every coordinate
     (and at most 50° from its nearest), so that no axis is nearly a coordinate.
     """
-    rng = np.random.default_rng(1000 + dim)
+    rng = np.random.default_rng(seed + dim)
     for _ in range(10_000):
         q, r = np.linalg.qr(np.eye(dim) + 0.8 * rng.standard_normal((dim, dim)))
         q = q * np.sign(np.diag(r))[None, :]
@@ -78,11 +84,11 @@ def mixing(dim: int) -> np.ndarray:
 class SyntheticSkill:
     """``τ ∈ [0, 1]^d`` to an outcome in the same box (see the module docstring)."""
 
-    def __init__(self, dim: int, coupled: bool = False) -> None:
+    def __init__(self, dim: int, coupled: bool = False, warped: bool = False) -> None:
         self.task_space = TaskSpace(
             names=tuple(f"x{i + 1}" for i in range(dim)), low=(0.0,) * dim, high=(1.0,) * dim
         )
-        self.coupled = coupled
+        self.coupled, self.warped = coupled, warped
         self.signs = np.where(np.arange(dim) % 2 == 0, 1.0, -1.0)
 
     def outcome(self, tau: np.ndarray) -> np.ndarray:
@@ -91,6 +97,9 @@ class SyntheticSkill:
         if self.coupled:
             exponent = np.exp(-COUPLING * (tau[..., 1:] - 0.5))
             result[..., :-1] = np.clip(tau[..., :-1], 0.0, 1.0) ** exponent
+        if self.warped:
+            # Each coordinate pushed by its neighbour's: r_i = τ_i + w sin(2π τ_{i-1}).
+            result = tau + WARP * np.sin(2 * np.pi * np.roll(tau, 1, axis=-1))
         return np.clip(result, 0.0, 1.0)
 
     def execute(self, tau) -> Outcome:
@@ -185,7 +194,7 @@ def make_task(name: str, pairs: int | None = None) -> Task:
         raise ValueError(f"not a synthetic task: {name!r} (synth2..synth8, -mixed, -coupled)")
     dim = int(match.group(1))
     family, words = match.group(2) or "", bool(match.group(3))
-    frame = mixing(dim) if family == "-mixed" else np.eye(dim)
+    frame = {"-mixed": mixing(dim), "-warped": mixing(dim, seed=2000)}.get(family, np.eye(dim))
     grammar_path = str(GRAMMARS / f"synth{dim}.ccg")
 
     def make_labeller(noise, rng):
@@ -199,11 +208,12 @@ def make_task(name: str, pairs: int | None = None) -> Task:
     def error(result, target) -> float:
         return float(np.linalg.norm(np.asarray(result, dtype=float) - np.asarray(target)))
 
-    skill = SyntheticSkill(dim, coupled=family == "-coupled")
+    coupled, warped = family == "-coupled", family == "-warped"
+    skill = SyntheticSkill(dim, coupled, warped)
     return Task(
         name=name,
         grammar=grammar_path,
-        make_skill=lambda: SyntheticSkill(dim, coupled=family == "-coupled"),
+        make_skill=lambda: SyntheticSkill(dim, coupled, warped),
         make_labeller=make_labeller,
         error=error,
         converged=converged,

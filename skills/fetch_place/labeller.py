@@ -7,7 +7,7 @@ first, in the robot's frame (:func:`adverbs.skills.fetch_place.views.place_axes`
 up from the table, "right" the robot's right (world -y), "further" away from the robot (+x).
 
 It is Fetch Slide's worker on three axes: on each axis a level by the size of the displacement
-seen (Spiegel & Konidaris 2022, Algorithm 1's scale),
+seen (Spiegel & Konidaris 2022, Algorithm 1's scale)::
 
     none      |d| <= 2 cm        (under half the block's edge: too small to mention)
     a little  |d| <= 6 cm

@@ -56,6 +56,7 @@ QUESTION = (
     "How does the SECOND placement differ from the FIRST? "
     "(higher/lower, left/right, further/closer)"
 )
+"""The label page's question over a pair of pictures."""
 START = np.array([*BLOCK_START, RESTING_Z])
 
 

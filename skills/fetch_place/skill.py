@@ -44,8 +44,11 @@ block resting on the table (0.425) to 45 cm above that."""
 HOVER = 0.05
 """Metres above the block the gripper first aims for."""
 REACH_STEPS = 8
+"""Steps of the reach towards :data:`HOVER` above the block."""
 DESCEND_STEPS = 6
+"""Steps of the descent onto the block."""
 CLOSE_STEPS = 3
+"""Steps holding still while the fingers close."""
 GRASP_STEPS = REACH_STEPS + DESCEND_STEPS + CLOSE_STEPS
 APPROACH_GAIN = 20.0
 """Action per metre of the gripper's distance to its aim, while it grasps."""

@@ -292,6 +292,7 @@ LEGEND = {
     "path": "the gripper's path",
     "start": "the block's start",
 }
+"""What each thing drawn is, as the legend under the pictures names it."""
 
 
 def add_legend(fig, kinds: Sequence[str], columns: int = 3) -> None:

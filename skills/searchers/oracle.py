@@ -109,7 +109,7 @@ class OracleSearch(PhraseSearch):
         ``sample_levels``).
     inverse_steps : int
         Executions of ``outcome_of`` per phrase, at most, that refine the next execution of a
-        factored or particle belief (see :meth:`_aim`); the grid takes the miss once.
+        factored or particle belief (see ``_aim``); the grid takes the miss once.
     """
 
     def __init__(
