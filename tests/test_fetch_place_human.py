@@ -22,11 +22,9 @@ TASK = get_task("fetch-place")
 
 
 def records(path):
-    return [
-        json.loads(line)
-        for line in path.read_text().splitlines()
-        if line.strip() and not line.startswith("#")
-    ]
+    """The labelled pairs of a label file: its records without a ``kind``."""
+    lines = [json.loads(line) for line in path.read_text().splitlines() if line.strip()]
+    return [record for record in lines if "kind" not in record]
 
 
 @pytest.fixture(scope="module")

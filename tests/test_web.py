@@ -378,7 +378,8 @@ def test_a_person_labels_and_teaches_fetch_place_in_the_browser(tmp_path, browse
     page.keyboard.press("Enter")
     expect(page.locator("#done-title")).to_have_text("Finished")
     assert server.wait()[0] == 0
-    (saved,) = [json.loads(line) for line in labels.read_text().splitlines() if line[0] == "{"]
+    records = [json.loads(line) for line in labels.read_text().splitlines() if line.strip()]
+    (saved,) = [record for record in records if "kind" not in record]
     assert saved["phrase"] == "much higher, a bit to the left and closer"
     assert saved["axes"] == ["height", "side", "reach"]
 
