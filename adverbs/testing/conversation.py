@@ -22,6 +22,7 @@ from __future__ import annotations
 from fractions import Fraction
 
 try:
+    from hypothesis import assume
     from hypothesis import strategies as st
 except ImportError as missing:  # strategies, every one: nothing here works without it
     raise ImportError(
@@ -119,6 +120,8 @@ def references(grammar):
         previous = build_phrase(
             vocabulary, *_drawn(draw), max_conjuncts=2, verbs=False, endings=False
         )
+        # The previous phrase must read as built: "a little" then "tiny bit" is one entry.
+        assume(not vocabulary.run_together(previous.pieces))
         kind = draw(st.sampled_from(["entry", "comparative", "repetition"]))
         if kind == "repetition" and repeating:
             text = draw(st.sampled_from(repeating))
