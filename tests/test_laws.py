@@ -114,6 +114,8 @@ def test_the_papers_scale_bare_two_small_one_large_three(name):
 )
 def test_a_degree_word_scales_what_follows_it(case):
     grammar, conjunct, (degree, scale) = case
+    # "a little" before "bit less fast" reads as the one entry "a little bit": another phrase.
+    assume(not Vocabulary.from_grammar(grammar).run_together([degree, *conjunct.pieces]))
     scaled = raw_of(grammar, f"{degree} {conjunct.text}")
     assert scaled == tuple(scale * value for value in raw_of(grammar, conjunct.text))
 
