@@ -42,7 +42,7 @@ from adverbs.errors import (
     QuantityError,
 )
 from adverbs.grammar.lexicon import Lexicon
-from adverbs.language.categories import CONJ, CONTRAST, REPAIR, Category, S, is_adverb
+from adverbs.language.categories import CONJ, CONTRAST, POSITIVE, REPAIR, Category, S, is_adverb
 from adverbs.language.derivation import Derivation
 from adverbs.language.meanings import Measure, Previous
 from adverbs.language.semantics import CONTEXT, QUANTITY, MeaningError, Shift, root_shift
@@ -263,7 +263,11 @@ class Grammar:
         if elided is not None:
             with_step, (column, words, index) = elided
             ok, value = drive(self._table, tag([token.payload for token in with_step], self._end))
-            directed = any(is_adverb(c) for token in tokens for c in token.categories)
+            # A positive form ("far", read after "too") names no direction by itself:
+            # "far more" still asks for the last step.
+            directed = any(
+                is_adverb(c) and c.feature != POSITIVE for token in tokens for c in token.categories
+            )
             if (ok or value == FAILED) and (context is not None or not directed):
                 if context is None:
                     hint = self._diagnosis.hint(tokens, index)
