@@ -45,7 +45,15 @@ from pathlib import Path
 import numpy as np
 
 from adverbs.skills.core import Outcome, Task, TaskSpace
-from adverbs.skills.labels.wording import LARGE, SMALL, checked, degree_words, levels_of
+from adverbs.skills.labels.wording import (
+    LARGE,
+    SMALL,
+    checked,
+    degree_words,
+    levels_of,
+    omit_one_of_many,
+    seen_by_copies,
+)
 
 __all__ = ["make_task", "register", "task_names", "FAMILIES", "DIMENSIONS", "THRESHOLDS"]
 
@@ -124,14 +132,11 @@ class SyntheticPerson:
     def _said(self, first, seconds, copies: int, rng) -> np.ndarray:
         """Signed levels of shape ``(copies, m, axes)`` for each of ``seconds`` after ``first``."""
         delta = np.atleast_2d(np.asarray(seconds, dtype=float)) - np.asarray(first, dtype=float)
-        seen = np.broadcast_to(delta @ self.frame.T, (copies,) + delta.shape)
-        if self.noise:
-            seen = seen * np.exp(self.noise * rng.standard_normal(seen.shape))
-            seen = seen + self.noise * THRESHOLDS[0] * rng.standard_normal(seen.shape)
+        seen = seen_by_copies(
+            delta @ self.frame.T, copies, self.noise, self.noise * THRESHOLDS[0], rng
+        )
         said = np.sign(seen).astype(int) * levels_of(np.abs(seen), THRESHOLDS)
-        if self.noise:
-            said = _omit_one(said, min(1.0, self.noise / 2), rng)
-        return said
+        return omit_one_of_many(said, min(1.0, self.noise / 2), rng, per_copy=True)
 
     def sample_levels(self, first, seconds, copies: int, rng) -> np.ndarray:
         return self._said(first, seconds, copies, rng)
@@ -164,19 +169,6 @@ class SpeakingPerson:
 
     def describe(self, first, second) -> str | None:
         return self._person.describe(first, second)
-
-
-def _omit_one(said: np.ndarray, probability: float, rng) -> np.ndarray:
-    """With ``probability``, leave out one of the axes that deserve a word (where two or more
-    do), each of them equally likely."""
-    said = np.array(said)
-    speaking = said != 0
-    omit = (speaking.sum(axis=-1) >= 2) & (rng.random(said.shape[:-1]) < probability)
-    scores = np.where(speaking, rng.random(said.shape), -1.0)
-    chosen = scores.argmax(axis=-1)
-    index = np.indices(chosen.shape)
-    said[(*index, chosen)] = np.where(omit, 0, said[(*index, chosen)])
-    return said
 
 
 @cache

@@ -11,8 +11,9 @@ import numpy as np
 import pytest
 
 from adverbs import load_grammar
-from adverbs.skills.fetch_place.labeller import THRESHOLDS, CrowdWorker, omit_one_of_many
+from adverbs.skills.fetch_place.labeller import THRESHOLDS, CrowdWorker
 from adverbs.skills.fetch_place.skill import TASK_SPACE
+from adverbs.skills.labels.wording import omit_one_of_many
 
 FIRST = (1.30, 0.75, 0.60)
 

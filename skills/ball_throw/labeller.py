@@ -78,6 +78,7 @@ from adverbs.skills.labels.wording import (
     levels_of,
     omit_one,
     omit_one_of_many,
+    seen_by_copies,
 )
 
 T_MAX = 4.0
@@ -199,22 +200,19 @@ class BallThrowLabeller:
     ) -> np.ndarray:
         """What ``copies`` independent draws of this person's noise make of each of
         ``seconds`` seen after ``first``: signed levels of shape ``(copies, m, axes)`` in the
-        grammar's axis order. The noise model of :meth:`levels`, vectorised (``rng`` is the
-        caller's; this person's own stream is left alone)."""
+        grammar's axis order. The noise model of :meth:`levels`, vectorised, each copy's draw
+        shared by every one of ``seconds`` (:func:`~adverbs.skills.labels.wording.seen_by_copies`;
+        ``rng`` is the caller's, this person's own stream is left alone)."""
         first = np.asarray(first, dtype=float)
         delta = np.atleast_2d(np.asarray(seconds, dtype=float)) - first
-        perceived = np.broadcast_to(delta, (copies,) + delta.shape)
-        if self.misjudge:
-            widths = np.array([time_thresholds(first[0])[0], height_thresholds(first[1])[0]])
-            sigma = self.misjudge
-            perceived = perceived * np.exp(
-                sigma * rng.standard_normal(perceived.shape)
-            ) + sigma * widths * rng.standard_normal(perceived.shape)
+        widths = np.array([time_thresholds(first[0])[0], height_thresholds(first[1])[0]])
+        sigma = self.misjudge
+        perceived = seen_by_copies(delta, copies, sigma, sigma * widths, rng)
         t_adv = levels_of(np.abs(perceived[..., 0]), time_thresholds(first[0]))
         y_adv = levels_of(np.abs(perceived[..., 1]), height_thresholds(first[1]))
         t_adv = np.where(perceived[..., 0] >= 0.0, -t_adv, t_adv)
         y_adv = np.where(perceived[..., 1] <= 0.0, -y_adv, y_adv)
-        said = omit_one_of_many(np.stack([t_adv, y_adv], axis=-1), self.skip, rng)
+        said = omit_one_of_many(np.stack([t_adv, y_adv], axis=-1), self.skip, rng, per_copy=True)
         out = np.zeros(said.shape[:-1] + (len(self.grammar.axes),), dtype=int)
         out[..., grammar_order(self.grammar, ("speed", "height"))] = said
         return out

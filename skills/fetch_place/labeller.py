@@ -62,6 +62,8 @@ from adverbs.skills.labels.wording import (
     in_grammar_order,
     level,
     levels_of,
+    omit_one_of_many,
+    seen_by_copies,
 )
 
 THRESHOLDS = (0.02, 0.06, 0.15)
@@ -93,21 +95,6 @@ def omit_one(levels: Sequence[int], probability: float, rng) -> tuple[int, ...]:
     if probability and len(said) >= 2 and rng.random() < probability:
         dropped = said[int(rng.integers(len(said)))]
         levels = tuple(0 if i == dropped else value for i, value in enumerate(levels))
-    return levels
-
-
-def omit_one_of_many(levels: np.ndarray, probability: float, rng) -> np.ndarray:
-    """:func:`omit_one` for an array of level triples (last axis), each drawn apart."""
-    levels = np.array(levels)
-    if not probability:
-        return levels
-    said = levels != 0
-    omit = (said.sum(axis=-1) >= 2) & (rng.random(said.shape[:-1]) < probability)
-    # The axis left out: the said one with the largest of uniform keys, any one alike.
-    keys = np.where(said, rng.random(said.shape), -1.0)
-    dropped = np.argmax(keys, axis=-1)
-    mask = omit[..., None] & (np.arange(levels.shape[-1]) == dropped[..., None])
-    levels[mask] = 0
     return levels
 
 
@@ -199,17 +186,19 @@ class CrowdWorker:
     ) -> np.ndarray:
         """What ``copies`` workers drawn from this worker's noise model (each with thresholds
         of their own) make of each of ``seconds`` seen after ``first``: signed levels of shape
-        ``(copies, m, axes)`` in the grammar's axis order. :meth:`levels` vectorised (``rng``
-        is the caller's; this worker's own stream is left alone)."""
+        ``(copies, m, axes)`` in the grammar's axis order. :meth:`levels` vectorised, each
+        copy's draws shared by every one of ``seconds``
+        (:func:`~adverbs.skills.labels.wording.seen_by_copies`; ``rng`` is the caller's, this
+        worker's own stream is left alone)."""
         delta = np.atleast_2d(np.asarray(seconds, dtype=float)) - np.asarray(first, dtype=float)
-        seen = np.broadcast_to(place_axes(delta), (copies, len(delta), len(AXES)))
-        seen = self._seen(seen, rng)
+        relative = self.perception / 0.1
+        seen = seen_by_copies(place_axes(delta), copies, relative, self.perception, rng)
         spread = np.ones(copies)
         if self.threshold_spread:
             spread = np.exp(self.threshold_spread * rng.standard_normal(copies))
         thresholds = [t * spread[:, None, None] for t in self.base_thresholds]
         said = np.sign(seen).astype(int) * levels_of(np.abs(seen), thresholds)
-        said = omit_one_of_many(said, self.omission, rng)
+        said = omit_one_of_many(said, self.omission, rng, per_copy=True)
         out = np.zeros(said.shape[:-1] + (len(self.grammar.axes),), dtype=int)
         out[..., self._order] = said
         return out

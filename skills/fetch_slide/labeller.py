@@ -61,6 +61,7 @@ from adverbs.skills.labels.wording import (
     levels_of,
     omit_one,
     omit_one_of_many,
+    seen_by_copies,
 )
 
 THRESHOLDS = (0.02, 0.07, 0.20)
@@ -173,15 +174,13 @@ class CrowdWorker:
     ) -> np.ndarray:
         """What ``copies`` workers drawn from this worker's noise model (each with thresholds
         of their own) make of each of ``seconds`` seen after ``first``: signed levels of shape
-        ``(copies, m, axes)`` in the grammar's axis order. :meth:`levels` vectorised (``rng``
-        is the caller's; this worker's own stream is left alone)."""
+        ``(copies, m, axes)`` in the grammar's axis order. :meth:`levels` vectorised, each
+        copy's draws shared by every one of ``seconds``
+        (:func:`~adverbs.skills.labels.wording.seen_by_copies`; ``rng`` is the caller's, this
+        worker's own stream is left alone)."""
         delta = np.atleast_2d(np.asarray(seconds, dtype=float)) - np.asarray(first, dtype=float)
-        seen = np.broadcast_to(picture_axes(delta[:, :2]), (copies, len(delta), 2))
-        if self.perception:
-            relative = self.perception / 0.1
-            seen = seen * np.exp(
-                relative * rng.standard_normal(seen.shape)
-            ) + self.perception * rng.standard_normal(seen.shape)
+        relative = self.perception / 0.1
+        seen = seen_by_copies(picture_axes(delta[:, :2]), copies, relative, self.perception, rng)
         spread = np.ones(copies)
         if self.threshold_spread:
             spread = np.exp(self.threshold_spread * rng.standard_normal(copies))
@@ -189,7 +188,7 @@ class CrowdWorker:
         said = np.sign(seen).astype(int) * levels_of(
             np.abs(seen), [t[..., None] for t in thresholds]
         )
-        said = omit_one_of_many(said, self.omission, rng)
+        said = omit_one_of_many(said, self.omission, rng, per_copy=True)
         out = np.zeros(said.shape[:-1] + (len(self.grammar.axes),), dtype=int)
         out[..., grammar_order(self.grammar, AXES)] = said
         return out

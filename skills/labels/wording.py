@@ -41,22 +41,66 @@ def levels_of(magnitudes, thresholds) -> np.ndarray:
     broadcast against it (``thresholds[k]`` is the k-th of none, bare, much)."""
     magnitudes = np.asarray(magnitudes, dtype=float)
     none, bare, much = (np.asarray(t, dtype=float) for t in thresholds)
-    out = np.where(magnitudes > bare, 2, 1)
-    out = np.where(magnitudes > much, 3, out)
-    return np.where(magnitudes <= none, 0, out)
+    # The thresholds are ordered, so the level is how many of them the magnitude exceeds.
+    out = (magnitudes > none).astype(np.int64)
+    out += magnitudes > bare
+    out += magnitudes > much
+    return out
 
 
-def omit_one_of_many(levels, probability: float, rng) -> np.ndarray:
-    """:func:`omit_one` for an array of level pairs (last axis of length 2), each drawn apart."""
-    levels = np.array(levels)
+def seen_by_copies(seen, copies: int, relative, absolute, rng) -> np.ndarray:
+    """What ``copies`` draws of a person's perception make of the displacements ``seen``
+    (shape ``(m, axes)``): ``seen · exp(relative · z₁) + absolute · z₂`` with standard normal
+    ``z₁, z₂`` per copy and axis, shape ``(copies, m, axes)``.
+
+    Each copy's draw is shared by all ``m`` displacements (common random numbers): every
+    displacement still sees ``copies`` independent draws, so a share of copies estimates its
+    likelihood as well as independent draws would, at a fraction of the random numbers, and
+    the estimate varies smoothly from one candidate target to the next.
+    """
+    seen = np.atleast_2d(np.asarray(seen, dtype=float))
+    axes = seen.shape[-1]
+    if not np.any(relative) and not np.any(absolute):
+        return np.broadcast_to(seen, (copies,) + seen.shape)
+    scale = np.exp(relative * rng.standard_normal((copies, 1, axes)))
+    shift = absolute * rng.standard_normal((copies, 1, axes))
+    # Computed axis by axis, displacements innermost: numpy is slow on a short last axis.
+    out = np.empty((axes, copies, len(seen)))
+    for a in range(axes):
+        np.multiply(seen[:, a], scale[:, :, a], out=out[a])
+        out[a] += shift[:, :, a]
+    return np.moveaxis(out, 0, -1)
+
+
+def omit_one_of_many(levels, probability: float, rng, per_copy: bool = False) -> np.ndarray:
+    """:func:`omit_one` for an array of level tuples (last axis), each drawn apart: with
+    ``probability``, one of the axes said is left out where two or more are, any one alike.
+
+    With ``per_copy`` the draws are one per entry of the first axis (a copy of the person,
+    see :func:`seen_by_copies`), shared by everything that copy says.
+    """
+    levels = np.asarray(levels)
     if not probability:
-        return levels
-    both = (levels[..., 0] != 0) & (levels[..., 1] != 0)
-    omit = both & (rng.random(both.shape) < probability)
-    first = rng.random(both.shape) < 0.5
-    levels[..., 0] = np.where(omit & first, 0, levels[..., 0])
-    levels[..., 1] = np.where(omit & ~first, 0, levels[..., 1])
-    return levels
+        return levels.copy()
+    axes = levels.shape[-1]
+    shared = per_copy and levels.ndim > 1
+    shape = levels.shape[:1] + (1,) * (levels.ndim - 2) + (axes,) if shared else levels.shape
+    # Axis by axis on an axis-major copy: numpy is slow along a short last axis.
+    by_axis = np.moveaxis(levels, -1, 0).copy()
+    said = [by_axis[a] != 0 for a in range(axes)]
+    speaking = sum(s.astype(np.int8) for s in said)
+    omit = (speaking >= 2) & (rng.random(shape[:-1]) < probability)
+    # The axis left out: the said one with the largest of uniform keys.
+    keys = rng.random(shape)
+    best = np.full(omit.shape, -1.0)
+    dropped = np.zeros(omit.shape, dtype=np.int8)
+    for a in range(axes):
+        larger = said[a] & (keys[..., a] > best)
+        np.copyto(best, np.broadcast_to(keys[..., a], best.shape), where=larger)
+        np.copyto(dropped, a, where=larger)
+    for a in range(axes):
+        np.copyto(by_axis[a], 0, where=omit & (dropped == a))
+    return np.moveaxis(by_axis, 0, -1)
 
 
 def grammar_order(grammar, axes: Sequence[str]) -> list[int]:

@@ -26,16 +26,16 @@ direction
 
 from __future__ import annotations
 
-import warnings
 from math import lgamma
 
 import numpy as np
 from scipy.optimize import minimize
 from scipy.special import expit
-from sklearn.exceptions import ConvergenceWarning
-from sklearn.linear_model import LogisticRegression
 
 __all__ = ["axis_direction", "ordinal_direction"]
+
+SIGN_C = 10.0
+"""Inverse L2 weight of the sign regressions (scikit-learn's ``C``)."""
 
 RIDGE = 0.1
 """L2 weight on ``w`` of the ordinal regression (``δ`` range-scaled): noiseless levels are
@@ -43,15 +43,43 @@ separable, and the ridge keeps ``w`` finite without tilting it."""
 
 
 def _sign_fit(projections: np.ndarray, positive: np.ndarray) -> tuple[np.ndarray, float]:
-    """A logistic regression without intercept of ``positive`` on ``projections``: its
-    coefficients and its negative log-likelihood."""
-    classifier = LogisticRegression(fit_intercept=False, C=10.0, max_iter=2000)
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", ConvergenceWarning)
-        classifier.fit(projections, positive)
-    p = np.clip(classifier.predict_proba(projections)[:, 1], 1e-12, 1 - 1e-12)
+    """A logistic regression without intercept of ``positive`` on ``projections``, with the
+    L2 penalty of scikit-learn's ``LogisticRegression(C=SIGN_C)`` (minimise
+    ``½‖w‖² + C Σ log(1 + exp(−y x·w))``, ``y = ±1``): its coefficients and its negative
+    log-likelihood.
+
+    The objective is strictly convex, so Newton's method with backtracking finds its one
+    minimum to machine precision in a few steps; on the few dozen pairs and few coordinates
+    of a level model this is a hundred times cheaper than the general solver.
+    """
+    x = np.asarray(projections, dtype=float)
+    y = np.where(positive, 1.0, -1.0)
+    w = np.zeros(x.shape[1])
+
+    def objective(v: np.ndarray) -> float:
+        return 0.5 * float(v @ v) + SIGN_C * float(np.logaddexp(0.0, -y * (x @ v)).sum())
+
+    value = objective(w)
+    for _ in range(100):
+        wrong = expit(-y * (x @ w))  # the probability of the other sign
+        gradient = w - SIGN_C * (x.T @ (y * wrong))
+        hessian = np.eye(len(w)) + SIGN_C * (x.T * (wrong * (1.0 - wrong))) @ x
+        step = np.linalg.solve(hessian, gradient)
+        size = 1.0
+        while size > 1e-10:
+            trial = w - size * step
+            trial_value = objective(trial)
+            if trial_value <= value:
+                break
+            size /= 2.0
+        else:
+            break
+        w, value = trial, trial_value
+        if np.max(np.abs(size * step)) < 1e-10:
+            break
+    p = np.clip(expit(x @ w), 1e-12, 1 - 1e-12)
     nll = -np.sum(np.where(positive, np.log(p), np.log(1 - p)))
-    return classifier.coef_[0], float(nll)
+    return w, float(nll)
 
 
 def _chosen_coordinates(deltas: np.ndarray, signs: np.ndarray) -> tuple[list[int], np.ndarray]:

@@ -249,7 +249,11 @@ class OracleSearch(PhraseSearch):
         """How many copies of the person say ``heard`` about each candidate target."""
         if self._vectorised:
             said = self.labellers[0].sample_levels(result, candidates, self.copies, self.rng)
-            return np.all(said == heard, axis=-1).sum(axis=0)
+            # One comparison per axis: a reduction along the short last axis is slow in numpy.
+            same = said[..., 0] == heard[0]
+            for axis in range(1, len(heard)):
+                same &= said[..., axis] == heard[axis]
+            return same.sum(axis=0)
         return np.array(
             [
                 sum(
