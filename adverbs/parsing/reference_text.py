@@ -53,9 +53,13 @@ class _Synthetic:
         self.words, self.category, self.meaning = words, category, meaning
 
 
+PAUSE = re.compile(r"([^\W_]\s*)(?:\.{2,}|…)+(?=.*[^\W_])", re.DOTALL)
+
+
 def spaced_words(text: str, trailing=()) -> tuple[str, ...]:
     """Lower-case words, commas and punctuation marks split off."""
-    spaced = text.lower().replace(",", " , ")
+    # An ellipsis between words is a pause, read as a comma.
+    spaced = PAUSE.sub(r"\1 , ", text.lower()).replace(",", " , ")
     for mark in trailing:
         if mark != ",":
             spaced = spaced.replace(mark, f" {mark} ")

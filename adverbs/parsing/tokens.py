@@ -14,7 +14,8 @@ trailing fillers, goes with them ("ok, higher", "higher, please"), and so does a
 right after leading fillers ("good, but a bit higher"). Commas left side by side are one comma,
 and a comma before a coordinator or before "not" in "higher, not lower" adds nothing to it. A
 verb right after a coordinator names the skill again and adds nothing ("aim higher and throw it
-harder").
+harder"). An ellipsis between words is a pause, and a pause is a comma ("higher... no,
+lower").
 """
 
 from __future__ import annotations
@@ -25,6 +26,28 @@ from adverbs.errors import EmptyPhraseError, PhraseTooLongError, UnexpectedWordE
 
 PIECES = re.compile(r"\d+|[^\W\d_]+|_+|[^\w\s]")
 """Runs of letters, runs of digits ("10cm" is "10" and "cm") and single other signs."""
+PAUSE = re.compile(r"([^\W_]\s*)((?:\.{2,}|…)+)(?=.*[^\W_])", re.DOTALL)
+"""An ellipsis between words: a pause, read as a comma ("higher... no, lower"). At the end of
+a phrase it is trailing punctuation like any other."""
+
+
+def _whole_pause(text: str, piece: tuple[str, int, int]) -> tuple[str, int, int]:
+    """A pause's comma piece spanning the whole ellipsis as typed."""
+    word, start, end = piece
+    if word != "," or text[start] == ",":
+        return piece
+    while end < len(text) and text[end] in ".…":
+        end += 1
+    return word, start, end
+
+
+def pauses_as_commas(text: str) -> str:
+    """``text`` with every :data:`PAUSE` a comma padded to the same length (columns kept)."""
+    if "." not in text and "…" not in text:
+        return text
+    return PAUSE.sub(lambda m: m.group(1) + "," + " " * (len(m.group(2)) - 1), text)
+
+
 MAX_CHARACTERS = 10_000
 """The longest phrase read, in characters."""
 MAX_TOKENS = 200
@@ -304,7 +327,11 @@ class Tokenizer:
     def tokenize(self, text: str) -> list[Token]:
         """Typed tokens by longest match, with 1-based columns (fillers included); a quantity
         ("4 cm") is one token (:mod:`adverbs.parsing.quantities`)."""
-        pieces = [(match.group(), match.start(), match.end()) for match in PIECES.finditer(text)]
+        # Pieces of the text with its pauses as commas (same columns); tokens show what was typed.
+        spoken = pauses_as_commas(text)
+        pieces = [(m.group(), m.start(), m.end()) for m in PIECES.finditer(spoken)]
+        if spoken is not text:
+            pieces = [_whole_pause(text, piece) for piece in pieces]
         lowered = [piece.lower() for piece, _, _ in pieces]
         spans = (
             self.quantities.spans(lowered, lambda i: self._longest(lowered, i))
