@@ -49,6 +49,7 @@ from adverbs.language.semantics import CONTEXT, QUANTITY, MeaningError, Shift, r
 from adverbs.parsing.diagnostics import Diagnosis
 from adverbs.parsing.driver import FAILED, RICH, drive, total, working_meaning
 from adverbs.parsing.ellipsis import StepTokens, wants_after
+from adverbs.parsing.pieces import PIECES
 from adverbs.parsing.quantities import QuantityReader
 from adverbs.parsing.reading import PhraseTypeError, Reading, Utterance, previous_reading, vector_of
 from adverbs.parsing.realise import RealiseError, realise
@@ -63,7 +64,6 @@ from adverbs.parsing.tokens import (
     MAX_TOKENS,
     NEGATING,
     OTHER,
-    PIECES,
     REPAIRING,
     VERB,
     Token,
