@@ -25,7 +25,7 @@ def test_the_block_starts_where_it_is_told_at_rest(env):
     env.reset(GOAL)
     np.testing.assert_allclose(env.block_position()[:2], BLOCK_START, atol=1e-6)
     assert env.block_position()[2] == pytest.approx(env.table_height)
-    assert np.all(env.data.qvel[env._block_qvel : env._block_qvel + 6] == 0)
+    assert np.all(env.data.qvel[env._object_qvel : env._object_qvel + 6] == 0)
 
 
 def test_stepping_equals_the_wrapped_gymnasium_env_step(env):

@@ -26,7 +26,7 @@ def env():
 def test_the_puck_starts_where_it_is_told_at_rest(env):
     env.reset(GOAL)
     np.testing.assert_allclose(env.puck_position()[:2], PUCK_START, atol=1e-6)
-    assert np.all(env.data.qvel[env._puck_qvel : env._puck_qvel + 6] == 0)
+    assert np.all(env.data.qvel[env._object_qvel : env._object_qvel + 6] == 0)
 
 
 def test_episodes_are_deterministic_across_resets_and_fresh_envs(env):

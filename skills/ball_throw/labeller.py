@@ -62,7 +62,7 @@ from numpy.typing import ArrayLike
 
 from adverbs.skills.labels.quantities import (
     WEBER,
-    checked_quantities,
+    checked_measures,
     estimate,
     number_text,
     round_nicely,
@@ -70,9 +70,10 @@ from adverbs.skills.labels.quantities import (
 from adverbs.skills.labels.wording import (
     LARGE,
     SMALL,
+    check_noise,
     checked,
     degree_words,
-    grammar_order,
+    in_grammar_axes,
     in_grammar_order,
     level,
     levels_of,
@@ -81,6 +82,7 @@ from adverbs.skills.labels.wording import (
     seen_by_copies,
 )
 
+AXES = ("speed", "height")
 T_MAX = 4.0
 Y_MIN = -15.0
 
@@ -157,13 +159,11 @@ class BallThrowLabeller:
         quantities: bool = False,
         estimation: float = WEBER,
     ) -> None:
-        for name, value in (("misjudge", misjudge), ("skip", skip), ("synonyms", synonyms)):
-            if not np.isfinite(value) or value < 0:
-                raise ValueError(f"{name} must be a non-negative number, got {value!r}")
-        if skip > 1 or synonyms > 1:
-            raise ValueError("skip and synonyms are probabilities in [0, 1]")
-        if not np.isfinite(estimation) or estimation < 0:
-            raise ValueError(f"estimation must be a non-negative number, got {estimation!r}")
+        check_noise(
+            {"misjudge": misjudge, "skip": skip, "synonyms": synonyms},
+            ("skip", "synonyms"),
+            estimation,
+        )
         self.quantities = bool(quantities)
         self.estimation = float(estimation)
         self.grammar = grammar
@@ -171,7 +171,7 @@ class BallThrowLabeller:
         self.skip = float(skip)
         self.synonyms = float(synonyms)
         self.rng = rng if rng is not None else np.random.default_rng(0)
-        missing = {"speed", "height"} - set(grammar.axes)
+        missing = set(AXES) - set(grammar.axes)
         if missing:
             raise ValueError(f"grammar {grammar.name!r} has no axis {sorted(missing)}")
         self._small = degree_words(grammar, SMALL_DEGREES, SMALL)
@@ -213,14 +213,12 @@ class BallThrowLabeller:
         t_adv = np.where(perceived[..., 0] >= 0.0, -t_adv, t_adv)
         y_adv = np.where(perceived[..., 1] <= 0.0, -y_adv, y_adv)
         said = omit_one_of_many(np.stack([t_adv, y_adv], axis=-1), self.skip, rng, per_copy=True)
-        out = np.zeros(said.shape[:-1] + (len(self.grammar.axes),), dtype=int)
-        out[..., grammar_order(self.grammar, ("speed", "height"))] = said
-        return out
+        return in_grammar_axes(self.grammar, AXES, said)
 
     def words(self, levels: tuple[int, int]) -> str | None:
         """Put signed (speed, height) levels into a phrase, or None when both are 0."""
         parts = []
-        for axis, value in zip(("speed", "height"), levels):
+        for axis, value in zip(AXES, levels):
             if value == 0:
                 continue
             positive, negative = self.grammar.poles[axis]
@@ -258,7 +256,7 @@ class BallThrowLabeller:
         delta = seen - start
         measures = dict(zip(self.grammar.axes, self.grammar.measures))
         parts, amounts = [], {}
-        for index, (axis, said_level) in enumerate(zip(("speed", "height"), levels)):
+        for index, (axis, said_level) in enumerate(zip(AXES, levels)):
             if said_level == 0:
                 continue
             measure = measures[axis]
@@ -274,14 +272,8 @@ class BallThrowLabeller:
             parts.append(f"{number_text(said)} {unit} {word}")
         if not parts:
             return None
-        raw = in_grammar_order(
-            self.grammar,
-            ("speed", "height"),
-            [2 * (1 if amounts[a] > 0 else -1) if a in amounts else 0 for a in ("speed", "height")],
-        )
-        meant = [amounts.get(axis) for axis in self.grammar.axes]
-        return checked_quantities(self.grammar, " and ".join(parts), raw, meant)
+        return checked_measures(self.grammar, AXES, " and ".join(parts), amounts)
 
     def raw(self, levels: tuple[int, int]) -> tuple[int, ...]:
         """The levels in the grammar's axis order (what its parse of the words should give)."""
-        return in_grammar_order(self.grammar, ("speed", "height"), levels)
+        return in_grammar_order(self.grammar, AXES, levels)

@@ -16,11 +16,12 @@ that value is the line drawn on the error plots.
 
 from __future__ import annotations
 
-from functools import cache
+from types import ModuleType
 
 import numpy as np
 
 from adverbs.skills.core.protocols import Task
+from adverbs.skills.tasks.parts import ModuleRenderer, task_grammar
 
 GRAMMAR = "ball-throw"
 CONVERGENCE_ERROR = 1.0 / 60.0
@@ -47,13 +48,6 @@ def make_skill():
     return BallThrowSkill()
 
 
-@cache
-def _grammar():
-    from adverbs import load_grammar
-
-    return load_grammar(GRAMMAR)
-
-
 def make_labeller(noise: float, rng: np.random.Generator):
     """Algorithm 1 with one noise level: ``misjudge = noise``, ``skip = noise / 2``,
     ``synonyms = min(1, 2 noise)``."""
@@ -61,7 +55,11 @@ def make_labeller(noise: float, rng: np.random.Generator):
 
     noise = float(noise)
     return BallThrowLabeller(
-        _grammar(), misjudge=noise, skip=min(1.0, noise / 2), synonyms=min(1.0, 2 * noise), rng=rng
+        task_grammar(GRAMMAR),
+        misjudge=noise,
+        skip=min(1.0, noise / 2),
+        synonyms=min(1.0, 2 * noise),
+        rng=rng,
     )
 
 
@@ -72,7 +70,7 @@ def make_measuring_labeller(noise: float, rng: np.random.Generator):
 
     noise = float(noise)
     return BallThrowLabeller(
-        _grammar(),
+        task_grammar(GRAMMAR),
         misjudge=noise,
         skip=min(1.0, noise / 2),
         synonyms=min(1.0, 2 * noise),
@@ -81,15 +79,18 @@ def make_measuring_labeller(noise: float, rng: np.random.Generator):
     )
 
 
-class BallThrowRenderer:
+class BallThrowRenderer(ModuleRenderer):
     """Ball-Throw's pictures and words (the :class:`~adverbs.skills.core.protocols.Renderer`
-    protocol),
-    drawn by :mod:`adverbs.skills.ball_throw.render`."""
+    protocol), drawn by :mod:`adverbs.skills.ball_throw.render`."""
 
-    def execution(self, outcome, target, path, title=None, previous=None):
+    @staticmethod
+    def render() -> ModuleType:
         from adverbs.skills.ball_throw import render
 
-        return render.render_execution(
+        return render
+
+    def execution(self, outcome, target, path, title=None, previous=None):
+        return self.render().render_execution(
             outcome.result,
             target,
             path,
@@ -98,24 +99,7 @@ class BallThrowRenderer:
         )
 
     def pair(self, first, second, path, title=None):
-        from adverbs.skills.ball_throw import render
-
-        return render.render_pair(first.result, second.result, path, title=title)
-
-    def describe(self, outcome) -> str:
-        from adverbs.skills.ball_throw import render
-
-        return render.describe(outcome.result)
-
-    def describe_target(self, target) -> str:
-        from adverbs.skills.ball_throw import render
-
-        return render.describe_target(target)
-
-    def describe_step(self, delta) -> str:
-        from adverbs.skills.ball_throw import render
-
-        return render.describe_step(delta)
+        return self.render().render_pair(first.result, second.result, path, title=title)
 
 
 def make_task() -> Task:

@@ -23,7 +23,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from adverbs.skills.runtime.fetch_robot import make_gym_env, mocap_weld, move_mocap, one_per_thread
+from adverbs.skills.runtime.fetch_robot import FetchObjectEnv, move_mocap, one_per_thread
 
 ENV_ID = "FetchPickAndPlace-v4"
 
@@ -88,7 +88,7 @@ class Snapshot:
     gripper: np.ndarray
 
 
-class FetchPlace:
+class FetchPlace(FetchObjectEnv):
     """``FetchPickAndPlace-v4`` with the block always starting at ``block_start``.
 
     Parameters
@@ -100,31 +100,12 @@ class FetchPlace:
     """
 
     def __init__(self, block_start: tuple[float, float] = BLOCK_START, max_steps: int = 50):
-        import mujoco
-
-        self._mujoco = mujoco
-        self.env = make_gym_env(ENV_ID)
-        self.max_steps = int(max_steps)
-        self.block_start = tuple(float(v) for v in block_start)
-        u = self.env.unwrapped
-        self.env.reset(seed=0)
-        self.model, self.data = u.model, u.data
-        m = self.model
-        self.dt = float(u.dt)
-        self.n_substeps = int(u.n_substeps)
-        self.table_height = float(u.height_offset)
+        super().__init__(ENV_ID, block_start, max_steps, actuators=2)
+        mujoco, m = self._mujoco, self.model
+        self.block_start = self.object_start
+        self.table_height = self.rest_height
         """The block centre's height when it rests on the table (the env's ``height_offset``)."""
-        self.initial_gripper = np.array(u.initial_gripper_xpos, dtype=float)
-        self._initial_time = u.initial_time
-        self._initial_qpos = np.array(u.initial_qpos)
-        self._initial_qvel = np.array(u.initial_qvel)
         name2id = mujoco.mj_name2id
-        self._grip_site = name2id(m, mujoco.mjtObj.mjOBJ_SITE, "robot0:grip")
-        self._block_site = name2id(m, mujoco.mjtObj.mjOBJ_SITE, "object0")
-        joint = name2id(m, mujoco.mjtObj.mjOBJ_JOINT, "object0:joint")
-        self._block_qpos = int(m.jnt_qposadr[joint])
-        self._block_qvel = int(m.jnt_dofadr[joint])
-        self._mocap, self._welded_body = mocap_weld(m, ENV_ID, actuators=2)
         finger_joints = {name2id(m, mujoco.mjtObj.mjOBJ_JOINT, n) for n in _FINGER_JOINTS}
         if {int(m.actuator_trnid[i, 0]) for i in range(m.nu)} != finger_joints or any(
             m.actuator_biastype[i] == 0 for i in range(m.nu)
@@ -142,27 +123,16 @@ class FetchPlace:
         Does to the simulation what ``env.reset`` does, with the block placed instead of drawn.
         Returns the gripper position.
         """
-        mujoco, m, d = self._mujoco, self.model, self.data
         goal = np.asarray(goal, dtype=float)
         if goal.shape != (3,) or not np.all(np.isfinite(goal)):
             raise ValueError(f"a goal is a place (x, y, z) in metres, got {goal!r}")
-        mujoco.mj_resetData(m, d)
-        d.time = self._initial_time
-        d.qpos[:] = self._initial_qpos
-        d.qvel[:] = self._initial_qvel
-        q = self._block_qpos
-        d.qpos[q : q + 2] = self.block_start
-        d.qvel[self._block_qvel : self._block_qvel + 6] = 0.0
-        mujoco.mj_forward(m, d)
+        self._reset_simulation()
         self.goal = goal.copy()
         self.env.unwrapped.goal = self.goal.copy()
         return self.gripper_position()
 
-    def gripper_position(self) -> np.ndarray:
-        return self.data.site_xpos[self._grip_site].copy()
-
     def block_position(self) -> np.ndarray:
-        return self.data.site_xpos[self._block_site].copy()
+        return self.object_position()
 
     def step(self, action: np.ndarray) -> None:
         """One control step with the env's action semantics: ``a[:3]`` moves the gripper's
@@ -200,22 +170,19 @@ class FetchPlace:
         if start is None:
             first = 0
             gripper[0] = self.reset(goal)
-            block[0] = d.site_xpos[self._block_site]
+            block[0] = d.site_xpos[self._object_site]
         else:
             self.reset(goal)
             self._mujoco.mj_copyData(d, self.model, start.data)
             first = start.step
             gripper[: first + 1] = start.gripper
             block[: first + 1] = start.block
-        grip_site, block_site = self._grip_site, self._block_site
+        grip_site, block_site = self._grip_site, self._object_site
         for k in range(first, n):
             self.step(controller(k, gripper[k], block[k]))
             gripper[k + 1] = d.site_xpos[grip_site]
             block[k + 1] = d.site_xpos[block_site]
         return Episode(block=block, gripper=gripper, goal=self.goal.copy())
-
-    def close(self) -> None:
-        self.env.close()
 
 
 def process_env(block_start: tuple[float, float] = BLOCK_START) -> FetchPlace:

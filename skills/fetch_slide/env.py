@@ -20,7 +20,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from adverbs.skills.runtime.fetch_robot import make_gym_env, mocap_weld, move_mocap, one_per_thread
+from adverbs.skills.runtime.fetch_robot import FetchObjectEnv, move_mocap, one_per_thread
 
 PUCK_START = (1.113, 0.749)
 """Where every episode's puck starts: 10 cm ahead of the gripper's start, along +x."""
@@ -82,7 +82,7 @@ def puck_off_table(position: np.ndarray) -> bool:
     )
 
 
-class FetchSlide:
+class FetchSlide(FetchObjectEnv):
     """``FetchSlideDense-v4`` with the puck always starting at ``puck_start``.
 
     Parameters
@@ -94,33 +94,14 @@ class FetchSlide:
     """
 
     def __init__(self, puck_start: tuple[float, float] = PUCK_START, max_steps: int = 50):
-        import mujoco
-
-        self._mujoco = mujoco
-        self.env = make_gym_env(ENV_ID)
-        self.max_steps = int(max_steps)
-        self.puck_start = tuple(float(v) for v in puck_start)
-        u = self.env.unwrapped
-        self.env.reset(seed=0)
-        self.model, self.data = u.model, u.data
-        m = self.model
-        self.dt = float(u.dt)
-        self.n_substeps = int(u.n_substeps)
-        self.goal_height = float(u.height_offset)
-        self.initial_gripper = np.array(u.initial_gripper_xpos, dtype=float)
-        self._initial_time = u.initial_time
-        self._initial_qpos = np.array(u.initial_qpos)
-        self._initial_qvel = np.array(u.initial_qvel)
+        super().__init__(ENV_ID, puck_start, max_steps)
+        mujoco, m = self._mujoco, self.model
+        self.puck_start = self.object_start
+        self.goal_height = self.rest_height
         name2id = mujoco.mj_name2id
-        self._grip_site = name2id(m, mujoco.mjtObj.mjOBJ_SITE, "robot0:grip")
-        self._puck_site = name2id(m, mujoco.mjtObj.mjOBJ_SITE, "object0")
-        joint = name2id(m, mujoco.mjtObj.mjOBJ_JOINT, "object0:joint")
-        self._puck_qpos = int(m.jnt_qposadr[joint])
-        self._puck_qvel = int(m.jnt_dofadr[joint])
         self._finger_qpos = [
             int(m.jnt_qposadr[name2id(m, mujoco.mjtObj.mjOBJ_JOINT, n)]) for n in _FINGER_JOINTS
         ]
-        self._mocap, self._welded_body = mocap_weld(m, ENV_ID)
         self.goal = np.array([*self.puck_start, self.goal_height])
 
     # ------------------------------------------------------------------ state
@@ -130,27 +111,16 @@ class FetchSlide:
         Does to the simulation what ``env.reset`` does, with the puck placed instead of drawn.
         Returns the gripper position.
         """
-        mujoco, m, d = self._mujoco, self.model, self.data
         goal = np.asarray(goal, dtype=float)
         if goal.shape not in ((2,), (3,)) or not np.all(np.isfinite(goal)):
             raise ValueError(f"a goal is an (x, y) position on the table, got {goal!r}")
-        mujoco.mj_resetData(m, d)
-        d.time = self._initial_time
-        d.qpos[:] = self._initial_qpos
-        d.qvel[:] = self._initial_qvel
-        q = self._puck_qpos
-        d.qpos[q : q + 2] = self.puck_start
-        d.qvel[self._puck_qvel : self._puck_qvel + 6] = 0.0
-        mujoco.mj_forward(m, d)
+        self._reset_simulation()
         self.goal = np.array([goal[0], goal[1], self.goal_height])
         self.env.unwrapped.goal = self.goal.copy()
         return self.gripper_position()
 
-    def gripper_position(self) -> np.ndarray:
-        return self.data.site_xpos[self._grip_site].copy()
-
     def puck_position(self) -> np.ndarray:
-        return self.data.site_xpos[self._puck_site].copy()
+        return self.object_position()
 
     def step(self, action: np.ndarray) -> None:
         """One control step with the env's action semantics (``a[:3]`` moves the gripper target)."""
@@ -175,7 +145,7 @@ class FetchSlide:
         """
         n = self.max_steps if n_steps is None else int(n_steps)
         d = self.data
-        grip_site, puck_site = self._grip_site, self._puck_site
+        grip_site, puck_site = self._grip_site, self._object_site
         gripper = np.empty((n + 1, 3))
         puck = np.empty((n + 1, 3))
         gripper[0] = self.reset(goal)
@@ -186,9 +156,6 @@ class FetchSlide:
             puck[k + 1] = d.site_xpos[puck_site]
         off = puck_off_table(puck[-1]) or bool(np.any(puck[:, 2] < TABLE_TOP - 0.005))
         return Episode(puck=puck, gripper=gripper, goal=self.goal.copy(), off_table=off)
-
-    def close(self) -> None:
-        self.env.close()
 
 
 def process_env(puck_start: tuple[float, float] = PUCK_START) -> FetchSlide:

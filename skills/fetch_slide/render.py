@@ -125,6 +125,11 @@ def table_picture(
     return save_png(table_figure(puck, target, gripper_path, title, previous), path, dpi)
 
 
+execution_picture = table_picture
+"""The name every robot body's render module gives its picture of one execution
+(:class:`adverbs.skills.tasks.parts.RobotRenderer`)."""
+
+
 def pair_figure(first, second, title: str | None = None):
     """The figure :func:`pair_picture` writes (a :class:`matplotlib.figure.Figure`)."""
     fig, axes = _figure(2, 7.0)

@@ -13,13 +13,14 @@ Convergence: the env's own success test, the puck resting within 5 cm of the tar
 
 from __future__ import annotations
 
-from functools import cache
 from pathlib import Path
+from types import ModuleType
 
 import numpy as np
 
 from adverbs.skills.core.protocols import Task
 from adverbs.skills.fetch_slide.env import SUCCESS_RADIUS
+from adverbs.skills.tasks.parts import RobotRenderer, plot_shown_search, task_grammar
 
 GRAMMAR = "fetch-slide"
 
@@ -41,28 +42,12 @@ def make_skill():
     return FetchSlideSkill.load()
 
 
-@cache
-def _grammar():
-    # Read once per process: a crowd of simulated workers shares one (immutable) grammar.
-    from adverbs import load_grammar
-
-    return load_grammar(GRAMMAR)
-
-
 def make_labeller(noise: float, rng: np.random.Generator):
     """The crowd worker at one noise level: ``perception = 0.05 noise`` m,
     ``threshold_spread = noise``, ``omission = noise / 2``, ``synonyms = min(1, 2 noise)``."""
     from adverbs.skills.fetch_slide.labeller import CrowdWorker
 
-    noise = float(noise)
-    return CrowdWorker(
-        _grammar(),
-        perception=0.05 * noise,
-        threshold_spread=noise,
-        omission=min(1.0, noise / 2),
-        synonyms=min(1.0, 2 * noise),
-        rng=rng,
-    )
+    return CrowdWorker.at_noise(task_grammar(GRAMMAR), noise, rng)
 
 
 def make_measuring_labeller(noise: float, rng: np.random.Generator):
@@ -70,16 +55,7 @@ def make_measuring_labeller(noise: float, rng: np.random.Generator):
     each off by a person's estimation error (15 %)."""
     from adverbs.skills.fetch_slide.labeller import CrowdWorker
 
-    noise = float(noise)
-    return CrowdWorker(
-        _grammar(),
-        perception=0.05 * noise,
-        threshold_spread=noise,
-        omission=min(1.0, noise / 2),
-        synonyms=min(1.0, 2 * noise),
-        rng=rng,
-        quantities=True,
-    )
+    return CrowdWorker.at_noise(task_grammar(GRAMMAR), noise, rng, quantities=True)
 
 
 def plot_search_from_above(results: dict, out_dir: str | Path, method: str = "asg") -> list[Path]:
@@ -91,66 +67,19 @@ def plot_search_from_above(results: dict, out_dir: str | Path, method: str = "as
     """
     from adverbs.skills.fetch_slide.render import search_picture
 
-    trial = int(results.get("shown_trial") or 0)
-    runs = results["per_trial"][trial].get("adverb") or [{}]
-    run = runs[0].get(method)
-    if not run or "results" not in run:
-        return []
-    said = sum(phrase is not None for phrase in run["phrases"])
-    path = Path(out_dir) / "search_from_above.png"
-    search_picture(
-        path,
-        run["results"],
-        results["per_trial"][trial]["target"],
-        run["phrases"],
-        title=f"trial {trial}, {method}: {said} phrase{'' if said == 1 else 's'}"
-        + ("" if run["converged"] else " (not converged)"),
-    )
-    return [path]
+    return plot_shown_search(results, out_dir, search_picture, method)
 
 
-class FetchSlideRenderer:
+class FetchSlideRenderer(RobotRenderer):
     """Fetch Slide's pictures and words (the :class:`~adverbs.skills.core.protocols.Renderer`
-    protocol):
-    the table seen from above, drawn by :mod:`adverbs.skills.fetch_slide.render`, and the
+    protocol): the table seen from above, drawn by :mod:`adverbs.skills.fetch_slide.render`, and the
     search seen from above as the experiment's own plot."""
 
-    def execution(self, outcome, target, path, title=None, previous=None):
-        from adverbs.skills.fetch_slide.render import table_picture
-
-        trajectory = outcome.info.get("trajectory") or {}
-        gripper = trajectory.get("gripper") if isinstance(trajectory, dict) else None
-        return table_picture(
-            path,
-            outcome.result,
-            target,
-            gripper_path=gripper,
-            title=title,
-            previous=None if previous is None else previous.result,
-        )
-
-    def pair(self, first, second, path, title=None):
-        from adverbs.skills.fetch_slide.render import pair_picture
-
-        return pair_picture(path, first.result, second.result, title=title)
-
-    def describe(self, outcome) -> str:
+    @staticmethod
+    def render() -> ModuleType:
         from adverbs.skills.fetch_slide import render
 
-        return render.describe(outcome.result)
-
-    def describe_target(self, target) -> str:
-        from adverbs.skills.fetch_slide import render
-
-        return render.describe_target(target)
-
-    def describe_step(self, delta) -> str:
-        from adverbs.skills.fetch_slide import render
-
-        return render.describe_step(delta)
-
-    def plots(self, results: dict, out_dir: str | Path) -> list[Path]:
-        return plot_search_from_above(results, out_dir)
+        return render
 
 
 def make_task() -> Task:

@@ -14,7 +14,16 @@ from fractions import Fraction
 
 import numpy as np
 
-__all__ = ["WEBER", "estimate", "round_nicely", "number_text", "checked_quantities"]
+from adverbs.skills.labels.wording import in_grammar_order
+
+__all__ = [
+    "WEBER",
+    "estimate",
+    "round_nicely",
+    "number_text",
+    "checked_quantities",
+    "checked_measures",
+]
 
 WEBER = 0.15
 """A person's relative error in estimating a distance or a duration they saw."""
@@ -56,3 +65,12 @@ def checked_quantities(grammar, phrase, raw, amounts):
             f"the phrase {phrase!r} reads as {reading.meaning}, not {tuple(raw)} with {meant}"
         )
     return phrase
+
+
+def checked_measures(grammar, axes, phrase, amounts):
+    """:func:`checked_quantities` for a phrase that says the signed ``amounts`` (axis name ->
+    the quantity said) on some of ``axes``: each of them must read as the bare adverb of its
+    sign, carrying its amount, and every other axis as nothing."""
+    signs = [2 * (1 if amounts[axis] > 0 else -1) if axis in amounts else 0 for axis in axes]
+    meant = [amounts.get(axis) for axis in grammar.axes]
+    return checked_quantities(grammar, phrase, in_grammar_order(grammar, axes, signs), meant)

@@ -164,3 +164,43 @@ def checked(grammar, phrase: str | None, raw: Sequence[int]) -> str | None:
     if tuple(int(v) for v in reading.raw) != tuple(raw):
         raise RuntimeError(f"the phrase {phrase!r} reads as {reading.meaning}, not {tuple(raw)}")
     return phrase
+
+
+def omit_one_of_several(levels: Sequence[int], probability: float, rng) -> tuple[int, ...]:
+    """With ``probability``, when two or more axes deserve a word, leave one of them out (each
+    of those equally likely): :func:`omit_one` for any number of axes, drawing the axis left
+    out as one integer rather than a coin."""
+    levels = tuple(int(v) for v in levels)
+    said = [i for i, value in enumerate(levels) if value]
+    if probability and len(said) >= 2 and rng.random() < probability:
+        dropped = said[int(rng.integers(len(said)))]
+        levels = tuple(0 if i == dropped else value for i, value in enumerate(levels))
+    return levels
+
+
+def in_grammar_axes(grammar, axes: Sequence[str], levels: np.ndarray) -> np.ndarray:
+    """:func:`in_grammar_order` for an array of level tuples over ``axes`` (its last axis):
+    the same array over the grammar's axes, 0 on the others."""
+    out = np.zeros(levels.shape[:-1] + (len(grammar.axes),), dtype=int)
+    out[..., grammar_order(grammar, axes)] = levels
+    return out
+
+
+def joined(parts: Sequence[str]) -> str:
+    """Parts of a phrase as a person lists them: "a", "a and b", "a, b and c"."""
+    if len(parts) == 1:
+        return parts[0]
+    return ", ".join(parts[:-1]) + " and " + parts[-1]
+
+
+def check_noise(noise: dict[str, float], probabilities: Sequence[str], estimation: float) -> None:
+    """Raise ``ValueError`` unless every one of a simulated person's ``noise`` levels is a
+    non-negative number, those named in ``probabilities`` at most 1, and ``estimation`` (the
+    relative error of a quantity said) a non-negative number."""
+    for name, value in noise.items():
+        if not np.isfinite(value) or value < 0:
+            raise ValueError(f"{name} must be a non-negative number, got {value!r}")
+    if any(noise[name] > 1 for name in probabilities):
+        raise ValueError(f"{' and '.join(probabilities)} are probabilities in [0, 1]")
+    if not np.isfinite(estimation) or estimation < 0:
+        raise ValueError(f"estimation must be a non-negative number, got {estimation!r}")

@@ -6,7 +6,9 @@ The Fetch envs move the arm by a mocap body welded to the gripper: each control 
 mocap's target to the gripper's position plus ``0.05 * action[:3]`` and the gripper's fixed
 rotation, then runs the env's MuJoCo sub-steps. A body that steps the simulation directly, as
 both Fetch bodies do (the wrapper's observation, reward and checker overhead skipped, positions
-bit-identical), finds the weld with :func:`mocap_weld` and moves it with :func:`move_mocap`.
+bit-identical), finds the weld with :func:`mocap_weld` and moves it with :func:`move_mocap`;
+:class:`FetchObjectEnv` is what both bodies' envs do alike: build the env, find the gripper and
+the object on the table, and reset the simulation with the object placed at a fixed start.
 """
 
 from __future__ import annotations
@@ -30,6 +32,7 @@ __all__ = [
     "mocap_weld",
     "move_mocap",
     "one_per_thread",
+    "FetchObjectEnv",
 ]
 
 THREAD_VARIABLES = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")
@@ -148,3 +151,73 @@ def one_per_thread(factory: Callable[[], T], *key: Hashable) -> T:
         with _PER_THREAD_LOCK:
             _PER_THREAD[full] = found
     return found
+
+
+class FetchObjectEnv:
+    """A gymnasium-robotics Fetch env whose one object (``object0``) always starts at rest at
+    ``start``, stepped on its MuJoCo model and data directly.
+
+    A body's env adds its episodes (its ``step`` and ``run``) and its goals.
+
+    Parameters
+    ----------
+    env_id : str
+        The gymnasium-robotics env.
+    start : tuple of float
+        The object's start on the table (x, y) in metres.
+    max_steps : int
+        Control steps per episode.
+    actuators : int
+        The actuators the model must have (see :func:`mocap_weld`).
+    """
+
+    def __init__(
+        self, env_id: str, start: tuple[float, float], max_steps: int, actuators: int = 0
+    ) -> None:
+        import mujoco
+
+        self._mujoco = mujoco
+        self.env = make_gym_env(env_id)
+        self.max_steps = int(max_steps)
+        self.object_start = tuple(float(v) for v in start)
+        u = self.env.unwrapped
+        self.env.reset(seed=0)
+        self.model, self.data = u.model, u.data
+        m = self.model
+        self.dt = float(u.dt)
+        self.n_substeps = int(u.n_substeps)
+        self.rest_height = float(u.height_offset)
+        """The object centre's height when it rests on the table (the env's ``height_offset``)."""
+        self.initial_gripper = np.array(u.initial_gripper_xpos, dtype=float)
+        self._initial_time = u.initial_time
+        self._initial_qpos = np.array(u.initial_qpos)
+        self._initial_qvel = np.array(u.initial_qvel)
+        name2id = mujoco.mj_name2id
+        self._grip_site = name2id(m, mujoco.mjtObj.mjOBJ_SITE, "robot0:grip")
+        self._object_site = name2id(m, mujoco.mjtObj.mjOBJ_SITE, "object0")
+        joint = name2id(m, mujoco.mjtObj.mjOBJ_JOINT, "object0:joint")
+        self._object_qpos = int(m.jnt_qposadr[joint])
+        self._object_qvel = int(m.jnt_dofadr[joint])
+        self._mocap, self._welded_body = mocap_weld(m, env_id, actuators=actuators)
+
+    def _reset_simulation(self) -> None:
+        """Do to the simulation what ``env.reset`` does, with the object placed at its start
+        at rest instead of drawn."""
+        mujoco, m, d = self._mujoco, self.model, self.data
+        mujoco.mj_resetData(m, d)
+        d.time = self._initial_time
+        d.qpos[:] = self._initial_qpos
+        d.qvel[:] = self._initial_qvel
+        q = self._object_qpos
+        d.qpos[q : q + 2] = self.object_start
+        d.qvel[self._object_qvel : self._object_qvel + 6] = 0.0
+        mujoco.mj_forward(m, d)
+
+    def gripper_position(self) -> np.ndarray:
+        return self.data.site_xpos[self._grip_site].copy()
+
+    def object_position(self) -> np.ndarray:
+        return self.data.site_xpos[self._object_site].copy()
+
+    def close(self) -> None:
+        self.env.close()
