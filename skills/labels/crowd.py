@@ -33,28 +33,7 @@ from typing import ClassVar
 import numpy as np
 from numpy.typing import ArrayLike
 
-from adverbs.skills.labels.quantities import (
-    WEBER,
-    checked_measures,
-    estimate,
-    number_text,
-    round_nicely,
-)
-from adverbs.skills.labels.wording import (
-    LARGE,
-    SMALL,
-    check_noise,
-    checked,
-    degree_words,
-    in_grammar_axes,
-    in_grammar_order,
-    joined,
-    level,
-    levels_of,
-    omit_one_of_many,
-    omit_one_of_several,
-    seen_by_copies,
-)
+from adverbs.skills.labels import quantities, wording
 
 __all__ = ["CrowdWorker", "perceived"]
 
@@ -115,9 +94,9 @@ class CrowdWorker:
         rng: np.random.Generator | None = None,
         thresholds: Sequence[float] | None = None,
         quantities: bool = False,
-        estimation: float = WEBER,
+        estimation: float = quantities.WEBER,
     ) -> None:
-        check_noise(
+        wording.check_noise(
             {
                 "perception": perception,
                 "threshold_spread": threshold_spread,
@@ -146,8 +125,8 @@ class CrowdWorker:
         self.base_thresholds = thresholds
         spread = np.exp(threshold_spread * self.rng.standard_normal()) if threshold_spread else 1.0
         self.thresholds = tuple(t * spread for t in thresholds)
-        self._small = degree_words(grammar, self.SMALL_DEGREES, SMALL)
-        self._large = degree_words(grammar, self.LARGE_DEGREES, LARGE)
+        self._small = wording.degree_words(grammar, self.SMALL_DEGREES, wording.SMALL)
+        self._large = wording.degree_words(grammar, self.LARGE_DEGREES, wording.LARGE)
 
     @classmethod
     def at_noise(
@@ -173,7 +152,7 @@ class CrowdWorker:
 
     def omit(self, levels: Sequence[int]) -> tuple[int, ...]:
         """The levels with one axis left out, with probability ``omission``."""
-        return omit_one_of_several(levels, self.omission, self.rng)
+        return wording.omit_one_of_several(levels, self.omission, self.rng)
 
     def reordered(self, parts: list[str]) -> list[str]:
         """The parts of a phrase in another order (drawn)."""
@@ -186,7 +165,7 @@ class CrowdWorker:
         return perceived(self.seen_axes(delta), self.perception, self.rng)
 
     def _levels_seen(self, seen: np.ndarray) -> tuple[int, ...]:
-        said = [int(np.sign(d)) * level(abs(d), self.thresholds) for d in seen]
+        said = [int(np.sign(d)) * wording.level(abs(d), self.thresholds) for d in seen]
         return self.omit(said)
 
     def levels(self, first: ArrayLike, second: ArrayLike) -> tuple[int, ...]:
@@ -204,14 +183,14 @@ class CrowdWorker:
         worker's own stream is left alone)."""
         delta = np.atleast_2d(np.asarray(seconds, dtype=float)) - np.asarray(first, dtype=float)
         relative = self.perception / 0.1
-        seen = seen_by_copies(self.seen_axes(delta), copies, relative, self.perception, rng)
+        seen = wording.seen_by_copies(self.seen_axes(delta), copies, relative, self.perception, rng)
         spread = np.ones(copies)
         if self.threshold_spread:
             spread = np.exp(self.threshold_spread * rng.standard_normal(copies))
         thresholds = [t * spread[:, None, None] for t in self.base_thresholds]
-        said = np.sign(seen).astype(int) * levels_of(np.abs(seen), thresholds)
-        said = omit_one_of_many(said, self.omission, rng, per_copy=True)
-        return in_grammar_axes(self.grammar, self.AXES, said)
+        said = np.sign(seen).astype(int) * wording.levels_of(np.abs(seen), thresholds)
+        said = wording.omit_one_of_many(said, self.omission, rng, per_copy=True)
+        return wording.in_grammar_axes(self.grammar, self.AXES, said)
 
     # ----------------------------------------------------------------- wording
     def _vary(self) -> bool:
@@ -239,18 +218,18 @@ class CrowdWorker:
             return None
         if len(parts) > 1 and self._vary():
             parts = self.reordered(parts)
-        return joined(parts)
+        return wording.joined(parts)
 
     def raw(self, levels: Sequence[int]) -> tuple[int, ...]:
         """The levels in the grammar's axis order (what its parse of the words must give)."""
-        return in_grammar_order(self.grammar, self.AXES, levels)
+        return wording.in_grammar_order(self.grammar, self.AXES, levels)
 
     def describe(self, first: ArrayLike, second: ArrayLike) -> str | None:
         """How the object at ``second`` lies relative to the one at ``first``, in words."""
         if self.quantities:
             return self.measured(first, second)
         levels = self.levels(first, second)
-        return checked(self.grammar, self.words(levels), self.raw(levels))
+        return wording.checked(self.grammar, self.words(levels), self.raw(levels))
 
     def measured(self, first: ArrayLike, second: ArrayLike) -> str | None:
         """How far the object at ``second`` lies from the one at ``first``, in centimetres on
@@ -262,14 +241,15 @@ class CrowdWorker:
         for index, (axis, value) in enumerate(zip(self.AXES, levels)):
             if value == 0:
                 continue
-            centimetres = round_nicely(100 * estimate(abs(seen[index]), self.estimation, self.rng))
+            estimated = quantities.estimate(abs(seen[index]), self.estimation, self.rng)
+            centimetres = quantities.round_nicely(100 * estimated)
             metres = min(centimetres / 100, measures[axis].maximum)
             sign = 1 if seen[index] > 0 else -1
             direction = self.DIRECTION_WORDS[(axis, sign)][0]
-            parts.append(f"{number_text(metres * 100)} cm {direction}")
+            parts.append(f"{quantities.number_text(metres * 100)} cm {direction}")
             amounts[axis] = sign * metres
         if not parts:
             return None
         if self.REORDERS_MEASURES and len(parts) > 1 and self._vary():
             parts = self.reordered(parts)
-        return checked_measures(self.grammar, self.AXES, joined(parts), amounts)
+        return quantities.checked_measures(self.grammar, self.AXES, wording.joined(parts), amounts)
