@@ -161,9 +161,12 @@ def test_the_web_pages_and_their_scripts_and_styles_are_in_the_wheel(wheel):
     # the installed package.
     names = set(zipfile.ZipFile(wheel).namelist())
     static = "adverbs/skills/human/web/static/"
+    shared = ("phrase.js", "parts/head.html", "parts/phrase-form.html", "parts/pair.html")
     for name in ("join.html", "label.html", "teach.html", "page.js", "page.css", "icon.svg"):
         assert static + name in names, name
-    for page in ("join.html", "label.html", "teach.html"):
+    for name in shared:  # what the study's pages share with these
+        assert static + name in names, name
+    for page in ("join.html", "label.html", "teach.html", *shared):
         text = zipfile.ZipFile(wheel).read(static + page).decode()
         for remote in ("http:", "https:", 'src="//', 'href="//'):
             assert remote not in text, (page, remote)

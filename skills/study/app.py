@@ -34,7 +34,6 @@ from __future__ import annotations
 import asyncio
 import re
 import secrets
-from importlib import resources
 from typing import Any
 
 from starlette.applications import Starlette
@@ -47,6 +46,7 @@ from starlette.routing import Route
 from adverbs.io.bounded_json import BoundedJSONError, Unreadable, loads
 from adverbs.skills.human.answers import interpret
 from adverbs.skills.human.web.app import check_phrase
+from adverbs.skills.human.web.pages import static_bytes
 from adverbs.skills.study.guard import Buckets
 from adverbs.skills.study.participants import Refusal, Study
 from adverbs.skills.study.platforms import ArrivalError, arrival
@@ -62,6 +62,7 @@ STATIC = {
     "study.html": ("adverbs.skills.study", "text/html; charset=utf-8"),
     "study.js": ("adverbs.skills.study", "text/javascript; charset=utf-8"),
     "study.css": ("adverbs.skills.study", "text/css; charset=utf-8"),
+    "phrase.js": ("adverbs.skills.human.web", "text/javascript; charset=utf-8"),
     "page.css": ("adverbs.skills.human.web", "text/css; charset=utf-8"),
     "icon.svg": ("adverbs.skills.human.web", "image/svg+xml"),
 }
@@ -74,7 +75,7 @@ HELP = (
 
 def _static(name: str) -> Response:
     package, kind = STATIC[name]
-    data = resources.files(package).joinpath("static").joinpath(name).read_bytes()
+    data = static_bytes(package, name)
     return Response(data, media_type=kind, headers={"cache-control": "no-cache"})
 
 

@@ -23,11 +23,11 @@ import json
 import threading
 from dataclasses import dataclass, field
 from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
-from importlib import resources
 from typing import Any
 from urllib.parse import parse_qs, unquote, urlsplit
 
 from adverbs.skills.core.errors import SkillError
+from adverbs.skills.human.web.pages import static_bytes
 
 __all__ = ["PageServer", "Answer", "NotFound", "WebError", "static_file", "STATIC_TYPES"]
 
@@ -74,13 +74,13 @@ class Answer:
 
 
 def static_file(name: str) -> Answer:
-    """One of the package's page files (``label.html``, ``page.js``, ...)."""
+    """One of the package's page files (``label.html``, ``page.js``, ...); a page comes with its
+    parts put in (:func:`~adverbs.skills.human.web.pages.page`)."""
     suffix = name[name.rfind(".") :] if "." in name else ""
     if "/" in name or name.startswith(".") or suffix not in STATIC_TYPES:
         raise NotFound(name)
-    resource = resources.files("adverbs.skills.human.web").joinpath("static").joinpath(name)
     try:
-        data = resource.read_bytes()
+        data = static_bytes("adverbs.skills.human.web", name)
     except (FileNotFoundError, IsADirectoryError, NotADirectoryError):
         raise NotFound(name) from None
     return Answer(data, content_type=STATIC_TYPES[suffix])

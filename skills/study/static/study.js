@@ -1,34 +1,15 @@
-// The pages of `adverbs study serve`: plain script, no library. Every text that comes from the
-// server (phrases, messages, the study's texts) is put into the page with textContent, never as
-// markup. Addresses are relative, so the study works behind a proxy under any path.
+// The pages of `adverbs study serve`: plain script, no library, on top of phrase.js (the phrase
+// field, the calls and the pictures it shares with the pages of `adverbs label --web`). Every
+// text that comes from the server (phrases, messages, the study's texts) is put into the page
+// with textContent, never as markup. Addresses are relative, so the study works behind a proxy
+// under any path.
 "use strict";
 
 (function () {
-  const $ = (id) => document.getElementById(id);
+  const { $, put, caller, picture, showPair, answering, ANSWER_WORDS } = window.adverbsPhrase;
+  const call = caller("the study's server cannot be reached; try again in a moment");
   let state = null;
-  let busy = false;
-  let checks = 0; // the number of the latest check sent; older answers are dropped
   let countdown = null;
-
-  async function call(path, body) {
-    const options = body === undefined ? {} : {
-      method: "POST",
-      headers: { "Content-Type": "application/json" },
-      body: JSON.stringify(body),
-    };
-    let response;
-    try {
-      response = await fetch(path, options);
-    } catch (error) {
-      return { ok: false, status: 0, data: { error: "the study's server cannot be reached; try again in a moment" } };
-    }
-    const data = await response.json().catch(() => ({ error: `the server answered ${response.status}` }));
-    return { ok: response.ok, status: response.status, data };
-  }
-
-  function put(element, text) {
-    element.textContent = text === null || text === undefined ? "" : String(text);
-  }
 
   // A text of the study file as paragraphs (blank lines part them).
   function paragraphs(element, text) {
@@ -38,65 +19,6 @@
       const p = document.createElement("p");
       p.textContent = part.trim();
       element.append(p);
-    }
-  }
-
-  const WORDY = /[\p{L}\p{N}'\u2019-]/u;
-  function marked(element, text, column) {
-    element.replaceChildren();
-    const start = Math.max(0, Math.min((column || 1) - 1, text.length));
-    let end = Math.min(start + 1, text.length);
-    if (WORDY.test(text[start] || "")) {
-      while (end < text.length && WORDY.test(text[end])) end += 1;
-    }
-    const mark = document.createElement("mark");
-    mark.textContent = end > start ? text.slice(start, end) : "\u2423";
-    element.append(document.createTextNode(text.slice(0, start)), mark,
-                   document.createTextNode(text.slice(end)));
-  }
-
-  function showError(text, error) {
-    put($("error-message"), error.message);
-    marked($("error-echo"), text, error.column);
-    put($("error-column"), error.column ? `column ${error.column}` : "");
-    $("error").hidden = false;
-    put($("reading"), "");
-  }
-
-  function clearCheck() {
-    $("error").hidden = true;
-    put($("reading"), "");
-  }
-
-  async function check() {
-    const text = $("phrase").value;
-    const number = ++checks;
-    if (!text.trim()) {
-      clearCheck();
-      return;
-    }
-    const { data } = await call("check", { text });
-    if (number !== checks || data.error) return;
-    clearCheck();
-    if (data.kind === "phrase") put($("reading"), `reads as: ${data.reading}`);
-    else if (data.kind === "rejected") showError(text, data);
-    else if (data.kind === "same") put($("reading"), "Enter saves: no difference worth a word");
-    else if (data.kind === "undo") put($("reading"), "Enter takes back your last answer");
-  }
-
-  let timer = null;
-  function checkSoon() {
-    clearTimeout(timer);
-    timer = setTimeout(check, 150);
-  }
-
-  function picture(element, address) {
-    if (!address) {
-      element.removeAttribute("src");
-      element.hidden = true;
-    } else if (element.getAttribute("src") !== address) {
-      element.hidden = false;
-      element.src = address;
     }
   }
 
@@ -118,13 +40,7 @@
       const next = Math.min(state.progress.answered + 1, state.progress.of);
       put($("progress"), `pair ${next} of ${state.progress.of}`);
     }
-    picture($("picture"), state.picture);
-    $("summaries").hidden = !state.summaries;
-    if (state.summaries) {
-      put($("summary-first"), state.summaries[0]);
-      put($("summary-second"), state.summaries[1]);
-    }
-    $("undo").disabled = !state.can_undo;
+    showPair(state);
   }
 
   function renderDone() {
@@ -182,60 +98,18 @@
     }
   }
 
-  async function send(name, body) {
-    if (busy || !state) return;
-    busy = true;
-    document.body.setAttribute("aria-busy", "true");
-    const text = body.text || "";
-    const { ok, status, data } = await call(name, { ...body, shown: state.shown });
-    busy = false;
-    document.body.removeAttribute("aria-busy");
-    if (data.state) render(data.state);
-    const result = data.result || {};
-    const field = $("phrase");
-    if (result.kind === "rejected") {
-      showError(text, result);
-      field.focus();
-      const at = Math.max(0, (result.column || 1) - 1);
-      field.setSelectionRange(at, at);
-      return;
-    }
-    if (!ok) put($("message"), data.error || `the server answered ${status}`);
-    if (result.kind !== "empty" && result.kind !== "help") field.value = "";
-    clearCheck();
-    if (result.kind === "empty") put($("reading"), "Type a phrase, or press Same (Alt+S).");
-    if (state.screen === "pair" || state.screen === "practice") field.focus();
-  }
-
-  async function startStudy() {
-    const { data } = await call("state");
-    if (data.error) {
-      put($("message"), data.error);
-      return;
-    }
-    render(data);
-    $("agree").addEventListener("click", () => send("consent", { agree: true }));
-    $("decline").addEventListener("click", () => send("consent", { agree: false }));
-    $("phrase").addEventListener("input", checkSoon);
-    $("phrase-form").addEventListener("submit", (event) => {
-      event.preventDefault();
-      clearTimeout(timer);
-      send("answer", { text: $("phrase").value });
+  function startStudy() {
+    const page = answering({
+      call,
+      address: (name) => name,
+      render,
+      open: () => true,
+      words: ANSWER_WORDS,
+      empty: "Type a phrase, or press Same (Alt+S).",
     });
-    const buttons = Array.from(document.querySelectorAll("button[data-call]"));
-    for (const button of buttons) {
-      button.addEventListener("click", () => send(button.dataset.call, {}));
-    }
-    document.addEventListener("keydown", (event) => {
-      if (!event.altKey || event.ctrlKey || event.metaKey || $("work").hidden) return;
-      // event.code, not event.key: Alt+S is "ß" on some keyboards, but always the S key.
-      const button = buttons.find((b) => `Key${b.dataset.shortcut.toUpperCase()}` === event.code);
-      if (button && !button.disabled) {
-        event.preventDefault();
-        send(button.dataset.call, {});
-      }
-    });
-    if (state.screen === "pair" || state.screen === "practice") $("phrase").focus();
+    $("agree").addEventListener("click", () => page.send("consent", { agree: true }));
+    $("decline").addEventListener("click", () => page.send("consent", { agree: false }));
+    page.start();
   }
 
   async function startEntry() {
