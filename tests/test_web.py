@@ -12,6 +12,7 @@ import http.client
 import json
 import os
 import queue
+import re
 import shutil
 import signal
 import subprocess
@@ -25,6 +26,7 @@ import pytest
 from adverbs import load_grammar
 from adverbs.skills.human.study import StudyPlan
 from adverbs.skills.human.transcript import read_transcript
+from adverbs.skills.human.web.pages import PartError, compose, page
 from adverbs.skills.labels.label_file import read_label_records
 from adverbs.skills.tasks.registry import get_task
 
@@ -458,6 +460,8 @@ def test_the_server_answers_its_own_pages_only(tmp_path, served):
         page + "picture/..%2F..%2Fbob.jsonl",
         "/static/..%2Fapp.py",
         "/static/page.py",
+        "/static/parts/head.html",
+        "/static/parts%2Fhead.html",
     ):
         assert _request(server, "GET", path)[0] == 404, path
     status, headers, body = _request(server, "GET", "/static/page.js")
@@ -467,3 +471,27 @@ def test_the_server_answers_its_own_pages_only(tmp_path, served):
     code, out, _ = server.interrupt()
     assert code == 130 and "stopped (interrupted)" in out
     assert not labels.exists()  # a page left without an answer leaves no file
+
+
+PAGES = [("adverbs.skills.human.web", name) for name in ("join.html", "label.html", "teach.html")]
+PAGES += [("adverbs.skills.study", name) for name in ("entry.html", "study.html")]
+
+
+@pytest.mark.parametrize("package, name", PAGES)
+def test_every_page_is_whole_with_the_parts_it_shares_put_in(package, name):
+    text = page(package, name).decode()
+    assert text.startswith("<!DOCTYPE html>\n") and text.rstrip().endswith("</html>")
+    assert "<!-- part" not in text and "$" not in text
+    ids = re.findall(r'\bid="([^"]+)"', text)
+    assert len(ids) == len(set(ids)), name
+    scripts = re.findall(r'<script src="([^"]+)"', text)
+    assert [Path(script).name for script in scripts][0] == "phrase.js"  # the page's own after it
+
+
+def test_a_page_that_names_a_missing_part_or_leaves_out_a_value_is_refused_with_where():
+    with pytest.raises(PartError, match="label.html: there is no part 'nothing'"):
+        compose("<main>\n  <!-- part nothing -->\n</main>", "label.html")
+    with pytest.raises(PartError, match="label.html: part 'head' wants a value for 'static'"):
+        compose('<!-- part head title="t" script="page.js" -->', "label.html")
+    filled = compose('  <!-- part phrase-form question="Q?" button="B" -->', "teach.html")
+    assert '  <form id="phrase-form"' in filled and '<label for="phrase">Q?</label>' in filled

@@ -25,6 +25,7 @@ another front end drives the same session object.
 from __future__ import annotations
 
 import sys
+from collections.abc import Callable
 from pathlib import Path
 from typing import IO, Any
 
@@ -36,7 +37,7 @@ from adverbs.skills.human.answers import example_phrases, explain
 from adverbs.skills.human.teaching import TeachingSession
 from adverbs.skills.human.transcript import ENDED_WELL, Transcript
 
-__all__ = ["teach", "help_text", "ENDED_WELL"]
+__all__ = ["teach", "run_session", "continuing", "help_text", "ENDED_WELL"]
 
 
 def help_text(grammar, knows_target: bool) -> str:
@@ -119,20 +120,33 @@ def teach(
     def say(text: str = "") -> None:
         print(text, file=stdout, flush=True)
 
-    with TeachingSession(
-        task,
-        grammar,
-        grounding,
-        out,
-        target,
-        start,
-        header=header,
-        pictures=pictures,
-        update=update,
-        stderr=stderr,
-    ) as session:
-        status = _loop(session, reader, max_steps, say, hide_numbers)
-        return status, session.transcript
+    def drive(session: TeachingSession) -> str:
+        return _loop(session, reader, max_steps, say, hide_numbers)
+
+    settings = {"header": header, "pictures": pictures, "update": update, "stderr": stderr}
+    return run_session(drive, task, grammar, grounding, out, target, start, **settings)
+
+
+def run_session(
+    drive: Callable[[TeachingSession], str], *args: Any, **kwargs: Any
+) -> tuple[str, Transcript]:
+    """Open a :class:`~adverbs.skills.human.teaching.TeachingSession` (``args`` and ``kwargs``
+    are its own: the folder, the task, ...; a session there is continued), let a front end
+    ``drive`` it until it ends, release the folder, and return how it ended and its transcript.
+
+    The terminal's loop (:func:`teach`) and the web page
+    (:func:`adverbs.skills.human.web.run.teach_on_the_web`) each drive a session so.
+    """
+    with TeachingSession(*args, **kwargs) as session:
+        return drive(session), session.transcript
+
+
+def continuing(session: TeachingSession) -> str:
+    """What is said when a session goes on from its folder."""
+    return (
+        f"continuing the session in {session.out}: {len(session.transcript.steps)} "
+        f"execution(s), {session.corrections} correction(s) so far"
+    )
 
 
 def _loop(
@@ -141,10 +155,7 @@ def _loop(
     """Execute, show, ask, step, until the session ends; return how it ended."""
     out, target, transcript = session.out, session.target, session.transcript
     if transcript.resumed and transcript.steps:
-        say(
-            f"continuing the session in {out}: {len(transcript.steps)} execution(s), "
-            f"{session.corrections} correction(s) so far"
-        )
+        say(continuing(session))
     say(help_text(session.grammar, target is not None))
     say(f"transcript: {transcript.path}")
     if session.drawer.enabled:

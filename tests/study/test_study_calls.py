@@ -13,6 +13,7 @@ import time
 import pytest
 
 from adverbs import load_grammar
+from adverbs.skills.human.web.server import static_file
 from adverbs.skills.labels.label_file import read_label_records
 from adverbs.skills.study.plan import CHECK, PAIR, PRACTICE, REPEAT
 from adverbs.skills.study.store import StudyStore
@@ -232,6 +233,8 @@ TRAVERSALS = [
     "/errors.log",
     "/static/entry.html",
     "/static/study.html",
+    "/static/parts/pair.html",
+    "/static/parts%2fpair.html",
     "/researcher/%00/",
     "/static/%c0%ae%c0%ae/study.toml",
 ]
@@ -295,6 +298,17 @@ def test_paths_other_sites_and_hosts_are_refused(in_process):
     csp = same_site.headers["content-security-policy"]
     assert "frame-ancestors 'none'" in csp and same_site.headers["referrer-policy"] == "no-referrer"
     assert not s.logged
+
+
+def test_the_script_shared_with_the_label_pages_is_served_with_the_study_headers(in_process):
+    s = in_process()
+    answer = s.client.get("/static/phrase.js")
+    assert answer.status_code == 200
+    assert answer.headers["content-type"].startswith("text/javascript")
+    assert "script-src 'self'" in answer.headers["content-security-policy"]
+    assert answer.headers["x-content-type-options"] == "nosniff"
+    assert answer.content == static_file("phrase.js").body  # the very file the label page loads
+    assert b"textContent" in answer.content and b"innerHTML" not in answer.content
 
 
 def test_rates_joins_and_participants_are_limited(in_process):

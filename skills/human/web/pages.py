@@ -16,7 +16,7 @@ import textwrap
 from importlib import resources
 from string import Template
 
-__all__ = ["page", "static_bytes", "PartError"]
+__all__ = ["page", "static_bytes", "compose", "PartError"]
 
 PARTS = "adverbs.skills.human.web"
 PART = re.compile(r'^([ \t]*)<!-- part ([a-z][a-z-]*)((?: [a-z]+="[^"<>]*")*) -->[ \t]*$', re.M)
@@ -35,7 +35,7 @@ def page(package: str, name: str) -> bytes:
     a part it names is missing or wants a value it is not given.
     """
     text = resources.files(package).joinpath("static").joinpath(name).read_text("utf-8")
-    return _fill(text, f"{package}: static/{name}", 0).encode("utf-8")
+    return compose(text, f"{package}: static/{name}").encode("utf-8")
 
 
 def static_bytes(package: str, name: str) -> bytes:
@@ -49,7 +49,9 @@ def static_bytes(package: str, name: str) -> bytes:
     return resources.files(package).joinpath("static").joinpath(name).read_bytes()
 
 
-def _fill(text: str, where: str, depth: int) -> str:
+def compose(text: str, where: str, depth: int = 0) -> str:
+    """``text`` with its parts put in; ``where`` names it in a :class:`PartError`."""
+
     def part(match: re.Match[str]) -> str:
         indent, name, arguments = match.groups()
         if depth == DEEPEST:
@@ -63,7 +65,7 @@ def _fill(text: str, where: str, depth: int) -> str:
             filled = Template(source).substitute(dict(ARGUMENT.findall(arguments)))
         except (KeyError, ValueError) as error:
             raise PartError(f"{where}: part {name!r} wants a value for {error}") from None
-        inner = _fill(filled, f"{where}, part {name!r}", depth + 1)
+        inner = compose(filled, f"{where}, part {name!r}", depth + 1)
         return textwrap.indent(inner.rstrip("\n"), indent)
 
     return PART.sub(part, text)

@@ -17,6 +17,7 @@ from typing import IO
 
 from adverbs.skills.core.protocols import Task
 from adverbs.skills.human.label_session import LabelSession
+from adverbs.skills.human.teach import continuing, run_session
 from adverbs.skills.human.teaching import TeachingSession
 from adverbs.skills.human.web.app import PageApp
 from adverbs.skills.human.web.label_app import LabelApp
@@ -154,30 +155,30 @@ def teach_on_the_web(
 ) -> str:
     """Serve one teaching session in ``out``; return how it ended (as ``teach`` does)."""
     say = _printer(stdout or sys.stdout)
-    session = TeachingSession(
-        task,
-        grammar,
-        grounding,
-        out,
-        target,
-        start,
-        header=header,
-        pictures=pictures,
-        update=update,
-        stderr=stderr,
-    )
+
+    def drive(session: TeachingSession) -> str:
+        return _serve_teaching(session, port, max_steps, hide_numbers, say)
+
+    settings = {"header": header, "pictures": pictures, "update": update, "stderr": stderr}
+    status, _ = run_session(drive, task, grammar, grounding, out, target, start, **settings)
+    return status
+
+
+def _serve_teaching(
+    session: TeachingSession,
+    port: int,
+    max_steps: int,
+    hide_numbers: bool,
+    say: Callable[[str], None],
+) -> str:
     app = TeachApp()
     try:
         page = app.add(TeachPage(session, max_steps, hide_numbers))
     except BaseException:
         session.finish("failed")
-        session.close()
         raise
     if session.transcript.resumed:
-        say(
-            f"continuing the session in {out}: {len(session.transcript.steps)} execution(s), "
-            f"{session.corrections} correction(s) so far"
-        )
+        say(continuing(session))
     say(f"transcript: {session.transcript.path}")
     if page.done:
         app.close()
