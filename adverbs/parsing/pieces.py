@@ -11,13 +11,23 @@ from __future__ import annotations
 
 import re
 
-__all__ = ["PIECES", "PAUSE", "pauses_as_commas", "whole_pause", "segment", "segment_covering"]
+__all__ = [
+    "PIECES",
+    "DOTS",
+    "pause_spans",
+    "pauses_as_commas",
+    "whole_pause",
+    "segment",
+    "segment_covering",
+]
 
 PIECES = re.compile(r"\d+|[^\W\d_]+|_+|[^\w\s]")
 """Runs of letters, runs of digits ("10cm" is "10" and "cm") and single other signs."""
-PAUSE = re.compile(r"([^\W_]\s*)((?:\.{2,}|…)+)(?=.*[^\W_])", re.DOTALL)
-"""An ellipsis between words: a pause, read as a comma ("higher... no, lower"). At the end of
-a phrase it is trailing punctuation like any other."""
+DOTS = re.compile(r"[.…]+")
+"""Runs of full stops and ellipsis signs: a pause when it is two or more marks (or "…") between
+words ("higher... no, lower"); at the end of a phrase it is trailing punctuation like any
+other. Found by one linear scan, never by backtracking (a phrase may be hostile)."""
+WORD = re.compile(r"[^\W_]")
 
 
 def whole_pause(text: str, piece: tuple[str, int, int]) -> tuple[str, int, int]:
@@ -30,11 +40,34 @@ def whole_pause(text: str, piece: tuple[str, int, int]) -> tuple[str, int, int]:
     return word, start, end
 
 
-def pauses_as_commas(text: str) -> str:
-    """``text`` with every :data:`PAUSE` a comma padded to the same length (columns kept)."""
+def pause_spans(text: str) -> list[tuple[int, int]]:
+    """The ``(start, end)`` of every pause in ``text`` (see :data:`DOTS`)."""
     if "." not in text and "…" not in text:
+        return []
+    words = [m.start() for m in WORD.finditer(text)]
+    if not words:
+        return []
+    first, last = words[0], words[-1]
+    spans = []
+    for run in DOTS.finditer(text):
+        start, end = run.span()
+        if (end - start >= 2 or "…" in run.group()) and first < start and end <= last:
+            spans.append((start, end))
+    return spans
+
+
+def pauses_as_commas(text: str) -> str:
+    """``text`` with every pause a comma padded to the same length (columns kept)."""
+    spans = pause_spans(text)
+    if not spans:
         return text
-    return PAUSE.sub(lambda m: m.group(1) + "," + " " * (len(m.group(2)) - 1), text)
+    out, position = [], 0
+    for start, end in spans:
+        out.append(text[position:start])
+        out.append("," + " " * (end - start - 1))
+        position = end
+    out.append(text[position:])
+    return "".join(out)
 
 
 def segment(trie: dict, pieces: list[str], ends: list | None = None) -> list:

@@ -31,6 +31,7 @@ from adverbs.language.categories import (
     is_adverb,
 )
 from adverbs.language.meanings import ELIDED, Measure
+from adverbs.parsing.pieces import pauses_as_commas
 
 FILLER = "filler"
 TRAILING = "trailing"
@@ -53,13 +54,10 @@ class _Synthetic:
         self.words, self.category, self.meaning = words, category, meaning
 
 
-PAUSE = re.compile(r"([^\W_]\s*)(?:\.{2,}|…)+(?=.*[^\W_])", re.DOTALL)
-
-
 def spaced_words(text: str, trailing=()) -> tuple[str, ...]:
     """Lower-case words, commas and punctuation marks split off."""
     # An ellipsis between words is a pause, read as a comma.
-    spaced = PAUSE.sub(r"\1 , ", text.lower()).replace(",", " , ")
+    spaced = pauses_as_commas(text.lower()).replace(",", " , ")
     for mark in trailing:
         if mark != ",":
             spaced = spaced.replace(mark, f" {mark} ")
